@@ -5,8 +5,12 @@
 //   peak_memory_kib, memory_per_disk_bytes, contacts_per_disk, list_pairs_per_disk.
 //
 // usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
-//                        [--friction MU] [--no-rotation] [--no-kinematics] [--threads T]
-//                        [--skin D] [--tile K]
+//                        [--friction MU] [--no-rotation] [--no-kinematics]
+//                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
+// --threads T1,T2,...: the thread counts take turns, one block each per round, and the
+// figures are printed per count with the speed-up over T1 (ratios within each round).
+// --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
+// throughput of two independent copies of the cell stepped at once, against one alone.
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
 // settled under p0 for 20 time units and sheared by the engine alone (ShearCell::step,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
@@ -21,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dem/packing.hpp"
@@ -42,39 +47,58 @@ long peak_memory_kib() {
   return usage.ru_maxrss;
 }
 
-// Lets the shear start with one block of `steps` steps, then times `repeats` blocks and
-// prints the figures of `cell` (medians over the blocks).
-template <typename Advance>
-int time_and_report(Advance advance, const ShearCell& cell, int disks, int threads, long steps, int repeats) {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Lets the shear start with one block of `steps` steps, then times `repeats` rounds; a
+// round is one block of `steps` steps for each thread count in `threads`, one after the
+// other, so that every count sees the same state of the machine. Prints the figures of
+// `cell` (medians over the rounds); with several counts, each figure once per count
+// (suffix _T<count>) and the speed-up over the first count, the median of the rounds'
+// ratios.
+template <typename Advance, typename SetThreads>
+int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& cell, int disks,
+                    const std::vector<int>& threads, long steps, int repeats) {
   advance(steps);
   const double n = static_cast<double>(cell.state().particles.size());
   const double particle_steps = static_cast<double>(steps) * n;
   // Wall time and this process's CPU time: on a loaded machine a one-thread run's CPU
   // time is the figure to compare.
-  std::vector<double> ns, cpu_ns;
-  for (int r = 0; r < repeats; ++r) {
-    const double c0 = cpu_seconds();
-    const auto t0 = std::chrono::steady_clock::now();
-    advance(steps);
-    const auto t1 = std::chrono::steady_clock::now();
-    const double c1 = cpu_seconds();
-    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
-    cpu_ns.push_back(1e9 * (c1 - c0) / particle_steps);
-  }
-  std::sort(ns.begin(), ns.end());
-  std::sort(cpu_ns.begin(), cpu_ns.end());
-  const double median = ns[ns.size() / 2];
+  std::vector<std::vector<double>> ns(threads.size()), cpu_ns(threads.size());
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t t = 0; t < threads.size(); ++t) {
+      set_threads(threads[t]);
+      const double c0 = cpu_seconds();
+      const auto t0 = std::chrono::steady_clock::now();
+      advance(steps);
+      const auto t1 = std::chrono::steady_clock::now();
+      const double c1 = cpu_seconds();
+      ns[t].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
+      cpu_ns[t].push_back(1e9 * (c1 - c0) / particle_steps);
+    }
   const auto& st = cell.state();
   std::size_t contacts = 0;
   for (double h : st.list.tangential_displacement) contacts += h != 0;
   std::printf("disks %d\n", disks);
   std::printf("particles %.0f\n", n);
-  std::printf("threads %d\n", threads);
-  std::printf("ns_per_particle_step %.2f\n", median);
-  std::printf("ns_per_particle_step_min %.2f\n", ns.front());
-  std::printf("ns_per_particle_step_max %.2f\n", ns.back());
-  std::printf("particle_steps_per_second %.4g\n", 1e9 / median);
-  std::printf("cpu_ns_per_particle_step %.2f\n", cpu_ns[cpu_ns.size() / 2]);
+  for (std::size_t t = 0; t < threads.size(); ++t) {
+    const std::string suffix = threads.size() == 1 ? "" : "_T" + std::to_string(threads[t]);
+    const char* x = suffix.c_str();
+    const double m = median(ns[t]);
+    if (threads.size() == 1) std::printf("threads %d\n", threads[t]);
+    std::printf("ns_per_particle_step%s %.2f\n", x, m);
+    std::printf("ns_per_particle_step_min%s %.2f\n", x, *std::min_element(ns[t].begin(), ns[t].end()));
+    std::printf("ns_per_particle_step_max%s %.2f\n", x, *std::max_element(ns[t].begin(), ns[t].end()));
+    std::printf("particle_steps_per_second%s %.4g\n", x, 1e9 / m);
+    std::printf("cpu_ns_per_particle_step%s %.2f\n", x, median(cpu_ns[t]));
+    if (t > 0) {
+      std::vector<double> ratio;
+      for (int r = 0; r < repeats; ++r) ratio.push_back(ns[0][r] / ns[t][r]);
+      std::printf("speedup%s %.3f\n", x, median(ratio));
+    }
+  }
   std::printf("memory_bytes_per_disk %.0f\n", static_cast<double>(cell.memory_bytes()) / n);
   std::printf("peak_memory_kib %ld\n", peak_memory_kib());
   std::printf("list_pairs_per_disk %.2f\n", static_cast<double>(st.list.pair_count()) / n);
@@ -83,12 +107,13 @@ int time_and_report(Advance advance, const ShearCell& cell, int disks, int threa
   return 0;
 }
 
-int tiled(const Protocol& prepared, const SceneParameters& base, int tile, int threads, long steps, int repeats) {
+int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const std::vector<int>& threads, long steps,
+          int repeats) {
   SceneParameters scene = base;
   scene.cell.disk_count *= tile * tile;
   scene.cell.length *= tile;
   ShearCell cell(scene, tile_cell(prepared.cell().state(), base, tile));
-  cell.set_threads(threads);
+  cell.set_threads(threads.front());
   const double dt = scene.integration.time_step;
   cell.set_body_viscosity(scene.protocol.preparation_viscosity);
   for (long s = 0; s < static_cast<long>(20 / dt); ++s) cell.step();  // close the gaps between the copies
@@ -97,17 +122,51 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, int t
   auto advance = [&](long count) {
     for (long s = 0; s < count; ++s) cell.step(s % 1000 == 999 ? Recording::statistics : Recording::none);
   };
-  return time_and_report(advance, cell, scene.cell.disk_count, threads, steps, repeats);
+  return time_and_report(advance, [&](int t) { cell.set_threads(t); }, cell, scene.cell.disk_count, threads, steps,
+                         repeats);
+}
+
+// The ceiling of any threading of the engine on this machine: two independent copies of
+// the cell, each stepped by its own thread, share nothing but the machine. Rounds
+// alternate one copy alone and both at once (one block of `steps` each); the throughput
+// ratio 2 t_alone / t_both is what two threads could give at most.
+int two_cells(const ShearCell& prepared, long steps, int repeats) {
+  ShearCell a(prepared.scene(), prepared.state()), b(prepared.scene(), prepared.state());
+  auto block = [steps](ShearCell& cell) {
+    for (long s = 0; s < steps; ++s) cell.step(s % 1000 == 999 ? Recording::statistics : Recording::none);
+  };
+  block(a);
+  block(b);
+  std::vector<double> alone, both, ratio;
+  const double particle_steps = static_cast<double>(steps) * static_cast<double>(a.state().particles.size());
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    block(a);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::thread other([&] { block(b); });
+    block(a);
+    other.join();
+    const auto t2 = std::chrono::steady_clock::now();
+    alone.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
+    both.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / particle_steps);
+    ratio.push_back(2 * alone.back() / both.back());
+  }
+  std::printf("particles %zu\n", a.state().particles.size());
+  std::printf("ns_per_particle_step_alone %.2f\n", median(alone));
+  std::printf("ns_per_particle_step_each_of_two %.2f\n", median(both));
+  std::printf("two_cell_throughput_ratio %.3f\n", median(ratio));
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int disks = 1600, repeats = 5, threads = 1, tile = 0;
+  int disks = 1600, repeats = 5, tile = 0;
+  std::vector<int> threads{1};
   double skin = -1;
   double length = 80, friction = 0.5;
   long steps = 20000;
-  bool rotation = true, length_given = false, kinematics = true;
+  bool rotation = true, length_given = false, kinematics = true, two = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -127,9 +186,21 @@ int main(int argc, char** argv) {
     else if (a == "--friction") friction = std::atof(next());
     else if (a == "--no-rotation") rotation = false;
     else if (a == "--no-kinematics") kinematics = false;
-    else if (a == "--threads") threads = std::atoi(next());
+    else if (a == "--threads") {
+      threads.clear();
+      for (std::string list = next(); !list.empty();) {
+        const std::size_t comma = list.find(',');
+        threads.push_back(std::atoi(list.substr(0, comma).c_str()));
+        list = comma == std::string::npos ? "" : list.substr(comma + 1);
+      }
+      if (threads.empty() || *std::min_element(threads.begin(), threads.end()) < 1) {
+        std::fprintf(stderr, "--threads needs counts >= 1, as T or T1,T2,...\n");
+        return 2;
+      }
+    }
     else if (a == "--skin") skin = std::atof(next());
     else if (a == "--tile") tile = std::atoi(next());
+    else if (a == "--two-cells") two = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -153,11 +224,12 @@ int main(int argc, char** argv) {
   if (skin > 0) scene.integration.verlet_skin = skin;
   Protocol run(scene);
   while (run.stage() != Stage::shear) run.advance(10000);
-  run.set_threads(threads);
+  run.set_threads(threads.front());
+  if (two) return two_cells(run.cell(), steps, repeats);
   if (tile > 0) return tiled(run, scene, tile, threads, steps, repeats);
   auto advance = [&](long count) {
     run.advance(count);
     run.pending_snapshots.clear();
   };
-  return time_and_report(advance, run.cell(), disks, threads, steps, repeats);
+  return time_and_report(advance, [&](int t) { run.set_threads(t); }, run.cell(), disks, threads, steps, repeats);
 }

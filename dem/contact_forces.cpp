@@ -4,8 +4,9 @@
 //                     tangential history of the pair, into per-pair arrays.
 //   gather pass:      every disk sums the forces of its pairs in ascending pair order,
 //                     plus its body viscosity.
-//   observation pass: on recorded steps only, the statistics, contact list and
-//                     kinematics, from the same pair geometry and the saved history.
+//   observation pass: on recorded steps only, before the pair pass: the statistics,
+//                     contact list and kinematics, from the same pair geometry and
+//                     the history before the step.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -155,30 +156,22 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
 }
 
 // The pair and gather passes, shared among the threads of an enclosing parallel region
-// (orphaned `omp for`; alone on the calling thread otherwise).
-void ShearCell::force_passes(Recording recording, bool kick) {
-  auto& p = state_.particles;
+// (alone on the calling thread outside one). Each thread takes a contiguous run of
+// chunks, the same run as in its kick and drift, and for each chunk computes the pairs
+// of its rows and then, where it can, gathers and kicks its disks at once, while the
+// pair forces are still in its cache: it can when every pair incoming to the chunk's
+// disks lies in a row this thread has already passed (first_row_chunk_). The other
+// chunks, those at the border of the run and the plates, wait for the barrier. Either
+// way a disk sums the same pairs in the same order, so the result is that of one thread.
+void ShearCell::force_passes(bool kick) {
+  const auto& p = state_.particles;
   const std::size_t n = p.size();
   const bool rotation = scene_.material.rotation;
   const bool friction = scene_.material.contact.friction > 0;
-  PairSums* sums = pair_sums_.data();
   const std::uint32_t* offsets = state_.list.offsets.data();
-  // Chunk c holds the rows of the disks of chunk c: the thread that kicks and drifts
-  // those disks computes their pairs and gathers their forces, so the data stays in its cache.
-#pragma omp for schedule(static)
-  for (std::size_t c = 0; c < chunk_count(); ++c) {
-    const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];
-    sums[c] = rotation ? (friction ? pair_pass<true, true>(begin, end) : pair_pass<true, false>(begin, end))
-                       : (friction ? pair_pass<false, true>(begin, end) : pair_pass<false, false>(begin, end));
-  }
-  if (recording != Recording::none) {
-#pragma omp single
-    observe_contacts(recording == Recording::contacts);
-  }
   const double gamma = state_.body_viscosity;
   const std::size_t free = p.free_count;
-#pragma omp for schedule(static)
-  for (std::size_t c = 0; c < chunk_count(); ++c) {
+  const auto gather_and_kick = [&](std::size_t c) {
     const std::size_t begin = c * disk_chunk, end = std::min(n, begin + disk_chunk);
     const std::size_t split = std::clamp(free, begin, end);  // free disks feel the body viscosity
     if (rotation) {
@@ -189,7 +182,18 @@ void ShearCell::force_passes(Recording recording, bool kick) {
       gather_pass<false>(split, end, 0.0);
     }
     if (kick) chunk_sums_[c] = kick_chunk(c, true, false);
+  };
+  const ChunkRange run = thread_chunks();
+  for (std::size_t c = run.begin; c < run.end; ++c) {
+    const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];
+    pair_sums_[c] = rotation ? (friction ? pair_pass<true, true>(begin, end) : pair_pass<true, false>(begin, end))
+                             : (friction ? pair_pass<false, true>(begin, end) : pair_pass<false, false>(begin, end));
+    if (first_row_chunk_[c] >= run.begin) gather_and_kick(c);
   }
+#pragma omp barrier
+  for (std::size_t c = run.begin; c < run.end; ++c)
+    if (first_row_chunk_[c] < run.begin) gather_and_kick(c);
+#pragma omp barrier
 }
 
 // The serial rest: the chunk sums in order, the plates, the wall coupling, the totals,
@@ -272,7 +276,7 @@ void ShearCell::observe_contacts(bool list_contacts) {
       const PairGeometry g = scene_.material.rotation ? pair_geometry<true>(s, cell_, i, j)
                                                       : pair_geometry<false>(s, cell_, i, j);
       if (!g.touching) continue;
-      double dxt = previous_history_[k];
+      double dxt = list.tangential_displacement[k];  // before the step: the pair pass has not run
       const ContactForce f =
           law.evaluate(g.overlap, g.normal_velocity, g.tangential_velocity, list.effective_mass[k], dt, dxt);
       stats.elastic_energy +=
@@ -335,11 +339,10 @@ void ShearCell::report_overlap() const {
 }
 
 void ShearCell::compute_forces(Recording recording) {
-  size_pair_arrays();
-  const bool record = recording != Recording::none;
-  if (record) previous_history_ = state_.list.tangential_displacement;
+  prepare_pair_arrays();
+  if (recording != Recording::none) observe_contacts(recording == Recording::contacts);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
-  force_passes(recording, false);
+  force_passes(false);
   finish_forces(recording, false);
 }
 

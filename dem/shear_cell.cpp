@@ -5,6 +5,8 @@
 #include <exception>
 #include <sstream>
 
+#include <omp.h>
+
 #include "contact_law.hpp"
 
 namespace gouge::dem {
@@ -26,7 +28,7 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
   chunk_sums_.resize(chunk_count());  // the disks, hence the chunks, are fixed for a run
   pair_sums_.resize(chunk_count());
   moved_.resize(chunk_count());
-  size_pair_arrays();
+  prepare_pair_arrays();
 }
 
 void ShearCell::set_drive_velocity(double v) {
@@ -38,10 +40,11 @@ void ShearCell::set_drive_velocity(double v) {
 
 // Work of a run is shared among threads in fixed chunks of disks (and the pairs of
 // their rows); sums are kept per chunk and added in chunk order (docs/performance.md,
-// "Threads"), so the result does not depend on the number of threads. The loops over
-// chunks are orphaned `omp for` constructs: inside step()'s parallel region they are
-// shared, called outside one they run on the calling thread alone. A chunk's disks
-// (256 × the dozen arrays) stay in the first-level cache between its passes.
+// "Threads"), so the result does not depend on the number of threads. Inside step()'s
+// parallel region each thread takes the same contiguous run of chunks in every pass
+// (thread_chunks), so a chunk's data stays in the cache of one core; outside a region
+// the calling thread takes them all. A chunk's disks (the dozen arrays of disk_chunk
+// disks) stay in the first-level cache between its passes.
 // The body-viscosity force of a step, -γ m v_h, is evaluated with the half-step
 // velocity v_h and acts in two half kicks: the closing kick of its step and the opening
 // kick of the next. Each kick's work is counted as it happens, (dt/2) F·(v_before +
@@ -134,12 +137,19 @@ bool ShearCell::drift_chunk(std::size_t c) {
 }
 
 void ShearCell::kick_and_drift() {
-  const std::size_t n = chunk_count();
-#pragma omp for schedule(static)
-  for (std::size_t c = 0; c < n; ++c) {
+  const ChunkRange run = thread_chunks();
+  for (std::size_t c = run.begin; c < run.end; ++c) {
     chunk_sums_[c] = kick_chunk(c, false, true);
     moved_[c] = drift_chunk(c);
   }
+#pragma omp barrier
+}
+
+ShearCell::ChunkRange ShearCell::thread_chunks() const {
+  const std::size_t n = chunk_count();
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  return {n * t / threads, n * (t + 1) / threads};
 }
 
 // Serial, between the drift and the forces: the wall, the clock, and the list.
@@ -169,14 +179,26 @@ void ShearCell::kick_plates(std::size_t begin, std::size_t end) {
   for (std::size_t k = begin; k < end; ++k) p.vy[k] += h * p.fy[k] * inv_mass_[k];
 }
 
-void ShearCell::size_pair_arrays() {
-  const std::size_t pairs = state_.list.pair_count();
+void ShearCell::prepare_pair_arrays() {
+  const NeighborList& list = state_.list;
+  const std::size_t pairs = list.pair_count();
+  if (list.builds == prepared_for_build_ && pair_fx_.size() == pairs) return;
   pair_fx_.resize(pairs);
   pair_fy_.resize(pairs);
   if (scene_.material.rotation) {
     pair_torque_i_.resize(pairs);
     pair_torque_j_.resize(pairs);
   }
+  const std::size_t n = state_.particles.size();
+  first_row_chunk_.resize(chunk_count());
+  for (std::size_t c = 0; c < chunk_count(); ++c) {
+    std::size_t lowest = c;
+    for (std::size_t d = c * disk_chunk; d < std::min(n, (c + 1) * disk_chunk); ++d)
+      for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q)
+        lowest = std::min<std::size_t>(lowest, list.first[list.incoming[q]] / disk_chunk);
+    first_row_chunk_[c] = lowest;
+  }
+  prepared_for_build_ = list.builds;
 }
 
 void ShearCell::step(Recording recording) {
@@ -190,14 +212,14 @@ void ShearCell::step(Recording recording) {
       try {
         finish_kick();
         finish_drift();
-        size_pair_arrays();
-        if (record) previous_history_ = state_.list.tangential_displacement;
+        prepare_pair_arrays();
+        if (record) observe_contacts(recording == Recording::contacts);
       } catch (...) {
         error = std::current_exception();
       }
     }
     if (!error) {
-      force_passes(recording, true);
+      force_passes(true);
 #pragma omp single
       {
         try {
@@ -249,7 +271,7 @@ std::size_t ShearCell::memory_bytes() const {
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
                         l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_,
-                        previous_history_, chunk_sums_, pair_sums_, moved_, contact_count_, mean_cosserat_) +
+                        first_row_chunk_, chunk_sums_, pair_sums_, moved_, contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

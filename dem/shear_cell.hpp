@@ -141,11 +141,12 @@ class ShearCell {
   };
   // Disks are shared among threads in chunks of this many, and pairs by the rows of
   // a chunk's disks (the chunks are the same for every number of threads).
-  static constexpr std::size_t disk_chunk = 256;
+  static constexpr std::size_t disk_chunk = 64;
   template <bool Rotation, bool Friction>
   PairSums pair_pass(std::size_t begin, std::size_t end);
   template <bool Rotation>
   void gather_pass(std::size_t begin, std::size_t end, double body_viscosity);
+  // Called before the pair pass, so that the lists' history is still that before the step.
   void observe_contacts(bool list_contacts);
   [[noreturn]] void report_overlap() const;
   // The parts of a step (shear_cell.cpp): shared loops, then their serial rest.
@@ -154,13 +155,20 @@ class ShearCell {
   void kick_and_drift();
   void finish_kick();
   void finish_drift();  // and rebuilds the Verlet list when a disk moved too far
-  // The pair pass, the observation of a recorded step, and the gather (followed by
-  // the closing half kick of each chunk when `kick`).
-  void force_passes(Recording recording, bool kick);
+  // The pair pass and the gather (followed by the closing half kick of each chunk when
+  // `kick`).
+  void force_passes(bool kick);
   void finish_forces(Recording recording, bool kick_plates_too);
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
-  void size_pair_arrays();  // to the list's pair count (after a build)
+  // After a build: the per-pair arrays to the list's pair count, and first_row_chunk_.
+  void prepare_pair_arrays();
   std::size_t chunk_count() const { return (state_.particles.size() + disk_chunk - 1) / disk_chunk; }
+  struct ChunkRange {
+    std::size_t begin, end;
+  };
+  // The calling thread's contiguous run of chunks within the enclosing parallel region
+  // (all of them outside one).
+  ChunkRange thread_chunks() const;
   double disk_kinetic_energy(std::size_t end) const;  // disks [0, end)
 
   SceneParameters scene_;
@@ -172,12 +180,15 @@ class ShearCell {
   std::vector<double> inv_mass_, inv_inertia_;  // of state_.particles, fixed for a run
   std::vector<std::uint32_t> contact_count_;
   std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // per listed pair
-  std::vector<double> previous_history_;  // Δx_t before the step, kept on recorded steps
   double plate_elastic_ = 0;              // of the last force evaluation
   int threads_ = 1;
   std::vector<double> chunk_sums_;        // per chunk of disks: the body-viscosity work of a kick
   std::vector<PairSums> pair_sums_;       // per chunk of pairs
   std::vector<char> moved_;               // per chunk of disks: some disk moved too far
+  // Per chunk, the lowest chunk whose rows hold a pair of one of its disks (a pair
+  // (i, d) lies in the row of i < d, so it is at most the chunk itself).
+  std::vector<std::size_t> first_row_chunk_;
+  std::uint64_t prepared_for_build_ = ~std::uint64_t{0};  // list.builds when prepared
 };
 
 }  // namespace gouge::dem
