@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "contact_law.hpp"
 #include "shear_cell.hpp"
@@ -157,12 +158,17 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
 
 // The pair and gather passes, shared among the threads of an enclosing parallel region
 // (alone on the calling thread outside one). Each thread takes a contiguous run of
-// chunks, the same run as in its kick and drift, and for each chunk computes the pairs
-// of its rows and then, where it can, gathers and kicks its disks at once, while the
-// pair forces are still in its cache: it can when every pair incoming to the chunk's
-// disks lies in a row this thread has already passed (first_row_chunk_). The other
-// chunks, those at the border of the run and the plates, wait for the barrier. Either
-// way a disk sums the same pairs in the same order, so the result is that of one thread.
+// chunks, the same run as in its kick and drift. For each chunk it computes the pairs
+// of the chunk's rows, publishes that (pair_done_), and then, where it can, gathers and
+// kicks the chunk's disks at once, while the pair forces are still in its cache: it can
+// when every pair of those disks lies in a row of its own run (first_row_chunk_). The
+// first chunks of a run may need the previous run's last rows: they are gathered at the
+// end, after waiting for those rows alone, and so that the wait is short every thread
+// computes those rows of its run first. The plates' chunks need rows from
+// everywhere: the last thread gathers them once every pair is done, and then runs
+// finish_forces (step()). No barrier is needed: a chunk's disks change only after
+// every pair that reads them has been computed. A disk sums the same pairs in the
+// same order whoever gathers it, so the result is that of one thread.
 void ShearCell::force_passes(bool kick) {
   const auto& p = state_.particles;
   const std::size_t n = p.size();
@@ -171,6 +177,7 @@ void ShearCell::force_passes(bool kick) {
   const std::uint32_t* offsets = state_.list.offsets.data();
   const double gamma = state_.body_viscosity;
   const std::size_t free = p.free_count;
+  const std::uint64_t pass = force_evaluations_ + 1;
   const auto gather_and_kick = [&](std::size_t c) {
     const std::size_t begin = c * disk_chunk, end = std::min(n, begin + disk_chunk);
     const std::size_t split = std::clamp(free, begin, end);  // free disks feel the body viscosity
@@ -181,19 +188,45 @@ void ShearCell::force_passes(bool kick) {
       gather_pass<false>(begin, split, gamma);
       gather_pass<false>(split, end, 0.0);
     }
-    if (kick) chunk_sums_[c] = kick_chunk(c, true, false);
+    if (kick) closing_sums_[c] = kick_chunk(c, true, false);
   };
-  const ChunkRange run = thread_chunks();
-  for (std::size_t c = run.begin; c < run.end; ++c) {
+  const auto pairs_of = [&](std::size_t c) {
     const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];
     pair_sums_[c] = rotation ? (friction ? pair_pass<true, true>(begin, end) : pair_pass<true, false>(begin, end))
                              : (friction ? pair_pass<false, true>(begin, end) : pair_pass<false, false>(begin, end));
-    if (first_row_chunk_[c] >= run.begin) gather_and_kick(c);
+    pair_done_[c].pass.store(pass, std::memory_order_release);
+  };
+  const std::size_t plates = free / disk_chunk;  // the first chunk with a plate disk
+  const ChunkRange run = thread_chunks(), next = thread_chunks(1);
+  const auto own_rows = [&](std::size_t c) { return c < plates && first_row_chunk_[c] >= run.begin; };
+  if (run.begin == run.end) return;
+  // The rows the next run's first chunks need, [early, run.end), go first.
+  std::size_t early = run.end;
+  for (std::size_t c = next.begin; c < std::min(next.end, plates) && first_row_chunk_[c] < next.begin; ++c)
+    early = std::min(early, std::max(first_row_chunk_[c], run.begin));
+  for (std::size_t c = early; c < run.end; ++c) pairs_of(c);
+  for (std::size_t c = run.begin; c < early; ++c) {
+    pairs_of(c);
+    if (own_rows(c)) gather_and_kick(c);
   }
-#pragma omp barrier
-  for (std::size_t c = run.begin; c < run.end; ++c)
-    if (first_row_chunk_[c] < run.begin) gather_and_kick(c);
-#pragma omp barrier
+  for (std::size_t c = early; c < run.end; ++c)
+    if (own_rows(c)) gather_and_kick(c);
+  for (std::size_t c = run.begin; c < std::min(run.end, plates); ++c)
+    if (!own_rows(c)) {
+      for (std::size_t r = first_row_chunk_[c]; r < run.begin; ++r) wait_for_pairs(r, pass);
+      gather_and_kick(c);
+    }
+  if (run.end == chunk_count()) {
+    for (std::size_t r = 0; r < chunk_count(); ++r) wait_for_pairs(r, pass);
+    for (std::size_t c = plates; c < chunk_count(); ++c) gather_and_kick(c);
+  }
+}
+
+void ShearCell::wait_for_pairs(std::size_t chunk, std::uint64_t pass) const {
+  for (int spins = 0; pair_done_[chunk].pass.load(std::memory_order_acquire) != pass; ++spins) {
+    if (spins < 4096) __builtin_ia32_pause();
+    else std::this_thread::yield();  // more threads than cores
+  }
 }
 
 // The serial rest: the chunk sums in order, the plates, the wall coupling, the totals,
@@ -343,6 +376,7 @@ void ShearCell::compute_forces(Recording recording) {
   if (recording != Recording::none) observe_contacts(recording == Recording::contacts);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   force_passes(false);
+  ++force_evaluations_;
   finish_forces(recording, false);
 }
 

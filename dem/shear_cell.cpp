@@ -25,9 +25,11 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
   if (state_.list.offsets.size() != p.size() + 1 || state_.list.x_at_build.size() != p.size())
     state_.list.build(state_.particles, cell_);
   if (!state_.list.indexed()) state_.list.index_pairs(state_.particles);
-  chunk_sums_.resize(chunk_count());  // the disks, hence the chunks, are fixed for a run
+  opening_sums_.resize(chunk_count());  // the disks, hence the chunks, are fixed for a run
+  closing_sums_.resize(chunk_count());
   pair_sums_.resize(chunk_count());
   moved_.resize(chunk_count());
+  pair_done_.resize(chunk_count());
   prepare_pair_arrays();
 }
 
@@ -95,12 +97,12 @@ double ShearCell::kick_chunk(std::size_t c, bool closing, bool plates) {
 }
 
 // The serial rest of a half kick: the top wall and the body-viscosity work.
-void ShearCell::finish_kick() {
+void ShearCell::finish_kick(const std::vector<double>& body_sums) {
   const double h = 0.5 * scene_.integration.time_step;
   auto& w = state_.walls;
   w.top_velocity += h * (w.top_force - w.load) / w.top_mass;
   double body = 0;
-  for (const double c : chunk_sums_) body += c;
+  for (const double c : body_sums) body += c;
   state_.totals.viscous_dissipation += state_.body_viscosity * h * 0.5 * body;
 }
 
@@ -139,16 +141,17 @@ bool ShearCell::drift_chunk(std::size_t c) {
 void ShearCell::kick_and_drift() {
   const ChunkRange run = thread_chunks();
   for (std::size_t c = run.begin; c < run.end; ++c) {
-    chunk_sums_[c] = kick_chunk(c, false, true);
+    opening_sums_[c] = kick_chunk(c, false, true);
     moved_[c] = drift_chunk(c);
   }
 #pragma omp barrier
 }
 
-ShearCell::ChunkRange ShearCell::thread_chunks() const {
+ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
   const std::size_t n = chunk_count();
-  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  const auto t = static_cast<std::size_t>(omp_get_thread_num() + ahead);
   const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  if (t >= threads) return {n, n};
   return {n * t / threads, n * (t + 1) / threads};
 }
 
@@ -201,37 +204,47 @@ void ShearCell::prepare_pair_arrays() {
   prepared_for_build_ = list.builds;
 }
 
+// One parallel region: the kick and drift, a barrier, the serial part (by one thread
+// with a barrier when the list is rebuilt or the step is recorded, else by the last
+// thread alone), and the force passes, which synchronise per chunk (force_passes); the
+// last thread then runs finish_forces, and the region's end is the step's only other
+// barrier.
 void ShearCell::step(Recording recording) {
   const bool record = recording != Recording::none;
-  std::exception_ptr error;  // an exception must not leave the parallel region
+  std::exception_ptr error, force_error;  // an exception must not leave the parallel region
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
     kick_and_drift();
-#pragma omp single
-    {
-      try {
-        finish_kick();
-        finish_drift();
-        prepare_pair_arrays();
-        if (record) observe_contacts(recording == Recording::contacts);
-      } catch (...) {
-        error = std::current_exception();
-      }
-    }
-    if (!error) {
-      force_passes(true);
+    const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
+    if (record || std::any_of(moved_.begin(), moved_.end(), [](char f) { return f != 0; })) {
 #pragma omp single
       {
         try {
-          finish_forces(recording, true);
+          finish_kick(opening_sums_);
+          finish_drift();
+          prepare_pair_arrays();
+          if (record) observe_contacts(recording == Recording::contacts);
         } catch (...) {
           error = std::current_exception();
         }
       }
+    } else if (last) {
+      finish_kick(opening_sums_);
+      finish_drift();  // without a rebuild, it cannot throw
+    }
+    if (!error) {
+      force_passes(true);
+      if (last) try {
+          finish_forces(recording, true);
+        } catch (...) {
+          force_error = std::current_exception();
+        }
     }
   }
   if (error) std::rethrow_exception(error);
-  finish_kick();
+  ++force_evaluations_;
+  if (force_error) std::rethrow_exception(force_error);
+  finish_kick(closing_sums_);
 }
 
 double ShearCell::disk_kinetic_energy(std::size_t end) const {
@@ -271,7 +284,7 @@ std::size_t ShearCell::memory_bytes() const {
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
                         l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_,
-                        first_row_chunk_, chunk_sums_, pair_sums_, moved_, contact_count_, mean_cosserat_) +
+                        first_row_chunk_, opening_sums_, closing_sums_, pair_sums_, moved_, contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

@@ -3,6 +3,7 @@
 // velocity Verlet (docs/physics.md, "Time integration"). It owns the state and the
 // one loop over contacts; the contact law is evaluate_contact(), the neighbour
 // search NeighborList. No I/O here: the protocol and the writers read `state`.
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -153,11 +154,12 @@ class ShearCell {
   double kick_chunk(std::size_t chunk, bool closing, bool plates);
   bool drift_chunk(std::size_t chunk);
   void kick_and_drift();
-  void finish_kick();
+  void finish_kick(const std::vector<double>& body_sums);
   void finish_drift();  // and rebuilds the Verlet list when a disk moved too far
   // The pair pass and the gather (followed by the closing half kick of each chunk when
   // `kick`).
   void force_passes(bool kick);
+  void wait_for_pairs(std::size_t chunk, std::uint64_t pass) const;  // until pair_done_[chunk] is `pass`
   void finish_forces(Recording recording, bool kick_plates_too);
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
   // After a build: the per-pair arrays to the list's pair count, and first_row_chunk_.
@@ -166,9 +168,9 @@ class ShearCell {
   struct ChunkRange {
     std::size_t begin, end;
   };
-  // The calling thread's contiguous run of chunks within the enclosing parallel region
-  // (all of them outside one).
-  ChunkRange thread_chunks() const;
+  // The contiguous run of chunks of the calling thread (of the one `ahead` of it) within
+  // the enclosing parallel region (all of them outside one; empty past the last thread).
+  ChunkRange thread_chunks(int ahead = 0) const;
   double disk_kinetic_energy(std::size_t end) const;  // disks [0, end)
 
   SceneParameters scene_;
@@ -182,13 +184,27 @@ class ShearCell {
   std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // per listed pair
   double plate_elastic_ = 0;              // of the last force evaluation
   int threads_ = 1;
-  std::vector<double> chunk_sums_;        // per chunk of disks: the body-viscosity work of a kick
+  // Per chunk of disks: the body-viscosity work of the opening and the closing kick.
+  std::vector<double> opening_sums_, closing_sums_;
   std::vector<PairSums> pair_sums_;       // per chunk of pairs
   std::vector<char> moved_;               // per chunk of disks: some disk moved too far
   // Per chunk, the lowest chunk whose rows hold a pair of one of its disks (a pair
   // (i, d) lies in the row of i < d, so it is at most the chunk itself).
   std::vector<std::size_t> first_row_chunk_;
   std::uint64_t prepared_for_build_ = ~std::uint64_t{0};  // list.builds when prepared
+  // Per chunk, the force evaluation whose pairs of the chunk's rows are computed (the
+  // gathers that need them wait for it); one cache line each, written by one thread.
+  struct alignas(64) PairsDone {
+    std::atomic<std::uint64_t> pass{0};
+    PairsDone() = default;
+    PairsDone(const PairsDone& o) : pass(o.pass.load()) {}
+    PairsDone& operator=(const PairsDone& o) {
+      pass.store(o.pass.load());
+      return *this;
+    }
+  };
+  std::vector<PairsDone> pair_done_;
+  std::uint64_t force_evaluations_ = 0;
 };
 
 }  // namespace gouge::dem
