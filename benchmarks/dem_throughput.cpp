@@ -120,7 +120,15 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const
   cell.set_body_viscosity(scene.material.body_viscosity);
   cell.set_drive_velocity(scene.loading.shear_velocity);
   auto advance = [&](long count) {
-    for (long s = 0; s < count; ++s) cell.step(s % 1000 == 999 ? Recording::statistics : Recording::none);
+    for (long s = 0; s < count;) {  // statistics recorded every 1000th step
+      const long k = std::min(999L, count - s);
+      cell.advance(k);
+      s += k;
+      if (s < count) {
+        cell.step(Recording::statistics);
+        ++s;
+      }
+    }
   };
   return time_and_report(advance, [&](int t) { cell.set_threads(t); }, cell, scene.cell.disk_count, threads, steps,
                          repeats);

@@ -169,7 +169,7 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
 // finish_forces (step()). No barrier is needed: a chunk's disks change only after
 // every pair that reads them has been computed. A disk sums the same pairs in the
 // same order whoever gathers it, so the result is that of one thread.
-void ShearCell::force_passes(bool kick) {
+void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
   const auto& p = state_.particles;
   const std::size_t n = p.size();
   const bool rotation = scene_.material.rotation;
@@ -177,7 +177,7 @@ void ShearCell::force_passes(bool kick) {
   const std::uint32_t* offsets = state_.list.offsets.data();
   const double gamma = state_.body_viscosity;
   const std::size_t free = p.free_count;
-  const std::uint64_t pass = force_evaluations_ + 1;
+  const std::size_t plates = free / disk_chunk;  // the first chunk with a plate disk
   const auto gather_and_kick = [&](std::size_t c) {
     const std::size_t begin = c * disk_chunk, end = std::min(n, begin + disk_chunk);
     const std::size_t split = std::clamp(free, begin, end);  // free disks feel the body viscosity
@@ -188,21 +188,22 @@ void ShearCell::force_passes(bool kick) {
       gather_pass<false>(begin, split, gamma);
       gather_pass<false>(split, end, 0.0);
     }
-    if (kick) closing_sums_[c] = kick_chunk(c, true, false);
+    if (kick) closing_sums_[pass & 1][c] = kick_chunk<true>(c);
+    if (next && c < plates) kick_and_drift_chunk(c, pass + 1);  // the plates' chunks wait for finish_forces
   };
   const auto pairs_of = [&](std::size_t c) {
     const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];
     pair_sums_[c] = rotation ? (friction ? pair_pass<true, true>(begin, end) : pair_pass<true, false>(begin, end))
                              : (friction ? pair_pass<false, true>(begin, end) : pair_pass<false, false>(begin, end));
+    if (pair_sums_[c].overlap_exceeded) find_worst_overlap(c);  // before any disk it reads can move
     pair_done_[c].pass.store(pass, std::memory_order_release);
   };
-  const std::size_t plates = free / disk_chunk;  // the first chunk with a plate disk
-  const ChunkRange run = thread_chunks(), next = thread_chunks(1);
+  const ChunkRange run = thread_chunks(), ahead = thread_chunks(1);
   const auto own_rows = [&](std::size_t c) { return c < plates && first_row_chunk_[c] >= run.begin; };
   if (run.begin == run.end) return;
   // The rows the next run's first chunks need, [early, run.end), go first.
   std::size_t early = run.end;
-  for (std::size_t c = next.begin; c < std::min(next.end, plates) && first_row_chunk_[c] < next.begin; ++c)
+  for (std::size_t c = ahead.begin; c < std::min(ahead.end, plates) && first_row_chunk_[c] < ahead.begin; ++c)
     early = std::min(early, std::max(first_row_chunk_[c], run.begin));
   for (std::size_t c = early; c < run.end; ++c) pairs_of(c);
   for (std::size_t c = run.begin; c < early; ++c) {
@@ -343,29 +344,36 @@ void ShearCell::observe_contacts(bool list_contacts) {
   statistics_ = stats;  // finish_forces() adds the plate couplings' elastic energy
 }
 
-void ShearCell::report_overlap() const {
-  // Rare: find the worst pair again for the diagnosis.
+void ShearCell::find_worst_overlap(std::size_t chunk) {
+  // Rare: the chunk's rows again, for the diagnosis.
   const auto& p = state_.particles;
   const auto& list = state_.list;
-  double worst = 0;
-  std::size_t worst_i = 0, worst_j = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  PairSums& sums = pair_sums_[chunk];
+  sums.worst_overlap = 0;
+  const std::size_t end = std::min(p.size(), (chunk + 1) * disk_chunk);
+  for (std::size_t i = chunk * disk_chunk; i < end; ++i)
     for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
       const double dx = cell_.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
       const double fraction =
           (p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy)) / std::min(p.radius[i], p.radius[j]);
-      if (fraction > worst) {
-        worst = fraction;
-        worst_i = i;
-        worst_j = j;
+      if (fraction > sums.worst_overlap) {
+        sums.worst_overlap = fraction;
+        sums.worst_i = static_cast<std::uint32_t>(i);
+        sums.worst_j = j;
       }
     }
+}
+
+void ShearCell::report_overlap() const {
+  PairSums worst;
+  for (const PairSums& c : pair_sums_)
+    if (c.overlap_exceeded && c.worst_overlap > worst.worst_overlap) worst = c;
   const auto& t = state_.totals;
   std::ostringstream msg;
-  msg << "disks " << worst_i << " and " << worst_j << " overlap by " << worst << " of the smaller radius at time "
-      << t.time << " (step " << t.steps << "), beyond 'Maximum overlap fraction' = "
-      << scene_.stability.max_overlap_fraction
+  msg << "disks " << worst.worst_i << " and " << worst.worst_j << " overlap by " << worst.worst_overlap
+      << " of the smaller radius at time " << t.time << " (step " << t.steps
+      << "), beyond 'Maximum overlap fraction' = " << scene_.stability.max_overlap_fraction
       << ". The contacts are too soft for the load or the time step is too large: reduce "
          "'Time step' or 'Pressure', or raise 'Normal stiffness'.";
   throw InstabilityError(msg.str());
@@ -375,7 +383,7 @@ void ShearCell::compute_forces(Recording recording) {
   prepare_pair_arrays();
   if (recording != Recording::none) observe_contacts(recording == Recording::contacts);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
-  force_passes(false);
+  force_passes(false, false, force_evaluations_ + 1);
   ++force_evaluations_;
   finish_forces(recording, false);
 }

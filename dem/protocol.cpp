@@ -72,6 +72,14 @@ void Protocol::begin_stage(Stage s) {
 std::int64_t Protocol::advance(std::int64_t max_steps) {
   std::int64_t done = 0;
   while (done < max_steps && !finished()) {
+    // The steps before the next sample at once (ShearCell::advance), then the sample step.
+    const std::int64_t before_sample = state_.next_sample_step - 1 - cell_.state().totals.steps;
+    if (before_sample > 0) {
+      const std::int64_t k = std::min(before_sample, max_steps - done);
+      cell_.advance(k);
+      done += k;
+      continue;
+    }
     const bool sample = cell_.state().totals.steps + 1 == state_.next_sample_step;
     const Recording rec = !sample ? Recording::none
                           : state_.record_contacts_next ? Recording::contacts

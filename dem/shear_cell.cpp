@@ -25,10 +25,12 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
   if (state_.list.offsets.size() != p.size() + 1 || state_.list.x_at_build.size() != p.size())
     state_.list.build(state_.particles, cell_);
   if (!state_.list.indexed()) state_.list.index_pairs(state_.particles);
-  opening_sums_.resize(chunk_count());  // the disks, hence the chunks, are fixed for a run
-  closing_sums_.resize(chunk_count());
+  for (int parity : {0, 1}) {  // the disks, hence the chunks, are fixed for a run
+    opening_sums_[parity].resize(chunk_count());
+    closing_sums_[parity].resize(chunk_count());
+  }
   pair_sums_.resize(chunk_count());
-  moved_.resize(chunk_count());
+  for (auto& m : moved_) m.resize(chunk_count());
   pair_done_.resize(chunk_count());
   prepare_pair_arrays();
 }
@@ -53,9 +55,12 @@ void ShearCell::set_drive_velocity(double v) {
 // v_after)/2, so the audit of this term is exact at every sample. In the opening kick
 // v_h is recovered from the full-step velocity: v_h = v_n - (dt/2) F/m.
 // Returns Σ m v_h·(v_before + v_after)/2 (and the same for the spin) over the chunk's
-// free disks; with `plates` it also kicks the chunk's plate disks (horizontal velocity
-// imposed, no rotation, vertical motion free).
-double ShearCell::kick_chunk(std::size_t c, bool closing, bool plates) {
+// free disks; the opening kick also kicks the chunk's plate disks (horizontal velocity
+// imposed, no rotation, vertical motion free). The kind of kick is a template argument
+// so that both loops vectorise (as a run-time flag, one of them did not).
+template <bool Closing>
+double ShearCell::kick_chunk(std::size_t c) {
+  constexpr bool closing = Closing;
   auto& p = state_.particles;
   const double h = 0.5 * scene_.integration.time_step;
   const std::size_t free = p.free_count, all = p.size();
@@ -69,7 +74,7 @@ double ShearCell::kick_chunk(std::size_t c, bool closing, bool plates) {
   double* vx = p.vx.data();
   double* vy = p.vy.data();
   double* spin = p.spin.data();
-  if (plates) kick_plates(std::max(free, c * disk_chunk), std::min(all, (c + 1) * disk_chunk));
+  if constexpr (!Closing) kick_plates(std::max(free, c * disk_chunk), std::min(all, (c + 1) * disk_chunk));
   const std::size_t begin = std::min(free, c * disk_chunk), end = std::min(free, begin + disk_chunk);
   double body = 0;
 #pragma omp simd reduction(+ : body)
@@ -95,6 +100,7 @@ double ShearCell::kick_chunk(std::size_t c, bool closing, bool plates) {
   }
   return body;
 }
+template double ShearCell::kick_chunk<true>(std::size_t);
 
 // The serial rest of a half kick: the top wall and the body-viscosity work.
 void ShearCell::finish_kick(const std::vector<double>& body_sums) {
@@ -138,13 +144,14 @@ bool ShearCell::drift_chunk(std::size_t c) {
   return rebuild != 0;
 }
 
-void ShearCell::kick_and_drift() {
+void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) {
+  opening_sums_[pass & 1][c] = kick_chunk<false>(c);
+  moved_[pass & 1][c] = drift_chunk(c);
+}
+
+void ShearCell::kick_and_drift(std::uint64_t pass) {
   const ChunkRange run = thread_chunks();
-  for (std::size_t c = run.begin; c < run.end; ++c) {
-    opening_sums_[c] = kick_chunk(c, false, true);
-    moved_[c] = drift_chunk(c);
-  }
-#pragma omp barrier
+  for (std::size_t c = run.begin; c < run.end; ++c) kick_and_drift_chunk(c, pass);
 }
 
 ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
@@ -156,7 +163,7 @@ ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
 }
 
 // Serial, between the drift and the forces: the wall, the clock, and the list.
-void ShearCell::finish_drift() {
+void ShearCell::finish_drift(bool rebuild) {
   auto& w = state_.walls;
   const double dt = scene_.integration.time_step;
   w.top_y += w.top_velocity * dt;
@@ -166,7 +173,7 @@ void ShearCell::finish_drift() {
   const double offset = 2 * w.drive_velocity * dt;
   t.plate_offset += offset;
   t.shear_strain += offset / w.gap();
-  if (std::any_of(moved_.begin(), moved_.end(), [](int f) { return f != 0; })) {
+  if (rebuild) {
     try {
       state_.list.build(state_.particles, cell_);
     } catch (const std::runtime_error& e) {
@@ -204,37 +211,45 @@ void ShearCell::prepare_pair_arrays() {
   prepared_for_build_ = list.builds;
 }
 
-// One parallel region: the kick and drift, a barrier, the serial part (by one thread
-// with a barrier when the list is rebuilt or the step is recorded, else by the last
-// thread alone), and the force passes, which synchronise per chunk (force_passes); the
-// last thread then runs finish_forces, and the region's end is the step's only other
-// barrier.
-void ShearCell::step(Recording recording) {
+void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error) {
   const bool record = recording != Recording::none;
+  const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
+  const auto& moved = moved_[pass & 1];
+  const bool rebuild = std::any_of(moved.begin(), moved.end(), [](char f) { return f != 0; });
+  if (record || rebuild) {
+#pragma omp single
+    {
+      try {
+        if (closing_too) finish_kick(closing_sums_[(pass - 1) & 1]);
+        finish_kick(opening_sums_[pass & 1]);
+        finish_drift(rebuild);
+        prepare_pair_arrays();
+        if (record) observe_contacts(recording == Recording::contacts);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+  } else if (last) {
+    if (closing_too) finish_kick(closing_sums_[(pass - 1) & 1]);
+    finish_kick(opening_sums_[pass & 1]);
+    finish_drift(false);  // without a rebuild, it cannot throw
+  }
+}
+
+// One parallel region: the kick and drift, a barrier, the serial part, and the force
+// passes, which synchronise per chunk (force_passes); the last thread then runs
+// finish_forces, and the region's end is the step's only other barrier.
+void ShearCell::step(Recording recording) {
   std::exception_ptr error, force_error;  // an exception must not leave the parallel region
+  const std::uint64_t pass = force_evaluations_ + 1;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
-    kick_and_drift();
-    const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
-    if (record || std::any_of(moved_.begin(), moved_.end(), [](char f) { return f != 0; })) {
-#pragma omp single
-      {
-        try {
-          finish_kick(opening_sums_);
-          finish_drift();
-          prepare_pair_arrays();
-          if (record) observe_contacts(recording == Recording::contacts);
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-    } else if (last) {
-      finish_kick(opening_sums_);
-      finish_drift();  // without a rebuild, it cannot throw
-    }
+    kick_and_drift(pass);
+#pragma omp barrier
+    after_drift(recording, pass, false, error);
     if (!error) {
-      force_passes(true);
-      if (last) try {
+      force_passes(true, false, pass);
+      if (omp_get_thread_num() == omp_get_num_threads() - 1) try {
           finish_forces(recording, true);
         } catch (...) {
           force_error = std::current_exception();
@@ -244,7 +259,47 @@ void ShearCell::step(Recording recording) {
   if (error) std::rethrow_exception(error);
   ++force_evaluations_;
   if (force_error) std::rethrow_exception(force_error);
-  finish_kick(closing_sums_);
+  finish_kick(closing_sums_[pass & 1]);
+}
+
+// As step() repeated, with one barrier per step: the force pass of step s ends, chunk by
+// chunk, with the closing kick of s and the opening kick and drift of s + 1, and the
+// last thread does the same for the plates' chunks after finish_forces.
+void ShearCell::advance(std::int64_t steps) {
+  if (steps <= 0) return;
+  std::exception_ptr error, force_error;
+  std::int64_t evaluated = 0;  // force evaluations done (written by the last thread)
+  const std::uint64_t first_pass = force_evaluations_ + 1;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+    const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
+    kick_and_drift(first_pass);
+    for (std::int64_t s = 0;; ++s) {
+      const std::uint64_t pass = first_pass + static_cast<std::uint64_t>(s);
+#pragma omp barrier
+      if (force_error) break;  // set before the barrier: every thread sees it
+      after_drift(Recording::none, pass, s > 0, error);
+      if (error) break;  // set in a single, before its barrier
+      const bool next = s + 1 < steps;
+      force_passes(true, next, pass);
+      if (last) {
+        evaluated = s + 1;
+        try {
+          finish_forces(Recording::none, true);
+          if (next)
+            for (std::size_t c = state_.particles.free_count / disk_chunk; c < chunk_count(); ++c)
+              kick_and_drift_chunk(c, pass + 1);
+        } catch (...) {
+          force_error = std::current_exception();
+        }
+      }
+      if (!next) break;
+    }
+  }
+  force_evaluations_ += static_cast<std::uint64_t>(evaluated);
+  if (error) std::rethrow_exception(error);
+  if (force_error) std::rethrow_exception(force_error);
+  finish_kick(closing_sums_[force_evaluations_ & 1]);
 }
 
 double ShearCell::disk_kinetic_energy(std::size_t end) const {
@@ -284,7 +339,7 @@ std::size_t ShearCell::memory_bytes() const {
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
                         l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_,
-                        first_row_chunk_, opening_sums_, closing_sums_, pair_sums_, moved_, contact_count_, mean_cosserat_) +
+                        first_row_chunk_, opening_sums_[0], opening_sums_[1], closing_sums_[0], closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

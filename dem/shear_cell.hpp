@@ -93,6 +93,13 @@ class ShearCell {
   // One velocity-Verlet step. With Recording::statistics the contact loop also fills
   // statistics(), with Recording::contacts it also lists every contact.
   void step(Recording recording = Recording::none);
+  // `steps` steps without recording, the same bit for bit as as many calls of step(),
+  // in one parallel region, with each step's closing half kick, the next step's
+  // opening half kick and its drift done chunk by chunk in the force pass, while the
+  // chunk is in the cache (docs/performance.md, "Several steps at once"). If a step
+  // fails (InstabilityError from its forces), the free disks have had their next half
+  // kick and drift; the diagnosis is that of the failing step.
+  void advance(std::int64_t steps);
 
   // The force half of a step: forces for the current positions and (half-step)
   // velocities. It advances each contact's tangential history by v_t dt and adds the
@@ -139,6 +146,8 @@ class ShearCell {
   struct PairSums {
     double friction = 0, viscous_power = 0;
     int overlap_exceeded = 0;
+    double worst_overlap = 0;            // when exceeded: the worst pair of the chunk's rows
+    std::uint32_t worst_i = 0, worst_j = 0;
   };
   // Disks are shared among threads in chunks of this many, and pairs by the rows of
   // a chunk's disks (the chunks are the same for every number of threads).
@@ -149,16 +158,26 @@ class ShearCell {
   void gather_pass(std::size_t begin, std::size_t end, double body_viscosity);
   // Called before the pair pass, so that the lists' history is still that before the step.
   void observe_contacts(bool list_contacts);
+  void find_worst_overlap(std::size_t chunk);  // into pair_sums_[chunk]
   [[noreturn]] void report_overlap() const;
   // The parts of a step (shear_cell.cpp): shared loops, then their serial rest.
-  double kick_chunk(std::size_t chunk, bool closing, bool plates);
+  template <bool Closing>
+  double kick_chunk(std::size_t chunk);
   bool drift_chunk(std::size_t chunk);
-  void kick_and_drift();
+  // For force evaluation number `pass` (the opening kick uses the forces of pass - 1).
+  void kick_and_drift(std::uint64_t pass);  // of the calling thread's run
+  void kick_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
   void finish_kick(const std::vector<double>& body_sums);
-  void finish_drift();  // and rebuilds the Verlet list when a disk moved too far
+  // The serial part after the drift (wall, clock, list; observation when recorded):
+  // by one thread with a barrier when the list is rebuilt or the step is recorded,
+  // else by the last thread alone. Errors go to `error`; `closing_too` first adds the
+  // previous step's closing kick (advance()).
+  void after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error);
+  void finish_drift(bool rebuild);  // and rebuilds the Verlet list when asked
   // The pair pass and the gather (followed by the closing half kick of each chunk when
-  // `kick`).
-  void force_passes(bool kick);
+  // `kick`, and by the next step's opening half kick and drift when `next` too), for
+  // force evaluation number `pass`.
+  void force_passes(bool kick, bool next, std::uint64_t pass);
   void wait_for_pairs(std::size_t chunk, std::uint64_t pass) const;  // until pair_done_[chunk] is `pass`
   void finish_forces(Recording recording, bool kick_plates_too);
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
@@ -184,10 +203,13 @@ class ShearCell {
   std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // per listed pair
   double plate_elastic_ = 0;              // of the last force evaluation
   int threads_ = 1;
-  // Per chunk of disks: the body-viscosity work of the opening and the closing kick.
-  std::vector<double> opening_sums_, closing_sums_;
+  // Per chunk of disks: the body-viscosity work of the opening and the closing kick,
+  // twice, by the parity of the force evaluation: in advance() the serial part reads
+  // one step's sums while the force pass writes the next one's.
+  std::vector<double> opening_sums_[2], closing_sums_[2];
   std::vector<PairSums> pair_sums_;       // per chunk of pairs
-  std::vector<char> moved_;               // per chunk of disks: some disk moved too far
+  // Per chunk of disks: some disk moved too far; by parity of the evaluation, like the sums.
+  std::vector<char> moved_[2];
   // Per chunk, the lowest chunk whose rows hold a pair of one of its disks (a pair
   // (i, d) lies in the row of i < d, so it is at most the chunk itself).
   std::vector<std::size_t> first_row_chunk_;

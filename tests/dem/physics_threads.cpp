@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 
 #include "dem/protocol.hpp"
 #include "test_scenes.hpp"
@@ -18,6 +19,22 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Every array and total of two cell states, bit for bit.
+void expect_same_state(const CellState& a, const CellState& b, const std::string& label) {
+  EXPECT_EQ(a.totals.steps, b.totals.steps) << label;
+  for (auto member : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::spin, &Particles::fx,
+                      &Particles::fy, &Particles::torque})
+    EXPECT_TRUE(same_bits(a.particles.*member, b.particles.*member)) << label;
+  EXPECT_TRUE(same_bits(a.particles.image, b.particles.image)) << label;
+  EXPECT_TRUE(same_bits(a.list.tangential_displacement, b.list.tangential_displacement)) << label;
+  for (auto total : {&Totals::frictional_dissipation, &Totals::viscous_dissipation, &Totals::drive_work,
+                     &Totals::shear_strain})
+    EXPECT_TRUE(same_bits(a.totals.*total, b.totals.*total)) << label;
+  EXPECT_TRUE(same_bits(a.walls.top_y, b.walls.top_y)) << label;
+  EXPECT_TRUE(same_bits(a.walls.top_velocity, b.walls.top_velocity)) << label;
+  EXPECT_TRUE(same_bits(a.plate_sums.tangential, b.plate_sums.tangential)) << label;
+}
 
 Protocol run_on(int threads) {
   // 1200 disks: 20 chunks of 64, so that two and three threads split the work and some
@@ -39,18 +56,7 @@ TEST(Threads, RunIsBitIdenticalOnOneTwoAndThreeThreads) {
   ASSERT_GT(one.series().size(), 10u);
   for (int threads : {2, 3}) {
     const Protocol other = run_on(threads);
-    const CellState& a = one.cell().state();
-    const CellState& b = other.cell().state();
-    EXPECT_EQ(a.totals.steps, b.totals.steps) << threads;
-    for (auto member : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::spin, &Particles::fx,
-                        &Particles::fy, &Particles::torque})
-      EXPECT_TRUE(same_bits(a.particles.*member, b.particles.*member)) << threads << " threads";
-    EXPECT_TRUE(same_bits(a.particles.image, b.particles.image)) << threads;
-    EXPECT_TRUE(same_bits(a.list.tangential_displacement, b.list.tangential_displacement)) << threads;
-    EXPECT_TRUE(same_bits(a.totals.frictional_dissipation, b.totals.frictional_dissipation)) << threads;
-    EXPECT_TRUE(same_bits(a.totals.viscous_dissipation, b.totals.viscous_dissipation)) << threads;
-    EXPECT_TRUE(same_bits(a.totals.drive_work, b.totals.drive_work)) << threads;
-    EXPECT_TRUE(same_bits(a.walls.top_y, b.walls.top_y)) << threads;
+    expect_same_state(one.cell().state(), other.cell().state(), std::to_string(threads) + " threads");
     ASSERT_EQ(one.series().size(), other.series().size());
     for (const SeriesField& f : series_fields)
       EXPECT_TRUE(same_bits(column(one.series(), f.member), column(other.series(), f.member)))
@@ -76,20 +82,32 @@ TEST(Threads, MoreThreadsThanChunksGiveTheSameSteps) {
     b.step(r);
   }
   ASSERT_GT(a.state().list.builds, builds + 2);
-  const CellState& x = a.state();
-  const CellState& y = b.state();
-  for (auto member : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::spin, &Particles::fx,
-                      &Particles::fy, &Particles::torque})
-    EXPECT_TRUE(same_bits(x.particles.*member, y.particles.*member));
-  EXPECT_TRUE(same_bits(x.list.tangential_displacement, y.list.tangential_displacement));
-  EXPECT_TRUE(same_bits(x.totals.frictional_dissipation, y.totals.frictional_dissipation));
-  EXPECT_TRUE(same_bits(x.totals.viscous_dissipation, y.totals.viscous_dissipation));
-  EXPECT_TRUE(same_bits(x.walls.top_y, y.walls.top_y));
+  expect_same_state(a.state(), b.state(), "24 threads");
   EXPECT_TRUE(same_bits(a.statistics().elastic_energy, b.statistics().elastic_energy));
   ASSERT_EQ(a.contacts().size(), b.contacts().size());
   ASSERT_GT(a.contacts().size(), 100u);
   for (std::size_t k = 0; k < a.contacts().size(); ++k)
     EXPECT_TRUE(same_bits(a.contacts()[k].normal_force, b.contacts()[k].normal_force)) << k;
+}
+
+// ShearCell::advance fuses each step's closing kick with the next step's opening kick
+// and drift: 300 steps at once, on 1 and on 2 threads, must equal 300 calls of step().
+TEST(Threads, AdvanceEqualsRepeatedSteps) {
+  const Protocol one = run_on(1);
+  const SceneParameters& scene = one.cell().scene();
+  ShearCell stepped(scene, one.cell().state());
+  stepped.set_drive_velocity(50 * scene.loading.shear_velocity);
+  const std::uint64_t builds = stepped.state().list.builds;
+  for (int s = 0; s < 300; ++s) stepped.step();
+  ASSERT_GT(stepped.state().list.builds, builds + 2);
+  for (int threads : {1, 2}) {
+    ShearCell advanced(scene, one.cell().state());
+    advanced.set_drive_velocity(50 * scene.loading.shear_velocity);
+    advanced.set_threads(threads);
+    advanced.advance(120);
+    advanced.advance(180);
+    expect_same_state(stepped.state(), advanced.state(), std::to_string(threads) + " threads");
+  }
 }
 
 }  // namespace
