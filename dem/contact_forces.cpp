@@ -225,8 +225,13 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
 
 void ShearCell::wait_for_pairs(std::size_t chunk, std::uint64_t pass) const {
   for (int spins = 0; pair_done_[chunk].pass.load(std::memory_order_acquire) != pass; ++spins) {
-    if (spins < 4096) __builtin_ia32_pause();
-    else std::this_thread::yield();  // more threads than cores
+#if defined(__x86_64__) || defined(__i386__)
+    if (spins < 4096) {
+      __builtin_ia32_pause();
+      continue;
+    }
+#endif
+    std::this_thread::yield();  // more threads than cores, or no pause instruction
   }
 }
 
