@@ -12,7 +12,7 @@
 // --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
 // throughput of two independent copies of the cell stepped at once, against one alone.
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
-// settled under p0 for 20 time units and sheared by the engine alone (ShearCell::step,
+// settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
 // The cell is prepared first (compression and relaxation with a large preparation
 // viscosity, not timed), then sheared at v0 = 5e-4 for R timed blocks of S steps.
@@ -116,19 +116,12 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const
   cell.set_threads(threads.front());
   const double dt = scene.integration.time_step;
   cell.set_body_viscosity(scene.protocol.preparation_viscosity);
-  for (long s = 0; s < static_cast<long>(20 / dt); ++s) cell.step();  // close the gaps between the copies
+  cell.advance(static_cast<long>(20 / dt));  // close the gaps between the copies
   cell.set_body_viscosity(scene.material.body_viscosity);
   cell.set_drive_velocity(scene.loading.shear_velocity);
   auto advance = [&](long count) {
-    for (long s = 0; s < count;) {  // statistics recorded every 1000th step
-      const long k = std::min(999L, count - s);
-      cell.advance(k);
-      s += k;
-      if (s < count) {
-        cell.step(Recording::statistics);
-        ++s;
-      }
-    }
+    for (long s = 0; s < count; s += 1000)  // statistics recorded at the end of every block
+      cell.advance(std::min(1000L, count - s), Recording::statistics);
   };
   return time_and_report(advance, [&](int t) { cell.set_threads(t); }, cell, scene.cell.disk_count, threads, steps,
                          repeats);
@@ -141,7 +134,7 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const
 int two_cells(const ShearCell& prepared, long steps, int repeats) {
   ShearCell a(prepared.scene(), prepared.state()), b(prepared.scene(), prepared.state());
   auto block = [steps](ShearCell& cell) {
-    for (long s = 0; s < steps; ++s) cell.step(s % 1000 == 999 ? Recording::statistics : Recording::none);
+    for (long s = 0; s < steps; s += 1000) cell.advance(std::min(1000L, steps - s), Recording::statistics);
   };
   block(a);
   block(b);

@@ -60,7 +60,6 @@ void ShearCell::set_drive_velocity(double v) {
 // so that both loops vectorise (as a run-time flag, one of them did not).
 template <bool Closing>
 double ShearCell::kick_chunk(std::size_t c) {
-  constexpr bool closing = Closing;
   auto& p = state_.particles;
   const double h = 0.5 * scene_.integration.time_step;
   const std::size_t free = p.free_count, all = p.size();
@@ -84,7 +83,7 @@ double ShearCell::kick_chunk(std::size_t c) {
     const double wx = ux + s * fx[i], wy = uy + s * fy[i];
     vx[i] = wx;
     vy[i] = wy;
-    const double hx = closing ? ux : ux - s * fx[i], hy = closing ? uy : uy - s * fy[i];
+    const double hx = Closing ? ux : ux - s * fx[i], hy = Closing ? uy : uy - s * fy[i];
     body += mass[i] * (hx * (ux + wx) + hy * (uy + wy));
   }
   if (scene_.material.rotation) {
@@ -94,7 +93,7 @@ double ShearCell::kick_chunk(std::size_t c) {
       const double w = spin[i];
       const double v = w + s * torque[i];
       spin[i] = v;
-      const double hw = closing ? w : w - s * torque[i];
+      const double hw = Closing ? w : w - s * torque[i];
       body += mass[i] * radius[i] * radius[i] * hw * (w + v);
     }
   }
@@ -236,36 +235,14 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
   }
 }
 
-// One parallel region: the kick and drift, a barrier, the serial part, and the force
-// passes, which synchronise per chunk (force_passes); the last thread then runs
-// finish_forces, and the region's end is the step's only other barrier.
-void ShearCell::step(Recording recording) {
-  std::exception_ptr error, force_error;  // an exception must not leave the parallel region
-  const std::uint64_t pass = force_evaluations_ + 1;
-#pragma omp parallel num_threads(threads_) if (threads_ > 1)
-  {
-    kick_and_drift(pass);
-#pragma omp barrier
-    after_drift(recording, pass, false, error);
-    if (!error) {
-      force_passes(true, false, pass);
-      if (omp_get_thread_num() == omp_get_num_threads() - 1) try {
-          finish_forces(recording, true);
-        } catch (...) {
-          force_error = std::current_exception();
-        }
-    }
-  }
-  if (error) std::rethrow_exception(error);
-  ++force_evaluations_;
-  if (force_error) std::rethrow_exception(force_error);
-  finish_kick(closing_sums_[pass & 1]);
-}
+void ShearCell::step(Recording recording) { advance(1, recording); }
 
-// As step() repeated, with one barrier per step: the force pass of step s ends, chunk by
-// chunk, with the closing kick of s and the opening kick and drift of s + 1, and the
-// last thread does the same for the plates' chunks after finish_forces.
-void ShearCell::advance(std::int64_t steps) {
+// One parallel region with one barrier per step: the kick and drift of the first step,
+// then per step the serial part and the force passes, which synchronise per chunk
+// (force_passes); the force pass of step s ends, chunk by chunk, with the closing kick
+// of s and the opening kick and drift of s + 1, and the last thread runs finish_forces
+// and does the same for the plates' chunks.
+void ShearCell::advance(std::int64_t steps, Recording last_recording) {
   if (steps <= 0) return;
   std::exception_ptr error, force_error;
   std::int64_t evaluated = 0;  // force evaluations done (written by the last thread)
@@ -276,16 +253,17 @@ void ShearCell::advance(std::int64_t steps) {
     kick_and_drift(first_pass);
     for (std::int64_t s = 0;; ++s) {
       const std::uint64_t pass = first_pass + static_cast<std::uint64_t>(s);
+      const bool next = s + 1 < steps;
+      const Recording recording = next ? Recording::none : last_recording;
 #pragma omp barrier
       if (force_error) break;  // set before the barrier: every thread sees it
-      after_drift(Recording::none, pass, s > 0, error);
+      after_drift(recording, pass, s > 0, error);
       if (error) break;  // set in a single, before its barrier
-      const bool next = s + 1 < steps;
       force_passes(true, next, pass);
       if (last) {
         evaluated = s + 1;
         try {
-          finish_forces(Recording::none, true);
+          finish_forces(recording, true);
           if (next)
             for (std::size_t c = state_.particles.free_count / disk_chunk; c < chunk_count(); ++c)
               kick_and_drift_chunk(c, pass + 1);

@@ -93,13 +93,14 @@ class ShearCell {
   // One velocity-Verlet step. With Recording::statistics the contact loop also fills
   // statistics(), with Recording::contacts it also lists every contact.
   void step(Recording recording = Recording::none);
-  // `steps` steps without recording, the same bit for bit as as many calls of step(),
-  // in one parallel region, with each step's closing half kick, the next step's
-  // opening half kick and its drift done chunk by chunk in the force pass, while the
-  // chunk is in the cache (docs/performance.md, "Several steps at once"). If a step
-  // fails (InstabilityError from its forces), the free disks have had their next half
-  // kick and drift; the diagnosis is that of the failing step.
-  void advance(std::int64_t steps);
+  // `steps` steps, the last one recorded as `last_recording` says: the same bit for bit
+  // as as many calls of step(), in one parallel region, with each step's closing half
+  // kick, the next step's opening half kick and its drift done chunk by chunk in the
+  // force pass, while the chunk is in the cache (docs/performance.md, "Several steps at
+  // once"). If a step before the last fails (InstabilityError from its forces), the
+  // free disks have had their next half kick and drift; the diagnosis is that of the
+  // failing step.
+  void advance(std::int64_t steps, Recording last_recording = Recording::none);
 
   // The force half of a step: forces for the current positions and (half-step)
   // velocities. It advances each contact's tangential history by v_t dt and adds the
