@@ -188,6 +188,10 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
       gather_pass<false>(begin, split, gamma);
       gather_pass<false>(split, end, 0.0);
     }
+    if (kick && next && c < plates) {
+      kicks_and_drift_chunk(c, pass);
+      return;
+    }
     if (kick) closing_sums_[pass & 1][c] = kick_chunk<true>(c);
     if (next && c < plates) kick_and_drift_chunk(c, pass + 1);  // the plates' chunks wait for finish_forces
   };

@@ -143,6 +143,72 @@ bool ShearCell::drift_chunk(std::size_t c) {
   return rebuild != 0;
 }
 
+// kick_chunk<true>(c), then kick_and_drift_chunk(c, pass + 1), in one sweep over the
+// chunk, whose disks must all be free: the same arithmetic in the same order, with
+// a third of the loads and loop overhead.
+void ShearCell::kicks_and_drift_chunk(std::size_t c, std::uint64_t pass) {
+  auto& p = state_.particles;
+  const double dt = scene_.integration.time_step, h = 0.5 * dt;
+  const PeriodicCell cell = cell_;
+  const double L = cell.length;
+  const NeighborList& list = state_.list;
+  const double* inv_mass = inv_mass_.data();
+  const double* inv_inertia = inv_inertia_.data();
+  const double* mass = p.mass.data();
+  const double* radius = p.radius.data();
+  const double* fx = p.fx.data();
+  const double* fy = p.fy.data();
+  const double* torque = p.torque.data();
+  const double* xb = list.x_at_build.data();
+  const double* yb = list.y_at_build.data();
+  double* vx = p.vx.data();
+  double* vy = p.vy.data();
+  double* spin = p.spin.data();
+  double* x = p.x.data();
+  double* y = p.y.data();
+  std::int32_t* image = p.image.data();
+  const std::size_t begin = c * disk_chunk, end = begin + disk_chunk;
+  double closing = 0, opening = 0;
+  int rebuild = 0;
+#pragma omp simd reduction(+ : closing, opening) reduction(| : rebuild)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double s = h * inv_mass[i];
+    const double ux = vx[i], uy = vy[i];
+    const double wx = ux + s * fx[i], wy = uy + s * fy[i];  // closing kick
+    closing += mass[i] * (ux * (ux + wx) + uy * (uy + wy));
+    const double zx = wx + s * fx[i], zy = wy + s * fy[i];  // opening kick
+    const double hx = wx - s * fx[i], hy = wy - s * fy[i];
+    opening += mass[i] * (hx * (wx + zx) + hy * (wy + zy));
+    vx[i] = zx;
+    vy[i] = zy;
+    double xi = x[i] + zx * dt;  // drift, as in drift_chunk
+    const bool right = xi >= L, left = xi < 0;
+    xi = right ? xi - L : (left ? xi + L : xi);
+    xi = xi >= L ? 0.0 : xi;
+    image[i] += static_cast<std::int32_t>(right) - static_cast<std::int32_t>(left);
+    x[i] = xi;
+    const double yi = y[i] + zy * dt;
+    y[i] = yi;
+    rebuild |= list.moved_too_far(cell.minimum_image(xi - xb[i]), yi - yb[i]);
+  }
+  if (scene_.material.rotation) {
+#pragma omp simd reduction(+ : closing, opening)
+    for (std::size_t i = begin; i < end; ++i) {
+      const double s = h * inv_inertia[i];
+      const double w = spin[i];
+      const double v = w + s * torque[i];
+      closing += mass[i] * radius[i] * radius[i] * w * (w + v);
+      const double z = v + s * torque[i];
+      const double hw = v - s * torque[i];
+      opening += mass[i] * radius[i] * radius[i] * hw * (v + z);
+      spin[i] = z;
+    }
+  }
+  closing_sums_[pass & 1][c] = closing;
+  opening_sums_[(pass + 1) & 1][c] = opening;
+  moved_[(pass + 1) & 1][c] = rebuild != 0;
+}
+
 void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) {
   opening_sums_[pass & 1][c] = kick_chunk<false>(c);
   moved_[pass & 1][c] = drift_chunk(c);

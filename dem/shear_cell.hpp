@@ -168,6 +168,9 @@ class ShearCell {
   // For force evaluation number `pass` (the opening kick uses the forces of pass - 1).
   void kick_and_drift(std::uint64_t pass);  // of the calling thread's run
   void kick_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
+  // The closing kick of `pass`, the opening kick of pass + 1 and its drift, for a chunk
+  // of free disks only.
+  void kicks_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
   void finish_kick(const std::vector<double>& body_sums);
   // The serial part after the drift (wall, clock, list; observation when recorded):
   // by one thread with a barrier when the list is rebuilt or the step is recorded,
