@@ -5,11 +5,16 @@
 #include <stdexcept>
 #include <string>
 
-#include "linked_cells.hpp"
 
 namespace gouge::dem {
 
 void NeighborList::build(const Particles& p, const PeriodicCell& cell) {
+  start_build(p, cell);
+  build_rows(p, cell);
+  finish_build(p);
+}
+
+void NeighborList::start_build(const Particles& p, const PeriodicCell& cell) {
   const std::size_t n = p.size();
   double y_min = 0, y_max = 0, r_max = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -20,22 +25,30 @@ void NeighborList::build(const Particles& p, const PeriodicCell& cell) {
     y_max = i == 0 ? p.y[i] : std::max(y_max, p.y[i]);
     r_max = std::max(r_max, p.radius[i]);
   }
-  const double cutoff = 2 * r_max + skin;
-  LinkedCells grid;
-  grid.build(p.x, p.y, n, cell.length, y_min, y_max, cutoff);
+  grid_.build(p.x, p.y, n, cell.length, y_min, y_max, 2 * r_max + skin);
+  blocks_.resize((n + row_block - 1) / row_block);
+}
 
-  std::vector<std::uint32_t> new_offsets(n + 1, 0);
-  std::vector<std::uint32_t> new_partner;
-  std::vector<double> new_history;
-  new_partner.reserve(partner.size() + n);
-  new_history.reserve(partner.size() + n);
+void NeighborList::build_rows(const Particles& p, const PeriodicCell& cell) {
+  const std::size_t blocks = blocks_.size();
+#pragma omp for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) build_block(b, p, cell);
+}
+
+// The rows of the block's disks, with the history of the pairs the old list held: both
+// rows are sorted by partner, so a merge finds them.
+void NeighborList::build_block(std::size_t block, const Particles& p, const PeriodicCell& cell) {
+  const std::size_t n = p.size();
   const bool have_old = offsets.size() == n + 1;
-
-  std::vector<std::uint32_t> row;
-  for (std::size_t i = 0; i < n; ++i) {
+  RowBlock& out = blocks_[block];
+  out.row_end.clear();
+  out.partner.clear();
+  out.history.clear();
+  std::vector<std::uint32_t>& row = out.near;
+  for (std::size_t i = block * row_block; i < std::min(n, (block + 1) * row_block); ++i) {
     row.clear();
     const bool i_plate = p.kind[i] != DiskKind::free;
-    grid.for_each_near(grid.cell_x(p.x[i]), grid.cell_y(p.y[i]), [&](std::uint32_t j) {
+    grid_.for_each_near(grid_.cell_x(p.x[i]), grid_.cell_y(p.y[i]), [&](std::uint32_t j) {
       if (j <= i) return;
       if (i_plate && p.kind[j] != DiskKind::free) return;
       const double dx = cell.minimum_image(p.x[j] - p.x[i]);
@@ -50,18 +63,40 @@ void NeighborList::build(const Particles& p, const PeriodicCell& cell) {
     for (const std::uint32_t j : row) {
       while (k_old < k_old_end && partner[k_old] < j) ++k_old;
       const bool kept = k_old < k_old_end && partner[k_old] == j;
-      new_partner.push_back(j);
-      new_history.push_back(kept ? tangential_displacement[k_old] : 0.0);
+      out.partner.push_back(j);
+      out.history.push_back(kept ? tangential_displacement[k_old] : 0.0);
     }
-    new_offsets[i + 1] = static_cast<std::uint32_t>(new_partner.size());
+    out.row_end.push_back(static_cast<std::uint32_t>(out.partner.size()));
   }
-  offsets = std::move(new_offsets);
-  partner = std::move(new_partner);
-  tangential_displacement = std::move(new_history);
+}
+
+void NeighborList::finish_build(const Particles& p) {
+  const std::size_t n = p.size();
+  std::size_t pairs = 0;
+  for (const RowBlock& b : blocks_) pairs += b.partner.size();
+  offsets.resize(n + 1);
+  partner.resize(pairs);
+  tangential_displacement.resize(pairs);
+  offsets[0] = 0;
+  std::size_t i = 0, k = 0;
+  for (const RowBlock& b : blocks_) {
+    for (const std::uint32_t end : b.row_end) offsets[++i] = static_cast<std::uint32_t>(k + end);
+    std::copy(b.partner.begin(), b.partner.end(), partner.begin() + static_cast<std::ptrdiff_t>(k));
+    std::copy(b.history.begin(), b.history.end(), tangential_displacement.begin() + static_cast<std::ptrdiff_t>(k));
+    k += b.partner.size();
+  }
   x_at_build = p.x;
   y_at_build = p.y;
   ++builds;
   index_pairs(p);
+}
+
+std::size_t NeighborList::scratch_bytes() const {
+  std::size_t bytes = blocks_.capacity() * sizeof(RowBlock);
+  for (const RowBlock& b : blocks_)
+    bytes += (b.row_end.capacity() + b.partner.capacity() + b.near.capacity()) * sizeof(std::uint32_t) +
+             b.history.capacity() * sizeof(double);
+  return bytes;
 }
 
 void NeighborList::index_pairs(const Particles& p) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "linked_cells.hpp"
 #include "particles.hpp"
 #include "periodic_cell.hpp"
 
@@ -24,7 +25,7 @@ struct NeighborList {
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> incoming_offsets, incoming;
   std::vector<double> x_at_build, y_at_build;
-  double skin = 0.3;
+  double skin = 0.1;
   std::uint64_t builds = 0;
 
   std::size_t pair_count() const { return partner.size(); }
@@ -33,6 +34,13 @@ struct NeighborList {
   // Pairs of two plate disks are never listed. Throws std::runtime_error if a
   // position is not finite.
   void build(const Particles& p, const PeriodicCell& cell);
+  // build() in three parts, so that the threads of a parallel region can share the
+  // rows: start_build() and finish_build() on one thread, build_rows() on every thread
+  // of the region (an orphaned `omp for`, which ends with a barrier). The list is the
+  // same for every number of threads. start_build() throws like build().
+  void start_build(const Particles& p, const PeriodicCell& cell);
+  void build_rows(const Particles& p, const PeriodicCell& cell);
+  void finish_build(const Particles& p);
 
   // Fills effective_mass, first and the incoming index from offsets, partner and the
   // masses (done by build(); needed again for a list read back without them).
@@ -49,6 +57,22 @@ struct NeighborList {
   // The rule for one disk displaced by (dx, dy) since the build: beyond δ/2, or not
   // finite. The engine applies it inside its drift loop.
   bool moved_too_far(double dx, double dy) const { return !(dx * dx + dy * dy <= 0.25 * skin * skin); }
+
+  std::size_t scratch_bytes() const;  // held by the build between builds
+
+ private:
+  // Rows are built in blocks of this many disks, each into its own buffers, which are
+  // then joined in order.
+  static constexpr std::size_t row_block = 64;
+  struct RowBlock {
+    std::vector<std::uint32_t> row_end;  // per disk of the block, its end in `partner`
+    std::vector<std::uint32_t> partner;
+    std::vector<double> history;
+    std::vector<std::uint32_t> near;  // one row's candidates
+  };
+  void build_block(std::size_t block, const Particles& p, const PeriodicCell& cell);
+  LinkedCells grid_;
+  std::vector<RowBlock> blocks_;
 };
 
 }  // namespace gouge::dem

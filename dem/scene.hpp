@@ -41,7 +41,7 @@ struct LoadingParameters {
 
 struct IntegrationParameters {
   double time_step = 0.05;
-  double verlet_skin = 0.3;         // δ, in units of R0
+  double verlet_skin = 0.1;         // δ, in units of R0 (docs/performance.md, "Verlet skin")
 };
 
 struct ProtocolParameters {

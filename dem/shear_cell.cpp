@@ -227,8 +227,8 @@ ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
   return {n * t / threads, n * (t + 1) / threads};
 }
 
-// Serial, between the drift and the forces: the wall, the clock, and the list.
-void ShearCell::finish_drift(bool rebuild) {
+// Serial, between the drift and the forces: the wall and the clock.
+void ShearCell::finish_drift() {
   auto& w = state_.walls;
   const double dt = scene_.integration.time_step;
   w.top_y += w.top_velocity * dt;
@@ -238,13 +238,14 @@ void ShearCell::finish_drift(bool rebuild) {
   const double offset = 2 * w.drive_velocity * dt;
   t.plate_offset += offset;
   t.shear_strain += offset / w.gap();
-  if (rebuild) {
-    try {
-      state_.list.build(state_.particles, cell_);
-    } catch (const std::runtime_error& e) {
-      throw InstabilityError(std::string("the state became non-finite: ") + e.what() + " at time " +
-                             std::to_string(t.time) + "; reduce 'Time step'.");
-    }
+}
+
+void ShearCell::start_rebuild() {
+  try {
+    state_.list.start_build(state_.particles, cell_);
+  } catch (const std::runtime_error& e) {
+    throw InstabilityError(std::string("the state became non-finite: ") + e.what() + " at time " +
+                           std::to_string(state_.totals.time) + "; reduce 'Time step'.");
   }
 }
 
@@ -287,7 +288,18 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
       try {
         if (closing_too) finish_kick(closing_sums_[(pass - 1) & 1]);
         finish_kick(opening_sums_[pass & 1]);
-        finish_drift(rebuild);
+        finish_drift();
+        if (rebuild) start_rebuild();
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+    if (error) return;  // set before the single's barrier
+    if (rebuild) state_.list.build_rows(state_.particles, cell_);  // shared rows, then a barrier
+#pragma omp single
+    {
+      try {
+        if (rebuild) state_.list.finish_build(state_.particles);
         prepare_pair_arrays();
         if (record) observe_contacts(recording == Recording::contacts);
       } catch (...) {
@@ -297,7 +309,7 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
   } else if (last) {
     if (closing_too) finish_kick(closing_sums_[(pass - 1) & 1]);
     finish_kick(opening_sums_[pass & 1]);
-    finish_drift(false);  // without a rebuild, it cannot throw
+    finish_drift();
   }
 }
 
@@ -382,6 +394,7 @@ std::size_t ShearCell::memory_bytes() const {
                         p.rest_offset, p.image, p.kind) +
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
                         l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
+         l.scratch_bytes() +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_,
                         first_row_chunk_, opening_sums_[0], opening_sums_[1], closing_sums_[0], closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);

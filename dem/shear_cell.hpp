@@ -174,10 +174,11 @@ class ShearCell {
   void finish_kick(const std::vector<double>& body_sums);
   // The serial part after the drift (wall, clock, list; observation when recorded):
   // by one thread with a barrier when the list is rebuilt or the step is recorded,
-  // else by the last thread alone. Errors go to `error`; `closing_too` first adds the
+  // else by the last thread alone. A rebuild's rows are shared by every thread. Errors go to `error`; `closing_too` first adds the
   // previous step's closing kick (advance()).
   void after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error);
-  void finish_drift(bool rebuild);  // and rebuilds the Verlet list when asked
+  void finish_drift();   // the top wall and the clock
+  void start_rebuild();  // NeighborList::start_build, with the diagnosis of a non-finite state
   // The pair pass and the gather (followed by the closing half kick of each chunk when
   // `kick`, and by the next step's opening half kick and drift when `next` too), for
   // force evaluation number `pass`.

@@ -43,7 +43,7 @@ TEST(SceneValidation, EachErrorNamesItsParameterAndValue) {
   expect_error([](auto& s) { s.cell.max_radius_factor = 0.4; }, "Maximum radius factor", 0.4,
                "'Minimum radius factor'");
   expect_error([](auto& s) { s.material.contact.mean_radius = 0; }, "Mean radius", 0);
-  expect_error([](auto& s) { s.cell.length = 9.8; }, "Cell length", 9.8);
+  expect_error([](auto& s) { s.cell.length = 9.2; }, "Cell length", 9.2);
   expect_error([](auto& s) { s.cell.initial_solid_fraction = 0; }, "Initial solid fraction", 0);
   expect_error([](auto& s) { s.cell.initial_solid_fraction = 0.7; }, "Initial solid fraction", 0.7);
   expect_error([](auto& s) { s.material.contact.normal_stiffness = 0; }, "Normal stiffness", 0);
@@ -57,8 +57,8 @@ TEST(SceneValidation, EachErrorNamesItsParameterAndValue) {
 }
 
 TEST(SceneValidation, CellLengthMustHoldThreeReaches) {
-  // 3 × (2 × 1.5 R0 + skin 0.3) = 9.9.
-  expect_error([](auto& s) { s.cell.length = 9.8; }, "Cell length", 9.8, "9.9");
+  // 3 × (2 × 1.5 R0 + skin 0.1) = 9.3.
+  expect_error([](auto& s) { s.cell.length = 9.2; }, "Cell length", 9.2, "9.3");
   SceneParameters s;
   s.cell.length = 10;
   EXPECT_NO_THROW(s.validate());
