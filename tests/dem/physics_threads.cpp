@@ -92,17 +92,21 @@ TEST(Threads, MoreThreadsThanChunksGiveTheSameSteps) {
 
 // ShearCell::advance fuses each step's closing kick with the next step's opening kick
 // and drift: 300 steps at once, on 1 and on 2 threads, must equal 300 calls of step().
+// With a body viscosity, so that the kicks' work sums count too.
 TEST(Threads, AdvanceEqualsRepeatedSteps) {
   const Protocol one = run_on(1);
   const SceneParameters& scene = one.cell().scene();
+  const double gamma = 1e-3;
   ShearCell stepped(scene, one.cell().state());
   stepped.set_drive_velocity(50 * scene.loading.shear_velocity);
+  stepped.set_body_viscosity(gamma);
   const std::uint64_t builds = stepped.state().list.builds;
   for (int s = 0; s < 300; ++s) stepped.step();
   ASSERT_GT(stepped.state().list.builds, builds + 2);
   for (int threads : {1, 2}) {
     ShearCell advanced(scene, one.cell().state());
     advanced.set_drive_velocity(50 * scene.loading.shear_velocity);
+    advanced.set_body_viscosity(gamma);
     advanced.set_threads(threads);
     advanced.advance(120);
     advanced.advance(180);
