@@ -81,47 +81,73 @@ ShearCell::PairSums ShearCell::pair_pass(std::size_t begin, std::size_t end) {
   double* out_fy = pair_fy_.data();
   double* out_ti = pair_torque_i_.data();
   double* out_tj = pair_torque_j_.data();
+  double* plate_fx = plate_fx_.data();
+  double* plate_fy = plate_fy_.data();
+  double* plate_torque = plate_torque_.data();
+  const std::size_t mask = ring_mask_;
+  const std::uint32_t free = static_cast<std::uint32_t>(p.free_count);
 
   double friction = 0, viscous = 0;
   int exceeded = 0;
-  // Each pair writes only its own slots, so the iterations are independent.
-#pragma omp simd reduction(+ : friction, viscous) reduction(| : exceeded)
-  for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = first[k], j = partner[k];
-    const PairGeometry g = pair_geometry<Rotation>(s, cell, i, j);
-    const double ri = s.radius[i], rj = s.radius[j];
-    exceeded |= g.touching & (g.overlap > overlap_limit * std::min(ri, rj));
-    const double previous = Friction ? history[k] : 0.0;
-    double corrected = previous;
-    const ContactForce f = law.evaluate(g.overlap, g.normal_velocity, g.tangential_velocity, effective_mass[k], dt,
-                                        corrected);
-    // An open pair has no force; its history is reset, and the little elastic energy
-    // its tangential spring still held is counted as frictional dissipation.
-    friction += g.touching ? f.frictional_work : 0.5 * kt * previous * previous;
-    viscous += g.touching ? f.viscous_power : 0.0;
-    if constexpr (Friction) history[k] = g.touching ? corrected : 0.0;
-    const double fn = g.touching ? f.normal : 0.0, ft = g.touching ? f.tangential : 0.0;
-    out_fx[k] = ft * g.ny - fn * g.nx;  // on i: -(f_n n + f_t t)
-    out_fy[k] = -(fn * g.ny + ft * g.nx);
-    if constexpr (Rotation) {
-      out_ti[k] = -ri * ft;
-      out_tj[k] = -rj * ft;
+  // In segments that do not cross a multiple of the ring's size, so that each stores
+  // to consecutive slots; the segments, hence the order of the sums, are the same for
+  // every thread count (which only changes where the slots are).
+  for (std::size_t a = begin; a < end;) {
+    const std::size_t b = std::min(end, (a | (ring_size_ - 1)) + 1), base = a & mask;
+    double segment_friction = 0, segment_viscous = 0;
+    int segment_exceeded = 0;
+    // Each pair writes only its own slots, so the iterations are independent.
+#pragma omp simd reduction(+ : segment_friction, segment_viscous) reduction(| : segment_exceeded)
+    for (std::size_t k = a; k < b; ++k) {
+      const std::uint32_t i = first[k], j = partner[k];
+      const PairGeometry g = pair_geometry<Rotation>(s, cell, i, j);
+      const double ri = s.radius[i], rj = s.radius[j];
+      segment_exceeded |= g.touching & (g.overlap > overlap_limit * std::min(ri, rj));
+      const double previous = Friction ? history[k] : 0.0;
+      double corrected = previous;
+      const ContactForce f = law.evaluate(g.overlap, g.normal_velocity, g.tangential_velocity, effective_mass[k], dt,
+                                          corrected);
+      // An open pair has no force; its history is reset, and the little elastic energy
+      // its tangential spring still held is counted as frictional dissipation.
+      segment_friction += g.touching ? f.frictional_work : 0.5 * kt * previous * previous;
+      segment_viscous += g.touching ? f.viscous_power : 0.0;
+      if constexpr (Friction) history[k] = g.touching ? corrected : 0.0;
+      const double fn = g.touching ? f.normal : 0.0, ft = g.touching ? f.tangential : 0.0;
+      const double fx = ft * g.ny - fn * g.nx, fy = -(fn * g.ny + ft * g.nx);  // on i: -(f_n n + f_t t)
+      const std::size_t slot = base + (k - a);
+      out_fx[slot] = fx;
+      out_fy[slot] = fy;
+      if constexpr (Rotation) {
+        out_ti[slot] = -ri * ft;
+        out_tj[slot] = -rj * ft;
+      }
+      if (j >= free) {
+        plate_fx[k] = fx;
+        plate_fy[k] = fy;
+        if constexpr (Rotation) plate_torque[k] = -rj * ft;
+      }
     }
+    friction += segment_friction;
+    viscous += segment_viscous;
+    exceeded |= segment_exceeded;
+    a = b;
   }
   return {friction, viscous, exceeded};
 }
 
-template <bool Rotation>
+template <bool Rotation, bool Plates>
 void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_viscosity) {
   auto& p = state_.particles;
   const auto& list = state_.list;
   const std::uint32_t* offsets = list.offsets.data();
   const std::uint32_t* in_offsets = list.incoming_offsets.data();
   const std::uint32_t* incoming = list.incoming.data();
-  const double* pfx = pair_fx_.data();
-  const double* pfy = pair_fy_.data();
+  // A plate disk's pairs are all in earlier rows and in the plate arrays at slot k.
+  const double* pfx = Plates ? plate_fx_.data() : pair_fx_.data();
+  const double* pfy = Plates ? plate_fy_.data() : pair_fy_.data();
   const double* pti = pair_torque_i_.data();
-  const double* ptj = pair_torque_j_.data();
+  const double* ptj = Plates ? plate_torque_.data() : pair_torque_j_.data();
+  const std::size_t mask = Plates ? ~std::size_t{0} : ring_mask_;
   const double* mass = p.mass.data();
   const double* radius = p.radius.data();
   const double* vx = p.vx.data();
@@ -134,12 +160,13 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
     // The pairs (i, d) with i < d come before the row of d in pair order.
     double fx = 0, fy = 0, torque = 0;
     for (std::uint32_t q = in_offsets[d]; q < in_offsets[d + 1]; ++q) {
-      const std::uint32_t k = incoming[q];
+      const std::size_t k = incoming[q] & mask;
       fx -= pfx[k];
       fy -= pfy[k];
       if constexpr (Rotation) torque += ptj[k];
     }
-    for (std::uint32_t k = offsets[d]; k < offsets[d + 1]; ++k) {
+    for (std::uint32_t q = offsets[d]; q < offsets[d + 1]; ++q) {  // empty for a plate disk
+      const std::size_t k = q & mask;
       fx += pfx[k];
       fy += pfy[k];
       if constexpr (Rotation) torque += pti[k];
@@ -182,11 +209,11 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
     const std::size_t begin = c * disk_chunk, end = std::min(n, begin + disk_chunk);
     const std::size_t split = std::clamp(free, begin, end);  // free disks feel the body viscosity
     if (rotation) {
-      gather_pass<true>(begin, split, gamma);
-      gather_pass<true>(split, end, 0.0);
+      gather_pass<true, false>(begin, split, gamma);
+      gather_pass<true, true>(split, end, 0.0);
     } else {
-      gather_pass<false>(begin, split, gamma);
-      gather_pass<false>(split, end, 0.0);
+      gather_pass<false, false>(begin, split, gamma);
+      gather_pass<false, true>(split, end, 0.0);
     }
     if (kick && next && c < plates) {
       kicks_and_drift_chunk(c, pass);

@@ -1,6 +1,7 @@
 #include "shear_cell.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -258,23 +259,40 @@ void ShearCell::kick_plates(std::size_t begin, std::size_t end) {
 void ShearCell::prepare_pair_arrays() {
   const NeighborList& list = state_.list;
   const std::size_t pairs = list.pair_count();
-  if (list.builds == prepared_for_build_ && pair_fx_.size() == pairs) return;
-  pair_fx_.resize(pairs);
-  pair_fy_.resize(pairs);
-  if (scene_.material.rotation) {
-    pair_torque_i_.resize(pairs);
-    pair_torque_j_.resize(pairs);
-  }
-  const std::size_t n = state_.particles.size();
+  if (list.builds == prepared_for_build_ && prepared_pairs_ == pairs && prepared_threads_ == threads_) return;
+  const std::size_t n = state_.particles.size(), free = state_.particles.free_count;
   first_row_chunk_.resize(chunk_count());
+  // On one thread chunk c is gathered right after the pairs of its rows (the plates'
+  // chunks after every pair): the ring must hold the pairs from the first row its free
+  // disks need up to the end of its own rows. Plate disks read the plate arrays.
+  std::size_t window = 1;
   for (std::size_t c = 0; c < chunk_count(); ++c) {
-    std::size_t lowest = c;
+    std::size_t lowest = c, lowest_free = c;
     for (std::size_t d = c * disk_chunk; d < std::min(n, (c + 1) * disk_chunk); ++d)
-      for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q)
-        lowest = std::min<std::size_t>(lowest, list.first[list.incoming[q]] / disk_chunk);
+      for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q) {
+        const std::size_t row_chunk = list.first[list.incoming[q]] / disk_chunk;
+        lowest = std::min(lowest, row_chunk);
+        if (d < free) lowest_free = std::min(lowest_free, row_chunk);
+      }
     first_row_chunk_[c] = lowest;
+    window = std::max<std::size_t>(
+        window, list.offsets[std::min(n, (c + 1) * disk_chunk)] - list.offsets[lowest_free * disk_chunk]);
+  }
+  ring_size_ = std::bit_ceil(window);
+  ring_mask_ = threads_ > 1 ? ~std::size_t{0} : ring_size_ - 1;
+  const std::size_t ring = threads_ > 1 ? pairs : ring_size_;
+  pair_fx_.resize(ring);
+  pair_fy_.resize(ring);
+  plate_fx_.resize(pairs);
+  plate_fy_.resize(pairs);
+  if (scene_.material.rotation) {
+    pair_torque_i_.resize(ring);
+    pair_torque_j_.resize(ring);
+    plate_torque_.resize(pairs);
   }
   prepared_for_build_ = list.builds;
+  prepared_pairs_ = pairs;
+  prepared_threads_ = threads_;
 }
 
 void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error) {
@@ -322,6 +340,7 @@ void ShearCell::step(Recording recording) { advance(1, recording); }
 // and does the same for the plates' chunks.
 void ShearCell::advance(std::int64_t steps, Recording last_recording) {
   if (steps <= 0) return;
+  prepare_pair_arrays();
   std::exception_ptr error, force_error;
   std::int64_t evaluated = 0;  // force evaluations done (written by the last thread)
   const std::uint64_t first_pass = force_evaluations_ + 1;
@@ -395,7 +414,8 @@ std::size_t ShearCell::memory_bytes() const {
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
                         l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
          l.scratch_bytes() +
-         capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_,
+         capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_, plate_fx_,
+                        plate_fy_, plate_torque_,
                         first_row_chunk_, opening_sums_[0], opening_sums_[1], closing_sums_[0], closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }

@@ -113,7 +113,10 @@ class ShearCell {
   void set_body_viscosity(double gamma) { state_.body_viscosity = gamma; }
   // Threads that share a step (OpenMP). The result is the same bit for bit for every
   // count: the work is split in fixed chunks and summed in a fixed order.
-  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  void set_threads(int threads) {
+    threads_ = threads < 1 ? 1 : threads;
+    prepare_pair_arrays();  // the ring of pair forces is for one thread only
+  }
   int threads() const { return threads_; }
 
   // Kinetic energy of everything that moves: free and plate disks and the top wall.
@@ -155,7 +158,7 @@ class ShearCell {
   static constexpr std::size_t disk_chunk = 64;
   template <bool Rotation, bool Friction>
   PairSums pair_pass(std::size_t begin, std::size_t end);
-  template <bool Rotation>
+  template <bool Rotation, bool Plates>
   void gather_pass(std::size_t begin, std::size_t end, double body_viscosity);
   // Called before the pair pass, so that the lists' history is still that before the step.
   void observe_contacts(bool list_contacts);
@@ -186,7 +189,8 @@ class ShearCell {
   void wait_for_pairs(std::size_t chunk, std::uint64_t pass) const;  // until pair_done_[chunk] is `pass`
   void finish_forces(Recording recording, bool kick_plates_too);
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
-  // After a build: the per-pair arrays to the list's pair count, and first_row_chunk_.
+  // After a build or a change of the thread count: the per-pair arrays (the ring's size
+  // from the rows each chunk's gather reads) and first_row_chunk_.
   void prepare_pair_arrays();
   std::size_t chunk_count() const { return (state_.particles.size() + disk_chunk - 1) / disk_chunk; }
   struct ChunkRange {
@@ -205,7 +209,15 @@ class ShearCell {
   std::vector<double> mean_cosserat_;
   std::vector<double> inv_mass_, inv_inertia_;  // of state_.particles, fixed for a run
   std::vector<std::uint32_t> contact_count_;
-  std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // per listed pair
+  // The pair forces: on i (fx, fy), and the torques on i and j. Pair k is in slot
+  // k & ring_mask_. On one thread the arrays are a ring that holds the pairs a gather can
+  // still need, so they stay in the cache; on several they hold every pair.
+  std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;
+  std::size_t ring_size_ = 1;  // a power of two, the same for every thread count
+  std::size_t ring_mask_ = 0;  // ring_size_ - 1 on one thread, all ones on several
+  // The pairs with a plate disk, which is gathered after every pair, at slot k (the
+  // other slots are not written).
+  std::vector<double> plate_fx_, plate_fy_, plate_torque_;
   double plate_elastic_ = 0;              // of the last force evaluation
   int threads_ = 1;
   // Per chunk of disks: the body-viscosity work of the opening and the closing kick,
@@ -219,6 +231,8 @@ class ShearCell {
   // (i, d) lies in the row of i < d, so it is at most the chunk itself).
   std::vector<std::size_t> first_row_chunk_;
   std::uint64_t prepared_for_build_ = ~std::uint64_t{0};  // list.builds when prepared
+  std::size_t prepared_pairs_ = 0;
+  int prepared_threads_ = 0;
   // Per chunk, the force evaluation whose pairs of the chunk's rows are computed (the
   // gathers that need them wait for it); one cache line each, written by one thread.
   struct alignas(64) PairsDone {
