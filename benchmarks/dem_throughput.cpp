@@ -2,7 +2,8 @@
 // observable sampled at its usual interval (Protocol::advance). Prints one figure per
 // line, `name value`, for scripts:
 //   ns_per_particle_step, particle_steps_per_second (medians over the repeats),
-//   peak_memory_kib, memory_per_disk_bytes, contacts_per_disk, list_pairs_per_disk.
+//   peak_memory_kib, memory_per_disk_bytes, contacts_per_disk, list_pairs_per_disk,
+//   pair_ring_slots (the ring of pair forces on one thread).
 //
 // usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
 //                        [--friction MU] [--no-rotation] [--no-kinematics]
@@ -104,6 +105,7 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
   std::printf("list_pairs_per_disk %.2f\n", static_cast<double>(st.list.pair_count()) / n);
   std::printf("sticking_contacts_per_disk %.2f\n", static_cast<double>(contacts) / n);
   std::printf("list_builds %llu\n", static_cast<unsigned long long>(st.list.builds));
+  std::printf("pair_ring_slots %zu\n", cell.pair_ring_size());
   return 0;
 }
 

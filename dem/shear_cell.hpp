@@ -129,6 +129,8 @@ class ShearCell {
   // Bytes held by the state, the neighbour list with its history, and the engine's
   // per-disk and per-pair work arrays (vector capacities).
   std::size_t memory_bytes() const;
+  // Slots of the ring of pair forces on one thread (docs/performance.md).
+  std::size_t pair_ring_size() const { return ring_size_; }
 
   const ContactStatistics& statistics() const { return statistics_; }
   const std::vector<ContactRecord>& contacts() const { return contacts_; }
