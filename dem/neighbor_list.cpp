@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-
 namespace gouge::dem {
 
 void NeighborList::build(const Particles& p, const PeriodicCell& cell) {

@@ -112,13 +112,29 @@ void ShearCell::finish_kick(const std::vector<double>& body_sums) {
   state_.totals.viscous_dissipation += state_.body_viscosity * h * 0.5 * body;
 }
 
+namespace {
+// One disk's drift, with selects instead of branches so that the loops vectorise; true
+// when it moved too far for the Verlet list.
+inline bool drift_disk(double& x, double& y, std::int32_t& image, double vx, double vy, double dt,
+                       const PeriodicCell& cell, const NeighborList& list, double x_at_build, double y_at_build) {
+  const double L = cell.length;
+  double xi = x + vx * dt;
+  const bool right = xi >= L, left = xi < 0;
+  xi = right ? xi - L : (left ? xi + L : xi);
+  xi = xi >= L ? 0.0 : xi;  // -1e-17 + L rounds to L, which is the seam itself
+  image += static_cast<std::int32_t>(right) - static_cast<std::int32_t>(left);
+  x = xi;
+  y += vy * dt;
+  return list.moved_too_far(cell.minimum_image(xi - x_at_build), y - y_at_build);
+}
+}  // namespace
+
 // Drifts the chunk's disks; true when one of them moved too far for the Verlet list.
 bool ShearCell::drift_chunk(std::size_t c) {
   auto& p = state_.particles;
   const NeighborList& list = state_.list;
   const double dt = scene_.integration.time_step;
   const PeriodicCell cell = cell_;
-  const double L = cell.length;
   double* x = p.x.data();
   double* y = p.y.data();
   std::int32_t* image = p.image.data();
@@ -128,19 +144,9 @@ bool ShearCell::drift_chunk(std::size_t c) {
   const double* yb = list.y_at_build.data();
   const std::size_t begin = c * disk_chunk, end = std::min(p.size(), begin + disk_chunk);
   int rebuild = 0;
-  // Selects instead of branches, so that the loop vectorises.
 #pragma omp simd reduction(| : rebuild)
-  for (std::size_t i = begin; i < end; ++i) {
-    double xi = x[i] + vx[i] * dt;
-    const bool right = xi >= L, left = xi < 0;
-    xi = right ? xi - L : (left ? xi + L : xi);
-    xi = xi >= L ? 0.0 : xi;  // -1e-17 + L rounds to L, which is the seam itself
-    image[i] += static_cast<std::int32_t>(right) - static_cast<std::int32_t>(left);
-    x[i] = xi;
-    const double yi = y[i] + vy[i] * dt;
-    y[i] = yi;
-    rebuild |= list.moved_too_far(cell.minimum_image(xi - xb[i]), yi - yb[i]);
-  }
+  for (std::size_t i = begin; i < end; ++i)
+    rebuild |= drift_disk(x[i], y[i], image[i], vx[i], vy[i], dt, cell, list, xb[i], yb[i]);
   return rebuild != 0;
 }
 
@@ -151,7 +157,6 @@ void ShearCell::kicks_and_drift_chunk(std::size_t c, std::uint64_t pass) {
   auto& p = state_.particles;
   const double dt = scene_.integration.time_step, h = 0.5 * dt;
   const PeriodicCell cell = cell_;
-  const double L = cell.length;
   const NeighborList& list = state_.list;
   const double* inv_mass = inv_mass_.data();
   const double* inv_inertia = inv_inertia_.data();
@@ -182,15 +187,7 @@ void ShearCell::kicks_and_drift_chunk(std::size_t c, std::uint64_t pass) {
     opening += mass[i] * (hx * (wx + zx) + hy * (wy + zy));
     vx[i] = zx;
     vy[i] = zy;
-    double xi = x[i] + zx * dt;  // drift, as in drift_chunk
-    const bool right = xi >= L, left = xi < 0;
-    xi = right ? xi - L : (left ? xi + L : xi);
-    xi = xi >= L ? 0.0 : xi;
-    image[i] += static_cast<std::int32_t>(right) - static_cast<std::int32_t>(left);
-    x[i] = xi;
-    const double yi = y[i] + zy * dt;
-    y[i] = yi;
-    rebuild |= list.moved_too_far(cell.minimum_image(xi - xb[i]), yi - yb[i]);
+    rebuild |= drift_disk(x[i], y[i], image[i], zx, zy, dt, cell, list, xb[i], yb[i]);
   }
   if (scene_.material.rotation) {
 #pragma omp simd reduction(+ : closing, opening)
