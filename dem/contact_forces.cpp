@@ -215,12 +215,10 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
       gather_pass<false, false>(begin, split, gamma);
       gather_pass<false, true>(split, end, 0.0);
     }
-    if (kick && next && c < plates) {
-      kicks_and_drift_chunk(c, pass);
-      return;
-    }
-    if (kick) closing_sums_[pass & 1][c] = kick_chunk<true>(c);
-    if (next && c < plates) kick_and_drift_chunk(c, pass + 1);  // the plates' chunks wait for finish_forces
+    // The plates' chunks wait for finish_forces before their next kick and drift.
+    if (kick && next && c < plates) sweep_chunk<true, true>(c, pass);
+    else if (kick) sweep_chunk<true, false>(c, pass);
+    else if (next && c < plates) kick_and_drift_chunk(c, pass + 1);
   };
   const auto pairs_of = [&](std::size_t c) {
     const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];

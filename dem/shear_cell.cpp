@@ -50,57 +50,6 @@ void ShearCell::set_drive_velocity(double v) {
 // (thread_chunks), so a chunk's data stays in the cache of one core; outside a region
 // the calling thread takes them all. A chunk's disks (the dozen arrays of disk_chunk
 // disks) stay in the first-level cache between its passes.
-// The body-viscosity force of a step, -γ m v_h, is evaluated with the half-step
-// velocity v_h and acts in two half kicks: the closing kick of its step and the opening
-// kick of the next. Each kick's work is counted as it happens, (dt/2) F·(v_before +
-// v_after)/2, so the audit of this term is exact at every sample. In the opening kick
-// v_h is recovered from the full-step velocity: v_h = v_n - (dt/2) F/m.
-// Returns Σ m v_h·(v_before + v_after)/2 (and the same for the spin) over the chunk's
-// free disks; the opening kick also kicks the chunk's plate disks (horizontal velocity
-// imposed, no rotation, vertical motion free). The kind of kick is a template argument
-// so that both loops vectorise (as a run-time flag, one of them did not).
-template <bool Closing>
-double ShearCell::kick_chunk(std::size_t c) {
-  auto& p = state_.particles;
-  const double h = 0.5 * scene_.integration.time_step;
-  const std::size_t free = p.free_count, all = p.size();
-  const double* inv_mass = inv_mass_.data();
-  const double* inv_inertia = inv_inertia_.data();
-  const double* mass = p.mass.data();
-  const double* radius = p.radius.data();
-  const double* fx = p.fx.data();
-  const double* fy = p.fy.data();
-  const double* torque = p.torque.data();
-  double* vx = p.vx.data();
-  double* vy = p.vy.data();
-  double* spin = p.spin.data();
-  if constexpr (!Closing) kick_plates(std::max(free, c * disk_chunk), std::min(all, (c + 1) * disk_chunk));
-  const std::size_t begin = std::min(free, c * disk_chunk), end = std::min(free, begin + disk_chunk);
-  double body = 0;
-#pragma omp simd reduction(+ : body)
-  for (std::size_t i = begin; i < end; ++i) {
-    const double s = h * inv_mass[i];
-    const double ux = vx[i], uy = vy[i];
-    const double wx = ux + s * fx[i], wy = uy + s * fy[i];
-    vx[i] = wx;
-    vy[i] = wy;
-    const double hx = Closing ? ux : ux - s * fx[i], hy = Closing ? uy : uy - s * fy[i];
-    body += mass[i] * (hx * (ux + wx) + hy * (uy + wy));
-  }
-  if (scene_.material.rotation) {
-#pragma omp simd reduction(+ : body)
-    for (std::size_t i = begin; i < end; ++i) {
-      const double s = h * inv_inertia[i];
-      const double w = spin[i];
-      const double v = w + s * torque[i];
-      spin[i] = v;
-      const double hw = Closing ? w : w - s * torque[i];
-      body += mass[i] * radius[i] * radius[i] * hw * (w + v);
-    }
-  }
-  return body;
-}
-template double ShearCell::kick_chunk<true>(std::size_t);
 
 // The serial rest of a half kick: the top wall and the body-viscosity work.
 void ShearCell::finish_kick(const std::vector<double>& body_sums) {
@@ -129,33 +78,24 @@ inline bool drift_disk(double& x, double& y, std::int32_t& image, double vx, dou
 }
 }  // namespace
 
-// Drifts the chunk's disks; true when one of them moved too far for the Verlet list.
-bool ShearCell::drift_chunk(std::size_t c) {
-  auto& p = state_.particles;
-  const NeighborList& list = state_.list;
-  const double dt = scene_.integration.time_step;
-  const PeriodicCell cell = cell_;
-  double* x = p.x.data();
-  double* y = p.y.data();
-  std::int32_t* image = p.image.data();
-  const double* vx = p.vx.data();
-  const double* vy = p.vy.data();
-  const double* xb = list.x_at_build.data();
-  const double* yb = list.y_at_build.data();
-  const std::size_t begin = c * disk_chunk, end = std::min(p.size(), begin + disk_chunk);
-  int rebuild = 0;
-#pragma omp simd reduction(| : rebuild)
-  for (std::size_t i = begin; i < end; ++i)
-    rebuild |= drift_disk(x[i], y[i], image[i], vx[i], vy[i], dt, cell, list, xb[i], yb[i]);
-  return rebuild != 0;
-}
-
-// kick_chunk<true>(c), then kick_and_drift_chunk(c, pass + 1), in one sweep over the
-// chunk, whose disks must all be free: the same arithmetic in the same order, with
-// a third of the loads and loop overhead.
-void ShearCell::kicks_and_drift_chunk(std::size_t c, std::uint64_t pass) {
+// The body-viscosity force of a step, -γ m v_h, is evaluated with the half-step
+// velocity v_h and acts in two half kicks: the closing kick of its step and the opening
+// kick of the next. Each kick's work is counted as it happens, (dt/2) F·(v_before +
+// v_after)/2, so the audit of this term is exact at every sample. In the opening kick
+// v_h is recovered from the full-step velocity: v_h = v_n - (dt/2) F/m.
+// One sweep over a chunk: with Closing the closing half kick of force evaluation
+// `pass`, with Opening the opening half kick of evaluation pass + 1 and the drift, both
+// when the chunk holds only free disks (advance()); the arithmetic is the same either
+// way, so fusing them changes no bit. Each kick sums m v_h·(v_before + v_after)/2 (and
+// the same for the spin) over the chunk's free disks into closing_sums_ or
+// opening_sums_; the opening kick also kicks the chunk's plate disks (horizontal
+// velocity imposed, no rotation, vertical motion free). The kinds are template
+// arguments so that every loop vectorises (as a run-time flag, one of them did not).
+template <bool Closing, bool Opening>
+void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
   auto& p = state_.particles;
   const double dt = scene_.integration.time_step, h = 0.5 * dt;
+  const std::size_t free = p.free_count, all = p.size();
   const PeriodicCell cell = cell_;
   const NeighborList& list = state_.list;
   const double* inv_mass = inv_mass_.data();
@@ -173,44 +113,50 @@ void ShearCell::kicks_and_drift_chunk(std::size_t c, std::uint64_t pass) {
   double* x = p.x.data();
   double* y = p.y.data();
   std::int32_t* image = p.image.data();
-  const std::size_t begin = c * disk_chunk, end = begin + disk_chunk;
+  const std::size_t begin = std::min(free, c * disk_chunk), end = std::min(free, begin + disk_chunk);
   double closing = 0, opening = 0;
   int rebuild = 0;
 #pragma omp simd reduction(+ : closing, opening) reduction(| : rebuild)
   for (std::size_t i = begin; i < end; ++i) {
     const double s = h * inv_mass[i];
     const double ux = vx[i], uy = vy[i];
-    const double wx = ux + s * fx[i], wy = uy + s * fy[i];  // closing kick
-    closing += mass[i] * (ux * (ux + wx) + uy * (uy + wy));
-    const double zx = wx + s * fx[i], zy = wy + s * fy[i];  // opening kick
-    const double hx = wx - s * fx[i], hy = wy - s * fy[i];
-    opening += mass[i] * (hx * (wx + zx) + hy * (wy + zy));
+    const double wx = Closing ? ux + s * fx[i] : ux, wy = Closing ? uy + s * fy[i] : uy;
+    if constexpr (Closing) closing += mass[i] * (ux * (ux + wx) + uy * (uy + wy));
+    const double zx = Opening ? wx + s * fx[i] : wx, zy = Opening ? wy + s * fy[i] : wy;
+    if constexpr (Opening) {
+      const double hx = wx - s * fx[i], hy = wy - s * fy[i];  // v_h recovered
+      opening += mass[i] * (hx * (wx + zx) + hy * (wy + zy));
+    }
     vx[i] = zx;
     vy[i] = zy;
-    rebuild |= drift_disk(x[i], y[i], image[i], zx, zy, dt, cell, list, xb[i], yb[i]);
+    if constexpr (Opening) rebuild |= drift_disk(x[i], y[i], image[i], zx, zy, dt, cell, list, xb[i], yb[i]);
   }
   if (scene_.material.rotation) {
 #pragma omp simd reduction(+ : closing, opening)
     for (std::size_t i = begin; i < end; ++i) {
       const double s = h * inv_inertia[i];
       const double w = spin[i];
-      const double v = w + s * torque[i];
-      closing += mass[i] * radius[i] * radius[i] * w * (w + v);
-      const double z = v + s * torque[i];
-      const double hw = v - s * torque[i];
-      opening += mass[i] * radius[i] * radius[i] * hw * (v + z);
+      const double v = Closing ? w + s * torque[i] : w;
+      if constexpr (Closing) closing += mass[i] * radius[i] * radius[i] * w * (w + v);
+      const double z = Opening ? v + s * torque[i] : v;
+      if constexpr (Opening) opening += mass[i] * radius[i] * radius[i] * (v - s * torque[i]) * (v + z);
       spin[i] = z;
     }
   }
-  closing_sums_[pass & 1][c] = closing;
-  opening_sums_[(pass + 1) & 1][c] = opening;
-  moved_[(pass + 1) & 1][c] = rebuild != 0;
+  if constexpr (Opening) {
+    const std::size_t plates_begin = std::max(free, c * disk_chunk), plates_end = std::min(all, (c + 1) * disk_chunk);
+    kick_plates(plates_begin, plates_end);
+    for (std::size_t i = plates_begin; i < plates_end; ++i)
+      rebuild |= drift_disk(x[i], y[i], image[i], vx[i], vy[i], dt, cell, list, xb[i], yb[i]);
+    opening_sums_[(pass + 1) & 1][c] = opening;
+    moved_[(pass + 1) & 1][c] = rebuild != 0;
+  }
+  if constexpr (Closing) closing_sums_[pass & 1][c] = closing;
 }
+template void ShearCell::sweep_chunk<true, false>(std::size_t, std::uint64_t);
+template void ShearCell::sweep_chunk<true, true>(std::size_t, std::uint64_t);
 
-void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) {
-  opening_sums_[pass & 1][c] = kick_chunk<false>(c);
-  moved_[pass & 1][c] = drift_chunk(c);
-}
+void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) { sweep_chunk<false, true>(c, pass - 1); }
 
 void ShearCell::kick_and_drift(std::uint64_t pass) {
   const ChunkRange run = thread_chunks();

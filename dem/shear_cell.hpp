@@ -167,15 +167,14 @@ class ShearCell {
   void find_worst_overlap(std::size_t chunk);  // into pair_sums_[chunk]
   [[noreturn]] void report_overlap() const;
   // The parts of a step (shear_cell.cpp): shared loops, then their serial rest.
-  template <bool Closing>
-  double kick_chunk(std::size_t chunk);
-  bool drift_chunk(std::size_t chunk);
+  // With Closing the closing half kick of force evaluation `pass`, with Opening the
+  // opening half kick of evaluation pass + 1 and the drift; both only for a chunk of
+  // free disks.
+  template <bool Closing, bool Opening>
+  void sweep_chunk(std::size_t chunk, std::uint64_t pass);
   // For force evaluation number `pass` (the opening kick uses the forces of pass - 1).
   void kick_and_drift(std::uint64_t pass);  // of the calling thread's run
   void kick_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
-  // The closing kick of `pass`, the opening kick of pass + 1 and its drift, for a chunk
-  // of free disks only.
-  void kicks_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
   void finish_kick(const std::vector<double>& body_sums);
   // The serial part after the drift (wall, clock, list; observation when recorded):
   // by one thread with a barrier when the list is rebuilt or the step is recorded,
