@@ -3,11 +3,15 @@
 // line, `name value`, for scripts:
 //   ns_per_particle_step, particle_steps_per_second (medians over the repeats),
 //   peak_memory_kib, memory_per_disk_bytes, contacts_per_disk, list_pairs_per_disk,
-//   pair_ring_slots (the ring of pair forces on one thread).
+//   pair_ring_slots (the ring of pair forces on one thread), timed_steps_per_build,
+//   verlet_skin (the skin at the end).
 //
 // usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
 //                        [--friction MU] [--no-rotation] [--no-kinematics]
 //                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
+//                        [--shear-velocity V]
+// --skin D: a fixed skin D instead of the adaptive one (which starts at 0.1).
+// --shear-velocity V: v0 of the timed shear (5e-4 unless given; the paper's is 1e-6).
 // --threads T1,T2,...: the thread counts take turns, one block each per round, and the
 // figures are printed per count with the speed-up over T1 (ratios within each round).
 // --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
@@ -16,7 +20,7 @@
 // settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
 // The cell is prepared first (compression and relaxation with a large preparation
-// viscosity, not timed), then sheared at v0 = 5e-4 for R timed blocks of S steps.
+// viscosity, not timed), then sheared at v0 (5e-4) for R timed blocks of S steps.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -63,6 +67,7 @@ template <typename Advance, typename SetThreads>
 int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& cell, int disks,
                     const std::vector<int>& threads, long steps, int repeats) {
   advance(steps);
+  const std::uint64_t builds_before = cell.state().list.builds;
   const double n = static_cast<double>(cell.state().particles.size());
   const double particle_steps = static_cast<double>(steps) * n;
   // Wall time and this process's CPU time: on a loaded machine a one-thread run's CPU
@@ -105,7 +110,10 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
   std::printf("list_pairs_per_disk %.2f\n", static_cast<double>(st.list.pair_count()) / n);
   std::printf("sticking_contacts_per_disk %.2f\n", static_cast<double>(contacts) / n);
   std::printf("list_builds %llu\n", static_cast<unsigned long long>(st.list.builds));
+  std::printf("timed_steps_per_build %.0f\n", static_cast<double>(steps) * repeats * static_cast<double>(threads.size()) /
+                                                 static_cast<double>(std::max<std::uint64_t>(1, st.list.builds - builds_before)));
   std::printf("pair_ring_slots %zu\n", cell.pair_ring_size());
+  std::printf("verlet_skin %.4g\n", st.list.skin);
   return 0;
 }
 
@@ -167,7 +175,7 @@ int main(int argc, char** argv) {
   int disks = 1600, repeats = 5, tile = 0;
   std::vector<int> threads{1};
   double skin = -1;
-  double length = 80, friction = 0.5;
+  double length = 80, friction = 0.5, shear_velocity = 5e-4;
   long steps = 20000;
   bool rotation = true, length_given = false, kinematics = true, two = false;
   for (int i = 1; i < argc; ++i) {
@@ -202,6 +210,7 @@ int main(int argc, char** argv) {
       }
     }
     else if (a == "--skin") skin = std::atof(next());
+    else if (a == "--shear-velocity") shear_velocity = std::atof(next());
     else if (a == "--tile") tile = std::atoi(next());
     else if (a == "--two-cells") two = true;
     else {
@@ -217,14 +226,17 @@ int main(int argc, char** argv) {
   scene.material.contact.friction = friction;
   scene.material.rotation = rotation;
   scene.output.contact_kinematics = kinematics;
-  scene.loading.shear_velocity = 5e-4;
+  scene.loading.shear_velocity = shear_velocity;
   scene.protocol.preparation_viscosity = 1e-2;
   scene.protocol.compression_time = 2000;
   scene.protocol.relaxation_kinetic_energy = 1e-9;
   scene.protocol.relaxation_max_time = 30000;
   scene.protocol.shear_strain = 1e9;  // never finishes: we time blocks of steps
   scene.output.samples_per_strain = 1000;
-  if (skin > 0) scene.integration.verlet_skin = skin;
+  if (skin > 0) {  // a fixed skin, for the skin sweep
+    scene.integration.verlet_skin = skin;
+    scene.integration.adaptive_skin = false;
+  }
   Protocol run(scene);
   while (run.stage() != Stage::shear) run.advance(10000);
   run.set_threads(threads.front());

@@ -43,6 +43,7 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
   out.row_end.clear();
   out.partner.clear();
   out.history.clear();
+  out.within_half_skin = 0;
   std::vector<std::uint32_t>& row = out.near;
   for (std::size_t i = block * row_block; i < std::min(n, (block + 1) * row_block); ++i) {
     row.clear();
@@ -52,8 +53,10 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
       if (i_plate && p.kind[j] != DiskKind::free) return;
       const double dx = cell.minimum_image(p.x[j] - p.x[i]);
       const double dy = p.y[j] - p.y[i];
-      const double reach = p.radius[i] + p.radius[j] + skin;
-      if (dx * dx + dy * dy < reach * reach) row.push_back(j);
+      const double contact = p.radius[i] + p.radius[j], reach = contact + skin, half = contact + 0.5 * skin;
+      const double r2 = dx * dx + dy * dy;
+      if (r2 < reach * reach) row.push_back(j);
+      out.within_half_skin += r2 < half * half;
     });
     std::sort(row.begin(), row.end());
 
@@ -72,7 +75,11 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
 void NeighborList::finish_build(const Particles& p) {
   const std::size_t n = p.size();
   std::size_t pairs = 0;
-  for (const RowBlock& b : blocks_) pairs += b.partner.size();
+  pairs_within_half_skin = 0;
+  for (const RowBlock& b : blocks_) {
+    pairs += b.partner.size();
+    pairs_within_half_skin += b.within_half_skin;
+  }
   offsets.resize(n + 1);
   partner.resize(pairs);
   tangential_displacement.resize(pairs);

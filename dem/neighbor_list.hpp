@@ -27,6 +27,13 @@ struct NeighborList {
   std::vector<double> x_at_build, y_at_build;
   double skin = 0.1;
   std::uint64_t builds = 0;
+  // For the adaptive skin (adaptive_skin.hpp), kept in checkpoints: the pairs whose gap
+  // was below δ/2 at the build (counted by it), the step count (Totals::steps) at the
+  // build (set by the engine; -1 when unknown), and the smoothed displacement rate of
+  // the fastest disk (0 while unknown).
+  std::uint64_t pairs_within_half_skin = 0;
+  std::int64_t built_at_step = -1;
+  double displacement_rate = 0;
 
   std::size_t pair_count() const { return partner.size(); }
 
@@ -69,6 +76,7 @@ struct NeighborList {
     std::vector<std::uint32_t> partner;
     std::vector<double> history;
     std::vector<std::uint32_t> near;  // one row's candidates
+    std::uint64_t within_half_skin = 0;
   };
   void build_block(std::size_t block, const Particles& p, const PeriodicCell& cell);
   LinkedCells grid_;

@@ -51,7 +51,18 @@ void SceneParameters::validate() const {
                "disks (accurate runs use about 1/40 of a contact duration)";
     fail("Time step", integration.time_step, allowed.str());
   }
-  if (!(integration.verlet_skin > 0)) fail("Verlet skin", integration.verlet_skin, "must be > 0");
+  const auto& in = integration;
+  if (!(in.verlet_skin > 0)) fail("Verlet skin", in.verlet_skin, "must be > 0");
+  if (!(in.minimum_skin > 0)) fail("Minimum Verlet skin", in.minimum_skin, "must be > 0");
+  if (!(in.maximum_skin >= in.minimum_skin))
+    fail("Maximum Verlet skin", in.maximum_skin,
+         "must be >= 'Minimum Verlet skin' = " + std::to_string(in.minimum_skin));
+  if (in.adaptive_skin && !(in.verlet_skin >= in.minimum_skin && in.verlet_skin <= in.maximum_skin)) {
+    std::ostringstream allowed;
+    allowed << "must be in ['Minimum Verlet skin', 'Maximum Verlet skin'] = [" << in.minimum_skin << ", "
+            << in.maximum_skin << "] with 'Adaptive skin' on (it is the first skin)";
+    fail("Verlet skin", in.verlet_skin, allowed.str());
+  }
   if (!(loading.pressure > 0)) fail("Pressure", loading.pressure, "must be > 0");
   if (!(loading.shear_velocity > 0)) fail("Shear velocity", loading.shear_velocity, "must be > 0");
   if (!(protocol.shear_strain > 0)) fail("Shear strain", protocol.shear_strain, "must be > 0");

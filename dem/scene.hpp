@@ -42,6 +42,12 @@ struct LoadingParameters {
 struct IntegrationParameters {
   double time_step = 0.05;
   double verlet_skin = 0.1;         // δ, in units of R0 (docs/performance.md, "Verlet skin")
+  // δ chosen at every rebuild for the least cost, within [minimum, maximum] (and within
+  // what the cell's length allows); verlet_skin is then the first value. No trajectory
+  // depends on δ (docs/physics.md, "Neighbour search").
+  bool adaptive_skin = true;
+  double minimum_skin = 0.005;
+  double maximum_skin = 0.5;
 };
 
 struct ProtocolParameters {

@@ -8,23 +8,35 @@
 
 #include <omp.h>
 
+#include "adaptive_skin.hpp"
 #include "contact_law.hpp"
 
 namespace gouge::dem {
 
 ShearCell::ShearCell(const SceneParameters& scene, CellState state)
     : scene_(scene), cell_{scene.cell.length}, state_(std::move(state)) {
-  state_.list.skin = scene_.integration.verlet_skin;
   const Particles& p = state_.particles;
   inv_mass_.resize(p.size());
   inv_inertia_.resize(p.size());
+  double r_max = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     inv_mass_[i] = 1.0 / p.mass[i];
     inv_inertia_[i] = 1.0 / p.inertia[i];
+    r_max = std::max(r_max, p.radius[i]);
   }
-  // The drift compares with the positions at the last build, so a list is always there.
-  if (state_.list.offsets.size() != p.size() + 1 || state_.list.x_at_build.size() != p.size())
-    state_.list.build(state_.particles, cell_);
+  // The linked cells of a build need three cells across the length.
+  const auto& in = scene_.integration;
+  maximum_skin_ = std::max(in.minimum_skin, std::min(in.maximum_skin, cell_.length / 3 - 2 * r_max));
+  // The drift compares with the positions at the last build, so a list is always there,
+  // built with the skin the drift tests against. A run that goes on keeps its adapted skin.
+  NeighborList& list = state_.list;
+  const bool listed = list.offsets.size() == p.size() + 1 && list.x_at_build.size() == p.size();
+  const double skin = in.adaptive_skin && listed ? std::clamp(list.skin, in.minimum_skin, maximum_skin_) : in.verlet_skin;
+  if (!listed || skin != list.skin) {
+    list.skin = skin;
+    list.build(state_.particles, cell_);
+    list.built_at_step = state_.totals.steps;
+  }
   if (!state_.list.indexed()) state_.list.index_pairs(state_.particles);
   for (int parity : {0, 1}) {  // the disks, hence the chunks, are fixed for a run
     opening_sums_[parity].resize(chunk_count());
@@ -184,9 +196,22 @@ void ShearCell::finish_drift() {
   t.shear_strain += offset / w.gap();
 }
 
+// With the adaptive skin, the skin of the new list is chosen from what the old one
+// measured (adaptive_skin.hpp); only here, where a disk's displacement asked for the
+// build, so that the interval is the time the fastest disk took to move δ/2.
 void ShearCell::start_rebuild() {
+  NeighborList& list = state_.list;
+  const auto& in = scene_.integration;
+  const std::int64_t steps = state_.totals.steps - list.built_at_step;
+  if (in.adaptive_skin && list.built_at_step >= 0 && steps > 0) {
+    const double n = static_cast<double>(state_.particles.size());
+    const double slope =
+        static_cast<double>(list.pair_count() - list.pairs_within_half_skin) / (n * 0.5 * list.skin);
+    list.skin = next_skin({list.skin, steps, slope}, list.displacement_rate, in.minimum_skin, maximum_skin_);
+  }
+  list.built_at_step = state_.totals.steps;
   try {
-    state_.list.start_build(state_.particles, cell_);
+    list.start_build(state_.particles, cell_);
   } catch (const std::runtime_error& e) {
     throw InstabilityError(std::string("the state became non-finite: ") + e.what() + " at time " +
                            std::to_string(state_.totals.time) + "; reduce 'Time step'.");

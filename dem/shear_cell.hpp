@@ -220,6 +220,7 @@ class ShearCell {
   // other slots are not written).
   std::vector<double> plate_fx_, plate_fy_, plate_torque_;
   double plate_elastic_ = 0;              // of the last force evaluation
+  double maximum_skin_ = 0;               // of the adaptive skin: the scene's, or less for the cell
   int threads_ = 1;
   // Per chunk of disks: the body-viscosity work of the opening and the closing kick,
   // twice, by the parity of the force evaluation: in advance() the serial part reads

@@ -250,6 +250,9 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
     l.write("y_at_build", st.list.y_at_build);
     l.set_attribute("skin", st.list.skin);
     l.set_attribute("builds", static_cast<std::int64_t>(st.list.builds));
+    l.set_attribute("pairs_within_half_skin", static_cast<std::int64_t>(st.list.pairs_within_half_skin));
+    l.set_attribute("built_at_step", st.list.built_at_step);
+    l.set_attribute("displacement_rate", st.list.displacement_rate);
 
     const Hdf5Object t = file.create_group("cell/totals");
     t.set_attribute("frictional_dissipation", st.totals.frictional_dissipation);
@@ -327,6 +330,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   st.list.y_at_build = l.read<double>("y_at_build");
   st.list.skin = l.attribute_double("skin");
   st.list.builds = static_cast<std::uint64_t>(l.attribute_int("builds"));
+  if (l.has_attribute("built_at_step")) {  // files before the adaptive skin start it afresh
+    st.list.pairs_within_half_skin = static_cast<std::uint64_t>(l.attribute_int("pairs_within_half_skin"));
+    st.list.built_at_step = l.attribute_int("built_at_step");
+    st.list.displacement_rate = l.attribute_double("displacement_rate");
+  }
 
   const Hdf5Object t = file.open_group("cell/totals");
   st.totals.frictional_dissipation = t.attribute_double("frictional_dissipation");

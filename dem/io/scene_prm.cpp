@@ -81,7 +81,15 @@ void declare(ParameterHandler& handler) {
   entry("Time step", str(d.integration.time_step), Double(0), "dt of velocity Verlet");
   entry("Verlet skin", str(d.integration.verlet_skin), Double(0),
                     "delta: pairs closer than R_i + R_j + delta are listed; the list is rebuilt when a "
-                    "disk has moved delta/2.");
+                    "disk has moved delta/2. With 'Adaptive skin', the first delta.");
+  entry("Adaptive skin", d.integration.adaptive_skin ? "true" : "false", Bool(),
+        "Choose delta again at every rebuild, for the least cost per step, from how fast the fastest "
+        "disk moves and how many pairs the list gains per unit of skin (docs/performance.md, "
+        "'Adaptive skin'). No trajectory depends on delta (the dissipation sums only to "
+        "rounding).");
+  entry("Minimum Verlet skin", str(d.integration.minimum_skin), Double(0), "Smallest delta of 'Adaptive skin'.");
+  entry("Maximum Verlet skin", str(d.integration.maximum_skin), Double(0),
+        "Largest delta of 'Adaptive skin' (also bounded by the cell: 3 (2 R_max + delta) <= L).");
   prm.leave_subsection();
 
   prm.enter_subsection("Protocol");
@@ -153,6 +161,9 @@ dem::SceneParameters parse(ParameterHandler& prm) {
   prm.enter_subsection("Integration");
   s.integration.time_step = prm.get_double("Time step");
   s.integration.verlet_skin = prm.get_double("Verlet skin");
+  s.integration.adaptive_skin = prm.get_bool("Adaptive skin");
+  s.integration.minimum_skin = prm.get_double("Minimum Verlet skin");
+  s.integration.maximum_skin = prm.get_double("Maximum Verlet skin");
   prm.leave_subsection();
   prm.enter_subsection("Protocol");
   s.protocol.compression_time = prm.get_double("Compression time");

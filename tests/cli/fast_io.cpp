@@ -84,6 +84,12 @@ TEST(Checkpoint, RoundTripRestoresEveryArray) {
   EXPECT_EQ(c.cell.particles.free_count, a.particles.free_count);
   EXPECT_EQ(c.cell.list.partner, a.list.partner);
   EXPECT_EQ(c.cell.list.tangential_displacement, a.list.tangential_displacement);
+  EXPECT_EQ(c.cell.list.skin, a.list.skin);  // the adaptive skin's state
+  EXPECT_EQ(c.cell.list.builds, a.list.builds);
+  EXPECT_EQ(c.cell.list.pairs_within_half_skin, a.list.pairs_within_half_skin);
+  EXPECT_EQ(c.cell.list.built_at_step, a.list.built_at_step);
+  EXPECT_EQ(c.cell.list.displacement_rate, a.list.displacement_rate);
+  EXPECT_GT(a.list.displacement_rate, 0);
   EXPECT_EQ(c.cell.walls.top_y, a.walls.top_y);
   EXPECT_EQ(c.cell.totals.frictional_dissipation, a.totals.frictional_dissipation);
   EXPECT_EQ(c.cell.totals.steps, a.totals.steps);

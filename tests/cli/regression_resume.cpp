@@ -48,6 +48,8 @@ TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   EXPECT_EQ(end_b.cell.particles.vx, end_a.cell.particles.vx);
   EXPECT_EQ(end_b.cell.particles.spin, end_a.cell.particles.spin);
   EXPECT_EQ(end_b.cell.list.tangential_displacement, end_a.cell.list.tangential_displacement);
+  EXPECT_EQ(end_b.cell.list.skin, end_a.cell.list.skin);  // the adaptive skin goes on as it was
+  EXPECT_EQ(end_b.cell.list.builds, end_a.cell.list.builds);
   EXPECT_EQ(end_b.cell.totals.frictional_dissipation, end_a.cell.totals.frictional_dissipation);
   const auto sa = io::read_time_series(whole / "run.h5"), sb = io::read_time_series(split / "run.h5");
   ASSERT_EQ(sa.size(), sb.size());

@@ -51,9 +51,20 @@ TEST(SceneValidation, EachErrorNamesItsParameterAndValue) {
   expect_error([](auto& s) { s.material.density = 0; }, "Density", 0);
   expect_error([](auto& s) { s.integration.time_step = 0; }, "Time step", 0);
   expect_error([](auto& s) { s.integration.verlet_skin = 0; }, "Verlet skin", 0);
+  expect_error([](auto& s) { s.integration.minimum_skin = 0; }, "Minimum Verlet skin", 0);
+  expect_error([](auto& s) { s.integration.maximum_skin = 0.001; }, "Maximum Verlet skin", 0.001,
+               "'Minimum Verlet skin'");
+  expect_error([](auto& s) { s.integration.verlet_skin = 0.6; }, "Verlet skin", 0.6, "'Adaptive skin'");
   expect_error([](auto& s) { s.loading.pressure = 0; }, "Pressure", 0);
   expect_error([](auto& s) { s.loading.shear_velocity = 0; }, "Shear velocity", 0);
   expect_error([](auto& s) { s.protocol.shear_strain = 0; }, "Shear strain", 0);
+}
+
+TEST(SceneValidation, AFixedSkinNeedNotLieInTheAdaptiveRange) {
+  SceneParameters s;
+  s.integration.adaptive_skin = false;
+  s.integration.verlet_skin = 0.6;
+  EXPECT_NO_THROW(s.validate());
 }
 
 TEST(SceneValidation, CellLengthMustHoldThreeReaches) {

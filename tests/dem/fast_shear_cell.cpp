@@ -179,6 +179,7 @@ void check_seam_pair(bool mirror) {
   scene.material.contact.normal_damping = 0.3;
   scene.material.contact.tangential_damping = 0.1;
   scene.integration.verlet_skin = 0.05;  // rebuilds every few steps
+  scene.integration.adaptive_skin = false;
   const double L = scene.cell.length;
   const double shift = 0.5 * L;
   auto make = [&](double x0, double x1) {

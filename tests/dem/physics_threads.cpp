@@ -3,38 +3,17 @@
 // threads, through compression, relaxation, shear, list rebuilds and recorded samples.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 
 #include "dem/protocol.hpp"
+#include "same_state.hpp"
 #include "test_scenes.hpp"
 
 namespace gouge::dem {
 namespace {
 
-// Bitwise equality of two arrays of doubles (NaN-safe, -0 != +0).
-template <typename T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// Every array and total of two cell states, bit for bit.
-void expect_same_state(const CellState& a, const CellState& b, const std::string& label) {
-  EXPECT_EQ(a.totals.steps, b.totals.steps) << label;
-  for (auto member : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::spin, &Particles::fx,
-                      &Particles::fy, &Particles::torque})
-    EXPECT_TRUE(same_bits(a.particles.*member, b.particles.*member)) << label;
-  EXPECT_TRUE(same_bits(a.particles.image, b.particles.image)) << label;
-  EXPECT_TRUE(same_bits(a.list.tangential_displacement, b.list.tangential_displacement)) << label;
-  for (auto total : {&Totals::frictional_dissipation, &Totals::viscous_dissipation, &Totals::drive_work,
-                     &Totals::shear_strain})
-    EXPECT_TRUE(same_bits(a.totals.*total, b.totals.*total)) << label;
-  EXPECT_TRUE(same_bits(a.walls.top_y, b.walls.top_y)) << label;
-  EXPECT_TRUE(same_bits(a.walls.top_velocity, b.walls.top_velocity)) << label;
-  EXPECT_TRUE(same_bits(a.plate_sums.tangential, b.plate_sums.tangential)) << label;
-}
+using test_scenes::expect_same_state;
+using test_scenes::same_bits;
 
 Protocol run_on(int threads) {
   // 1200 disks: 20 chunks of 64, so that two and three threads split the work and some
