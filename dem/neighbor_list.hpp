@@ -36,6 +36,12 @@ struct NeighborList {
   double displacement_rate = 0;
 
   std::size_t pair_count() const { return partner.size(); }
+  // The pairs per disk with a gap in [δ/2, δ) at the build, per unit of skin: how many
+  // pairs a larger skin adds (the slope s of adaptive_skin.hpp).
+  double pairs_per_disk_slope() const {
+    const double disks = static_cast<double>(offsets.size() - 1);
+    return static_cast<double>(pair_count() - pairs_within_half_skin) / (disks * 0.5 * skin);
+  }
 
   // Rebuilds from the current positions, keeping the history of pairs still listed.
   // Pairs of two plate disks are never listed. Throws std::runtime_error if a

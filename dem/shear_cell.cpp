@@ -204,10 +204,8 @@ void ShearCell::start_rebuild() {
   const auto& in = scene_.integration;
   const std::int64_t steps = state_.totals.steps - list.built_at_step;
   if (in.adaptive_skin && list.built_at_step >= 0 && steps > 0) {
-    const double n = static_cast<double>(state_.particles.size());
-    const double slope =
-        static_cast<double>(list.pair_count() - list.pairs_within_half_skin) / (n * 0.5 * list.skin);
-    list.skin = next_skin({list.skin, steps, slope}, list.displacement_rate, in.minimum_skin, maximum_skin_);
+    list.skin = next_skin({list.skin, steps, list.pairs_per_disk_slope()}, list.displacement_rate, in.minimum_skin,
+                          maximum_skin_);
   }
   list.built_at_step = state_.totals.steps;
   try {
