@@ -110,8 +110,9 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
   std::printf("list_pairs_per_disk %.2f\n", static_cast<double>(st.list.pair_count()) / n);
   std::printf("sticking_contacts_per_disk %.2f\n", static_cast<double>(contacts) / n);
   std::printf("list_builds %llu\n", static_cast<unsigned long long>(st.list.builds));
-  std::printf("timed_steps_per_build %.0f\n", static_cast<double>(steps) * repeats * static_cast<double>(threads.size()) /
-                                                 static_cast<double>(std::max<std::uint64_t>(1, st.list.builds - builds_before)));
+  const double timed_steps = static_cast<double>(steps) * repeats * static_cast<double>(threads.size());
+  const auto timed_builds = std::max<std::uint64_t>(1, st.list.builds - builds_before);
+  std::printf("timed_steps_per_build %.0f\n", timed_steps / static_cast<double>(timed_builds));
   std::printf("pair_ring_slots %zu\n", cell.pair_ring_size());
   std::printf("verlet_skin %.4g\n", st.list.skin);
   return 0;

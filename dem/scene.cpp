@@ -25,7 +25,7 @@ void SceneParameters::validate() const {
   if (!(law.mean_radius > 0)) fail("Mean radius", law.mean_radius, "must be > 0");
   const double r_max = c.max_radius_factor * law.mean_radius;
   const double reach = 2 * r_max + integration.verlet_skin;
-  if (!(c.length >= 3 * reach)) {
+  if (!(integration.verlet_skin <= largest_skin(c.length, r_max))) {
     std::ostringstream allowed;
     allowed << "the disks cannot fit the cell: it must be at least 3 × (largest diameter + "
                "'Verlet skin') = "

@@ -73,6 +73,10 @@ struct StabilityParameters {
   double max_speed = 0.5;                 // any disk faster than this × R0 sqrt(kn/m0) is unstable
 };
 
+// The largest skin a cell of this length holds: 3 × (2 r_max + δ) <= L, so that the
+// plates hold several disks and the periodic neighbour search sees each pair once.
+inline double largest_skin(double length, double r_max) { return length / 3 - 2 * r_max; }
+
 struct SceneParameters {
   CellParameters cell;
   MaterialParameters material;

@@ -24,14 +24,14 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
     inv_inertia_[i] = 1.0 / p.inertia[i];
     r_max = std::max(r_max, p.radius[i]);
   }
-  // The linked cells of a build need three cells across the length.
   const auto& in = scene_.integration;
-  maximum_skin_ = std::max(in.minimum_skin, std::min(in.maximum_skin, cell_.length / 3 - 2 * r_max));
+  maximum_skin_ = std::max(in.minimum_skin, std::min(in.maximum_skin, largest_skin(cell_.length, r_max)));
   // The drift compares with the positions at the last build, so a list is always there,
   // built with the skin the drift tests against. A run that goes on keeps its adapted skin.
   NeighborList& list = state_.list;
   const bool listed = list.offsets.size() == p.size() + 1 && list.x_at_build.size() == p.size();
-  const double skin = in.adaptive_skin && listed ? std::clamp(list.skin, in.minimum_skin, maximum_skin_) : in.verlet_skin;
+  const double skin =
+      in.adaptive_skin && listed ? std::clamp(list.skin, in.minimum_skin, maximum_skin_) : in.verlet_skin;
   if (!listed || skin != list.skin) {
     list.skin = skin;
     list.build(state_.particles, cell_);

@@ -178,8 +178,8 @@ class ShearCell {
   void finish_kick(const std::vector<double>& body_sums);
   // The serial part after the drift (wall, clock, list; observation when recorded):
   // by one thread with a barrier when the list is rebuilt or the step is recorded,
-  // else by the last thread alone. A rebuild's rows are shared by every thread. Errors go to `error`; `closing_too` first adds the
-  // previous step's closing kick (advance()).
+  // else by the last thread alone. A rebuild's rows are shared by every thread. Errors
+  // go to `error`; `closing_too` first adds the previous step's closing kick (advance()).
   void after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error);
   void finish_drift();   // the top wall and the clock
   void start_rebuild();  // NeighborList::start_build, with the diagnosis of a non-finite state
@@ -220,7 +220,7 @@ class ShearCell {
   // other slots are not written).
   std::vector<double> plate_fx_, plate_fy_, plate_torque_;
   double plate_elastic_ = 0;              // of the last force evaluation
-  double maximum_skin_ = 0;               // of the adaptive skin: the scene's, or less for the cell
+  double maximum_skin_ = 0;  // of the adaptive skin: the scene's, or largest_skin() of the cell
   int threads_ = 1;
   // Per chunk of disks: the body-viscosity work of the opening and the closing kick,
   // twice, by the parity of the force evaluation: in advance() the serial part reads

@@ -131,7 +131,8 @@ TEST(AdaptiveSkin, ListHoldsEveryTouchingPairInAGas) {
   std::uniform_real_distribution<double> jitter(-0.1, 0.1), radius(0.8, 1.0), speed(-0.04, 0.04);
   std::vector<std::array<double, 3>> disks;
   for (int row = 0; row < 12; ++row)
-    for (int col = 0; col < 13; ++col) disks.push_back({col * 2.3 + 1 + jitter(rng), row * 2.3 + jitter(rng), radius(rng)});
+    for (int col = 0; col < 13; ++col)
+      disks.push_back({col * 2.3 + 1 + jitter(rng), row * 2.3 + jitter(rng), radius(rng)});
   CellState state = test_scenes::free_state(disks, 1.0);
   for (std::size_t i = 0; i < disks.size(); ++i) {
     state.particles.vx[i] = speed(rng);
