@@ -35,6 +35,7 @@
 
 #include "dem/packing.hpp"
 #include "dem/protocol.hpp"
+#include "shear_benchmark_scene.hpp"
 
 using namespace gouge::dem;
 
@@ -221,19 +222,11 @@ int main(int argc, char** argv) {
   }
   if (!length_given) length = 80 * std::sqrt(disks / 1600.0);  // the paper cell's aspect ratio
 
-  SceneParameters scene;
+  SceneParameters scene = shear_benchmark_scene(friction, shear_velocity);
   scene.cell.disk_count = disks;
   scene.cell.length = length;
-  scene.material.contact.friction = friction;
   scene.material.rotation = rotation;
   scene.output.contact_kinematics = kinematics;
-  scene.loading.shear_velocity = shear_velocity;
-  scene.protocol.preparation_viscosity = 1e-2;
-  scene.protocol.compression_time = 2000;
-  scene.protocol.relaxation_kinetic_energy = 1e-9;
-  scene.protocol.relaxation_max_time = 30000;
-  scene.protocol.shear_strain = 1e9;  // never finishes: we time blocks of steps
-  scene.output.samples_per_strain = 1000;
   if (skin > 0) {  // a fixed skin, for the skin sweep
     scene.integration.verlet_skin = skin;
     scene.integration.adaptive_skin = false;
