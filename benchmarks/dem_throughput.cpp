@@ -15,7 +15,8 @@
 // --threads T1,T2,...: the thread counts take turns, one block each per round, and the
 // figures are printed per count with the speed-up over T1 (ratios within each round).
 // --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
-// throughput of two independent copies of the cell stepped at once, against one alone.
+// throughput of two independent copies of the cell stepped at once, against one alone;
+// and core_round_trip_ns, a cache line's trip to another core and back.
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
 // settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
@@ -25,6 +26,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -139,6 +141,38 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const
                          repeats);
 }
 
+// The time for one cache line to go from one core to another and back: two threads
+// hand a counter to each other. A threaded step pays about one such trip per step for
+// its barrier and its last thread's wait for the other's pairs, and one latency per
+// burst of lines the other core wrote (docs/performance.md, "Two threads").
+double core_round_trip_ns() {
+  alignas(64) std::atomic<long> ping{0};
+  alignas(64) std::atomic<long> pong{0};
+  constexpr long trips = 20000;
+  std::vector<double> ns;
+  for (int r = 0; r < 5; ++r) {
+    const long base = r * trips;
+    std::thread other([&] {
+      for (long i = base + 1; i <= base + trips; ++i) {
+        while (ping.load(std::memory_order_acquire) != i) {
+        }
+        pong.store(i, std::memory_order_release);
+      }
+    });
+    // Both threads spinning: the first handoffs wait for the other thread to start.
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = base + 1; i <= base + trips; ++i) {
+      ping.store(i, std::memory_order_release);
+      while (pong.load(std::memory_order_acquire) != i) {
+      }
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    other.join();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / trips);
+  }
+  return *std::min_element(ns.begin(), ns.end());
+}
+
 // The ceiling of any threading of the engine on this machine: two independent copies of
 // the cell, each stepped by its own thread, share nothing but the machine. Rounds
 // alternate one copy alone and both at once (one block of `steps` each); the throughput
@@ -168,6 +202,7 @@ int two_cells(const ShearCell& prepared, long steps, int repeats) {
   std::printf("ns_per_particle_step_alone %.2f\n", median(alone));
   std::printf("ns_per_particle_step_each_of_two %.2f\n", median(both));
   std::printf("two_cell_throughput_ratio %.3f\n", median(ratio));
+  std::printf("core_round_trip_ns %.0f\n", core_round_trip_ns());
   return 0;
 }
 

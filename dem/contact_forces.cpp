@@ -136,7 +136,7 @@ ShearCell::PairSums ShearCell::pair_pass(std::size_t begin, std::size_t end) {
 }
 
 template <bool Rotation, bool Plates>
-void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_viscosity) {
+void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_viscosity, ForceSpan out) {
   auto& p = state_.particles;
   const auto& list = state_.list;
   const std::uint32_t* offsets = list.offsets.data();
@@ -153,9 +153,6 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
   const double* vx = p.vx.data();
   const double* vy = p.vy.data();
   const double* spin = p.spin.data();
-  double* out_fx = p.fx.data();
-  double* out_fy = p.fy.data();
-  double* out_torque = p.torque.data();
   for (std::size_t d = begin; d < end; ++d) {
     // The pairs (i, d) with i < d come before the row of d in pair order.
     double fx = 0, fy = 0, torque = 0;
@@ -177,9 +174,9 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
       fy -= gm * vy[d];
       if constexpr (Rotation) torque -= gm * radius[d] * radius[d] * spin[d];
     }
-    out_fx[d] = fx;
-    out_fy[d] = fy;
-    out_torque[d] = torque;
+    out.fx[d - out.first] = fx;
+    out.fy[d - out.first] = fy;
+    out.torque[d - out.first] = torque;
   }
 }
 
@@ -191,9 +188,12 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
 // when every pair of those disks lies in a row of its own run (first_row_chunk_). The
 // first chunks of a run may need the previous run's last rows: they are gathered at the
 // end, after waiting for those rows alone, and so that the wait is short every thread
-// computes those rows of its run first. The plates' chunks need rows from
-// everywhere: the last thread gathers them once every pair is done, and then runs
-// finish_forces (step()). No barrier is needed: a chunk's disks change only after
+// computes those rows of its run first. The bottom plate is gathered, coupled to its
+// wall, kicked and drifted by the thread whose run starts at chunk 0 (bottom_plate()),
+// because its pairs lie in that thread's rows and those rows read its positions. The
+// plates' chunks (the last free disks and the top plate) need rows from everywhere: the
+// last thread gathers them once every pair is done, and then runs finish_forces
+// (advance()), which waits for the bottom plate's sums. No barrier is needed: a chunk's disks change only after
 // every pair that reads them has been computed. A disk sums the same pairs in the
 // same order whoever gathers it, so the result is that of one thread.
 void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
@@ -208,17 +208,21 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
   const auto gather_and_kick = [&](std::size_t c) {
     const std::size_t begin = c * disk_chunk, end = std::min(n, begin + disk_chunk);
     const std::size_t split = std::clamp(free, begin, end);  // free disks feel the body viscosity
+    // The plates' forces are always stored: finish_forces adds their wall coupling.
+    double buffer[3][disk_chunk];
+    const bool used_at_once = kick && next && c < plates;
+    const ForceSpan forces = used_at_once ? ForceSpan{buffer[0], buffer[1], buffer[2], begin} : stored_forces(begin);
+    const std::size_t top = std::clamp(p.top_begin(), split, end);  // [split, top): bottom_plate()'s
     if (rotation) {
-      gather_pass<true, false>(begin, split, gamma);
-      gather_pass<true, true>(split, end, 0.0);
+      gather_pass<true, false>(begin, split, gamma, forces);
+      gather_pass<true, true>(top, end, 0.0, stored_forces(top));
     } else {
-      gather_pass<false, false>(begin, split, gamma);
-      gather_pass<false, true>(split, end, 0.0);
+      gather_pass<false, false>(begin, split, gamma, forces);
+      gather_pass<false, true>(top, end, 0.0, stored_forces(top));
     }
     // The plates' chunks wait for finish_forces before their next kick and drift.
-    if (kick && next && c < plates) sweep_chunk<true, true>(c, pass);
-    else if (kick) sweep_chunk<true, false>(c, pass);
-    else if (next && c < plates) kick_and_drift_chunk(c, pass + 1);
+    if (used_at_once) sweep_chunk<true, true>(c, pass, forces);
+    else if (kick) sweep_chunk<true, false>(c, pass, forces);
   };
   const auto pairs_of = [&](std::size_t c) {
     const std::size_t begin = offsets[c * disk_chunk], end = offsets[std::min(n, (c + 1) * disk_chunk)];
@@ -246,14 +250,46 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
       for (std::size_t r = first_row_chunk_[c]; r < run.begin; ++r) wait_for_pairs(r, pass);
       gather_and_kick(c);
     }
+  if (run.begin == 0) {
+    for (std::size_t r = run.end; r < bottom_rows_end_; ++r) wait_for_pairs(r, pass);
+    bottom_plate(kick, next, pass);
+  }
   if (run.end == chunk_count()) {
     for (std::size_t r = 0; r < chunk_count(); ++r) wait_for_pairs(r, pass);
     for (std::size_t c = plates; c < chunk_count(); ++c) gather_and_kick(c);
   }
 }
 
-void ShearCell::wait_for_pairs(std::size_t chunk, std::uint64_t pass) const {
-  for (int spins = 0; pair_done_[chunk].pass.load(std::memory_order_acquire) != pass; ++spins) {
+void ShearCell::bottom_plate(bool kick, bool next, std::uint64_t pass) {
+  auto& p = state_.particles;
+  const std::size_t begin = p.bottom_begin(), end = p.top_begin();
+  if (scene_.material.rotation) gather_pass<true, true>(begin, end, 0.0, stored_forces(begin));
+  else gather_pass<false, true>(begin, end, 0.0, stored_forces(begin));
+  double drive_power = 0;  // before the coupling, as for the top plate in finish_forces
+  for (std::size_t k = begin; k < end; ++k) drive_power -= p.fx[k] * p.vx[k];
+  // Wall coupling f_b = kn δ + γn m v_n (finish_forces); the bottom wall is fixed.
+  const ContactLaw law(scene_.material.contact);
+  const double kn = law.normal_stiffness(), gn = law.normal_damping();
+  const double bottom_y = state_.walls.bottom_y;
+  double elastic = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const double delta = (bottom_y + p.rest_offset[k]) - p.y[k];
+    const double vn = -p.vy[k];
+    p.fy[k] += kn * delta + gn * p.mass[k] * vn;
+    bottom_viscous_[k - begin] = gn * p.mass[k] * vn * vn;
+    elastic += 0.5 * kn * delta * delta;
+  }
+  bottom_drive_power_ = drive_power;
+  bottom_elastic_ = elastic;
+  if (kick) kick_plates(begin, end);
+  if (next) drift_bottom_plate(pass + 1);
+  bottom_done_.pass.store(pass, std::memory_order_release);
+}
+
+void ShearCell::wait_for_pairs(std::size_t chunk, std::uint64_t pass) const { wait_for(pair_done_[chunk], pass); }
+
+void ShearCell::wait_for(const PairsDone& flag, std::uint64_t pass) {
+  for (int spins = 0; flag.pass.load(std::memory_order_acquire) != pass; ++spins) {
 #if defined(__x86_64__) || defined(__i386__)
     if (spins < 4096) {
       __builtin_ia32_pause();
@@ -264,9 +300,10 @@ void ShearCell::wait_for_pairs(std::size_t chunk, std::uint64_t pass) const {
   }
 }
 
-// The serial rest: the chunk sums in order, the plates, the wall coupling, the totals,
-// and with `kick_plates_too` the closing half kick of the plate disks.
-void ShearCell::finish_forces(Recording recording, bool kick_plates_too) {
+// The serial rest: the chunk sums in order, the top plate, its wall coupling, the totals
+// (with the bottom plate's sums, once bottom_plate() has done them), and with
+// `kick_plates_too` the closing half kick of the top plate's disks.
+void ShearCell::finish_forces(Recording recording, bool kick_plates_too, std::uint64_t pass) {
   auto& p = state_.particles;
   const std::size_t n = p.size();
   PairSums sums;
@@ -280,8 +317,9 @@ void ShearCell::finish_forces(Recording recording, bool kick_plates_too) {
   // Forces of the gouge on the plates, before the wall coupling is added.
   auto& w = state_.walls;
   auto& plate = state_.plate_sums;
-  double drive_power = 0;
-  for (std::size_t k = p.free_count; k < n; ++k) drive_power -= p.fx[k] * p.vx[k];
+  if (chunk_count() > 0) wait_for(bottom_done_, pass);  // no thread owns the bottom plate of no disks
+  double drive_power = bottom_drive_power_;
+  for (std::size_t k = p.top_begin(); k < n; ++k) drive_power -= p.fx[k] * p.vx[k];
   for (std::size_t k = p.top_begin(); k < n; ++k) {
     plate.tangential -= p.fx[k];
     plate.normal += p.fy[k];
@@ -293,15 +331,8 @@ void ShearCell::finish_forces(Recording recording, bool kick_plates_too) {
   const ContactLaw law(scene_.material.contact);
   const double kn = law.normal_stiffness(), gn = law.normal_damping();
   double viscous_power = sums.viscous_power;
-  plate_elastic_ = 0;
-  for (std::size_t k = p.bottom_begin(); k < p.top_begin(); ++k) {
-    const double delta = (w.bottom_y + p.rest_offset[k]) - p.y[k];
-    const double vn = -p.vy[k];  // bottom wall fixed
-    const double fb = kn * delta + gn * p.mass[k] * vn;
-    p.fy[k] += fb;
-    viscous_power += gn * p.mass[k] * vn * vn;
-    plate_elastic_ += 0.5 * kn * delta * delta;
-  }
+  for (const double v : bottom_viscous_) viscous_power += v;
+  plate_elastic_ = bottom_elastic_;
   w.top_force = 0;
   for (std::size_t k = p.top_begin(); k < n; ++k) {
     const double delta = p.y[k] - (w.top_y - p.rest_offset[k]);
@@ -315,7 +346,7 @@ void ShearCell::finish_forces(Recording recording, bool kick_plates_too) {
 
   if (recording != Recording::none) statistics_.elastic_energy += plate_elastic_;
   const double dt = scene_.integration.time_step;
-  if (kick_plates_too) kick_plates(p.free_count, n);
+  if (kick_plates_too) kick_plates(p.top_begin(), n);
   auto& t = state_.totals;
   t.frictional_dissipation += sums.friction;
   t.viscous_dissipation += viscous_power * dt;
@@ -419,7 +450,7 @@ void ShearCell::compute_forces(Recording recording) {
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   force_passes(false, false, force_evaluations_ + 1);
   ++force_evaluations_;
-  finish_forces(recording, false);
+  finish_forces(recording, false, force_evaluations_);
 }
 
 }  // namespace gouge::dem

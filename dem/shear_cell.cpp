@@ -43,7 +43,8 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
     closing_sums_[parity].resize(chunk_count());
   }
   pair_sums_.resize(chunk_count());
-  for (auto& m : moved_) m.resize(chunk_count());
+  for (auto& m : moved_) m.resize(chunk_count() + 1);
+  bottom_viscous_.resize(p.bottom_count);
   pair_done_.resize(chunk_count());
   prepare_pair_arrays();
 }
@@ -104,7 +105,7 @@ inline bool drift_disk(double& x, double& y, std::int32_t& image, double vx, dou
 // velocity imposed, no rotation, vertical motion free). The kinds are template
 // arguments so that every loop vectorises (as a run-time flag, one of them did not).
 template <bool Closing, bool Opening>
-void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
+void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass, ForceSpan forces) {
   auto& p = state_.particles;
   const double dt = scene_.integration.time_step, h = 0.5 * dt;
   const std::size_t free = p.free_count, all = p.size();
@@ -114,9 +115,10 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
   const double* inv_inertia = inv_inertia_.data();
   const double* mass = p.mass.data();
   const double* radius = p.radius.data();
-  const double* fx = p.fx.data();
-  const double* fy = p.fy.data();
-  const double* torque = p.torque.data();
+  const double* fx = forces.fx;  // at i - base
+  const double* fy = forces.fy;
+  const double* torque = forces.torque;
+  const std::size_t base = forces.first;
   const double* xb = list.x_at_build.data();
   const double* yb = list.y_at_build.data();
   double* vx = p.vx.data();
@@ -132,11 +134,11 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
   for (std::size_t i = begin; i < end; ++i) {
     const double s = h * inv_mass[i];
     const double ux = vx[i], uy = vy[i];
-    const double wx = Closing ? ux + s * fx[i] : ux, wy = Closing ? uy + s * fy[i] : uy;
+    const double wx = Closing ? ux + s * fx[i - base] : ux, wy = Closing ? uy + s * fy[i - base] : uy;
     if constexpr (Closing) closing += mass[i] * (ux * (ux + wx) + uy * (uy + wy));
-    const double zx = Opening ? wx + s * fx[i] : wx, zy = Opening ? wy + s * fy[i] : wy;
+    const double zx = Opening ? wx + s * fx[i - base] : wx, zy = Opening ? wy + s * fy[i - base] : wy;
     if constexpr (Opening) {
-      const double hx = wx - s * fx[i], hy = wy - s * fy[i];  // v_h recovered
+      const double hx = wx - s * fx[i - base], hy = wy - s * fy[i - base];  // v_h recovered
       opening += mass[i] * (hx * (wx + zx) + hy * (wy + zy));
     }
     vx[i] = zx;
@@ -148,15 +150,17 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
     for (std::size_t i = begin; i < end; ++i) {
       const double s = h * inv_inertia[i];
       const double w = spin[i];
-      const double v = Closing ? w + s * torque[i] : w;
+      const double v = Closing ? w + s * torque[i - base] : w;
       if constexpr (Closing) closing += mass[i] * radius[i] * radius[i] * w * (w + v);
-      const double z = Opening ? v + s * torque[i] : v;
-      if constexpr (Opening) opening += mass[i] * radius[i] * radius[i] * (v - s * torque[i]) * (v + z);
+      const double z = Opening ? v + s * torque[i - base] : v;
+      if constexpr (Opening) opening += mass[i] * radius[i] * radius[i] * (v - s * torque[i - base]) * (v + z);
       spin[i] = z;
     }
   }
   if constexpr (Opening) {
-    const std::size_t plates_begin = std::max(free, c * disk_chunk), plates_end = std::min(all, (c + 1) * disk_chunk);
+    // The bottom plate's disks are drift_bottom_plate()'s.
+    const std::size_t plates_end = std::min(all, (c + 1) * disk_chunk);
+    const std::size_t plates_begin = std::clamp(p.top_begin(), c * disk_chunk, plates_end);
     kick_plates(plates_begin, plates_end);
     for (std::size_t i = plates_begin; i < plates_end; ++i)
       rebuild |= drift_disk(x[i], y[i], image[i], vx[i], vy[i], dt, cell, list, xb[i], yb[i]);
@@ -165,14 +169,35 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass) {
   }
   if constexpr (Closing) closing_sums_[pass & 1][c] = closing;
 }
-template void ShearCell::sweep_chunk<true, false>(std::size_t, std::uint64_t);
-template void ShearCell::sweep_chunk<true, true>(std::size_t, std::uint64_t);
+template void ShearCell::sweep_chunk<true, false>(std::size_t, std::uint64_t, ForceSpan);
+template void ShearCell::sweep_chunk<true, true>(std::size_t, std::uint64_t, ForceSpan);
 
-void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) { sweep_chunk<false, true>(c, pass - 1); }
+void ShearCell::kick_and_drift_chunk(std::size_t c, std::uint64_t pass) {
+  sweep_chunk<false, true>(c, pass - 1, stored_forces(c * disk_chunk));
+}
 
 void ShearCell::kick_and_drift(std::uint64_t pass) {
   const ChunkRange run = thread_chunks();
   for (std::size_t c = run.begin; c < run.end; ++c) kick_and_drift_chunk(c, pass);
+  if (bottom_owner()) drift_bottom_plate(pass);
+}
+
+void ShearCell::drift_bottom_plate(std::uint64_t pass) {
+  auto& p = state_.particles;
+  const NeighborList& list = state_.list;
+  const double dt = scene_.integration.time_step;
+  const std::size_t begin = p.bottom_begin(), end = p.top_begin();
+  kick_plates(begin, end);
+  bool rebuild = false;
+  for (std::size_t i = begin; i < end; ++i)
+    rebuild |= drift_disk(p.x[i], p.y[i], p.image[i], p.vx[i], p.vy[i], dt, cell_, list, list.x_at_build[i],
+                          list.y_at_build[i]);
+  moved_[pass & 1][chunk_count()] = rebuild;
+}
+
+bool ShearCell::bottom_owner() const {
+  const ChunkRange run = thread_chunks();
+  return run.begin == 0 && run.end > 0;
 }
 
 ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
@@ -228,6 +253,10 @@ void ShearCell::prepare_pair_arrays() {
   if (list.builds == prepared_for_build_ && prepared_pairs_ == pairs && prepared_threads_ == threads_) return;
   const std::size_t n = state_.particles.size(), free = state_.particles.free_count;
   first_row_chunk_.resize(chunk_count());
+  bottom_rows_end_ = 0;  // past the last chunk of rows with a pair of a bottom plate disk
+  for (std::size_t d = free; d < state_.particles.top_begin(); ++d)
+    for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q)
+      bottom_rows_end_ = std::max<std::size_t>(bottom_rows_end_, list.first[list.incoming[q]] / disk_chunk + 1);
   // On one thread chunk c is gathered right after the pairs of its rows (the plates'
   // chunks after every pair): the ring must hold the pairs from the first row its free
   // disks need up to the end of its own rows. Plate disks read the plate arrays.
@@ -326,7 +355,7 @@ void ShearCell::advance(std::int64_t steps, Recording last_recording) {
       if (last) {
         evaluated = s + 1;
         try {
-          finish_forces(recording, true);
+          finish_forces(recording, true, pass);
           if (next)
             for (std::size_t c = state_.particles.free_count / disk_chunk; c < chunk_count(); ++c)
               kick_and_drift_chunk(c, pass + 1);
@@ -382,7 +411,8 @@ std::size_t ShearCell::memory_bytes() const {
          l.scratch_bytes() +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_, plate_fx_,
                         plate_fy_, plate_torque_,
-                        first_row_chunk_, opening_sums_[0], opening_sums_[1], closing_sums_[0], closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
+                        first_row_chunk_, bottom_viscous_, opening_sums_[0], opening_sums_[1], closing_sums_[0],
+                        closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

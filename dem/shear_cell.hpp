@@ -158,10 +158,24 @@ class ShearCell {
   // Disks are shared among threads in chunks of this many, and pairs by the rows of
   // a chunk's disks (the chunks are the same for every number of threads).
   static constexpr std::size_t disk_chunk = 64;
+  // Where a gather puts the forces of a run of disks and the kicks read them, at index
+  // disk - `first`: the disks' own arrays, or a buffer of one chunk when the forces are
+  // used at once and need not be kept (every step of advance() but its last, which saves
+  // their round trip to memory in a large cell).
+  struct ForceSpan {
+    double* fx;
+    double* fy;
+    double* torque;
+    std::size_t first;
+  };
+  ForceSpan stored_forces(std::size_t first) {
+    auto& p = state_.particles;
+    return {p.fx.data() + first, p.fy.data() + first, p.torque.data() + first, first};
+  }
   template <bool Rotation, bool Friction>
   PairSums pair_pass(std::size_t begin, std::size_t end);
   template <bool Rotation, bool Plates>
-  void gather_pass(std::size_t begin, std::size_t end, double body_viscosity);
+  void gather_pass(std::size_t begin, std::size_t end, double body_viscosity, ForceSpan out);
   // Called before the pair pass, so that the lists' history is still that before the step.
   void observe_contacts(bool list_contacts);
   void find_worst_overlap(std::size_t chunk);  // into pair_sums_[chunk]
@@ -170,8 +184,9 @@ class ShearCell {
   // With Closing the closing half kick of force evaluation `pass`, with Opening the
   // opening half kick of evaluation pass + 1 and the drift; both only for a chunk of
   // free disks.
+  // The free disks' forces are read from `forces` (which starts at the chunk's first disk).
   template <bool Closing, bool Opening>
-  void sweep_chunk(std::size_t chunk, std::uint64_t pass);
+  void sweep_chunk(std::size_t chunk, std::uint64_t pass, ForceSpan forces);
   // For force evaluation number `pass` (the opening kick uses the forces of pass - 1).
   void kick_and_drift(std::uint64_t pass);  // of the calling thread's run
   void kick_and_drift_chunk(std::size_t chunk, std::uint64_t pass);
@@ -188,7 +203,17 @@ class ShearCell {
   // force evaluation number `pass`.
   void force_passes(bool kick, bool next, std::uint64_t pass);
   void wait_for_pairs(std::size_t chunk, std::uint64_t pass) const;  // until pair_done_[chunk] is `pass`
-  void finish_forces(Recording recording, bool kick_plates_too);
+  // With `kick_plates_too` the closing half kick of the top plate (the bottom plate has
+  // had it in bottom_plate()).
+  void finish_forces(Recording recording, bool kick_plates_too, std::uint64_t pass);
+  // The bottom plate's disks, by the thread whose run starts at chunk 0 (bottom_owner()):
+  // its rows hold their pairs and read their positions, so their data stays in that
+  // core's cache. The gather, the wall coupling and the sums finish_forces adds, the
+  // closing half kick with `kick`, and with `next` the opening half kick and drift of
+  // evaluation pass + 1; then bottom_done_ is `pass`.
+  void bottom_plate(bool kick, bool next, std::uint64_t pass);
+  void drift_bottom_plate(std::uint64_t pass);  // the opening half kick and drift of evaluation `pass`
+  bool bottom_owner() const;  // within the enclosing parallel region
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
   // After a build or a change of the thread count: the per-pair arrays (the ring's size
   // from the rows each chunk's gather reads) and first_row_chunk_.
@@ -227,7 +252,8 @@ class ShearCell {
   // one step's sums while the force pass writes the next one's.
   std::vector<double> opening_sums_[2], closing_sums_[2];
   std::vector<PairSums> pair_sums_;       // per chunk of pairs
-  // Per chunk of disks: some disk moved too far; by parity of the evaluation, like the sums.
+  // Per chunk of disks, and last for the bottom plate: some disk moved too far; by parity
+  // of the evaluation, like the sums.
   std::vector<char> moved_[2];
   // Per chunk, the lowest chunk whose rows hold a pair of one of its disks (a pair
   // (i, d) lies in the row of i < d, so it is at most the chunk itself).
@@ -247,6 +273,15 @@ class ShearCell {
     }
   };
   std::vector<PairsDone> pair_done_;
+  // The bottom plate: the force evaluation whose forces and sums bottom_plate() has done,
+  // the rows' chunks [0, bottom_rows_end_) that hold its pairs, and its sums: the drive's
+  // power and the couplings' elastic energy, and per disk the coupling's viscous power
+  // (added by finish_forces in disk order, as one thread would).
+  PairsDone bottom_done_;
+  static void wait_for(const PairsDone& flag, std::uint64_t pass);  // until flag.pass is `pass`
+  std::size_t bottom_rows_end_ = 0;
+  double bottom_drive_power_ = 0, bottom_elastic_ = 0;
+  std::vector<double> bottom_viscous_;
   std::uint64_t force_evaluations_ = 0;
 };
 
