@@ -138,6 +138,10 @@ class ShearCell {
   // the last step that listed contacts with kinematics on; 0 for a disk without contacts.
   const std::vector<double>& mean_cosserat_rotation() const { return mean_cosserat_; }
 
+  // Disks are shared among threads in chunks of this many, and pairs by the rows of
+  // a chunk's disks (the chunks are the same for every number of threads).
+  static constexpr std::size_t disk_chunk = 64;
+
   const CellState& state() const { return state_; }
   CellState& state() { return state_; }
   const SceneParameters& scene() const { return scene_; }
@@ -155,9 +159,6 @@ class ShearCell {
     double worst_overlap = 0;            // when exceeded: the worst pair of the chunk's rows
     std::uint32_t worst_i = 0, worst_j = 0;
   };
-  // Disks are shared among threads in chunks of this many, and pairs by the rows of
-  // a chunk's disks (the chunks are the same for every number of threads).
-  static constexpr std::size_t disk_chunk = 64;
   // Where a gather puts the forces of a run of disks and the kicks read them, at index
   // disk - `first`: the disks' own arrays, or a buffer of one chunk when the forces are
   // used at once and need not be kept (every step of advance() but its last, which saves

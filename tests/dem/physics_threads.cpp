@@ -3,6 +3,7 @@
 // threads, through compression, relaxation, shear, list rebuilds and recorded samples.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "dem/protocol.hpp"
@@ -67,6 +68,39 @@ TEST(Threads, MoreThreadsThanChunksGiveTheSameSteps) {
   ASSERT_GT(a.contacts().size(), 100u);
   for (std::size_t k = 0; k < a.contacts().size(); ++k)
     EXPECT_TRUE(same_bits(a.contacts()[k].normal_force, b.contacts()[k].normal_force)) << k;
+}
+
+// The bottom plate is gathered and moved by the thread whose run starts at chunk 0, after
+// waiting for its pairs in rows beyond that run. A wide, low cell puts the bottom
+// layer in several chunks; on 8 threads the first run is one chunk, so the wait matters.
+TEST(Threads, BottomPlateWithRowsBeyondTheFirstRunGivesTheSameSteps) {
+  SceneParameters scene = test_scenes::small_scene(0.01, true);
+  scene.cell.disk_count = 640;
+  scene.cell.length = 200;
+  scene.protocol.compression_time = 1500;
+  scene.protocol.relaxation_max_time = 100;
+  Protocol run(scene);
+  while (!run.finished()) run.advance(5000);
+  const CellState& state = run.cell().state();
+  const Particles& p = state.particles;
+  std::size_t last_row = 0;
+  for (std::size_t k = 0; k < state.list.pair_count(); ++k)
+    if (state.list.partner[k] >= p.bottom_begin() && state.list.partner[k] < p.top_begin())
+      last_row = std::max<std::size_t>(last_row, state.list.first[k]);
+  const std::size_t chunks = (p.size() + ShearCell::disk_chunk - 1) / ShearCell::disk_chunk;
+  ASSERT_GE(last_row, ShearCell::disk_chunk) << "the bottom plate's rows lie in chunk 0 alone";
+  ASSERT_LT(chunks, 2 * 8u) << "the first of 8 threads' runs holds more than one chunk";
+
+  ShearCell a(scene, state), b(scene, state);
+  for (ShearCell* c : {&a, &b}) c->set_drive_velocity(50 * scene.loading.shear_velocity);
+  b.set_threads(8);
+  for (int s = 0; s < 6; ++s) {
+    a.advance(50, Recording::statistics);
+    b.advance(50, Recording::statistics);
+  }
+  expect_same_state(a.state(), b.state(), "8 threads");
+  EXPECT_TRUE(same_bits(a.state().totals.viscous_dissipation, b.state().totals.viscous_dissipation));
+  EXPECT_TRUE(same_bits(a.state().totals.drive_work, b.state().totals.drive_work));
 }
 
 // ShearCell::advance fuses each step's closing kick with the next step's opening kick
