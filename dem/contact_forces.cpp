@@ -193,9 +193,9 @@ void ShearCell::gather_pass(std::size_t begin, std::size_t end, double body_visc
 // because its pairs lie in that thread's rows and those rows read its positions. The
 // plates' chunks (the last free disks and the top plate) need rows from everywhere: the
 // last thread gathers them once every pair is done, and then runs finish_forces
-// (advance()), which waits for the bottom plate's sums. No barrier is needed: a chunk's disks change only after
-// every pair that reads them has been computed. A disk sums the same pairs in the
-// same order whoever gathers it, so the result is that of one thread.
+// (advance()), which waits for the bottom plate's sums. No barrier is needed: a chunk's
+// disks change only after every pair that reads them has been computed. A disk sums the
+// same pairs in the same order whoever gathers it, so the result is that of one thread.
 void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
   const auto& p = state_.particles;
   const std::size_t n = p.size();

@@ -16,19 +16,22 @@ namespace {
 using test_scenes::expect_same_state;
 using test_scenes::same_bits;
 
-Protocol run_on(int threads) {
-  // 1200 disks: 20 chunks of 64, so that two and three threads split the work and some
-  // gathers wait for another thread's rows.
+// The protocol of a small scene with `disks` disks in a cell of length L, run to its end.
+Protocol run_to_end(int disks, double length, double compression_time, int threads) {
   SceneParameters scene = test_scenes::small_scene(0.01, true);
-  scene.cell.disk_count = 1200;
-  scene.cell.length = 60;
-  scene.protocol.compression_time = 150;
+  scene.cell.disk_count = disks;
+  scene.cell.length = length;
+  scene.protocol.compression_time = compression_time;
   scene.protocol.relaxation_max_time = 100;
   Protocol run(scene);
   run.set_threads(threads);
   while (!run.finished()) run.advance(5000);
   return run;
 }
+
+// 1200 disks: 20 chunks of 64, so that two and three threads split the work and some
+// gathers wait for another thread's rows.
+Protocol run_on(int threads) { return run_to_end(1200, 60, 150, threads); }
 
 TEST(Threads, RunIsBitIdenticalOnOneTwoAndThreeThreads) {
   const Protocol one = run_on(1);
@@ -74,13 +77,8 @@ TEST(Threads, MoreThreadsThanChunksGiveTheSameSteps) {
 // waiting for its pairs in rows beyond that run. A wide, low cell puts the bottom
 // layer in several chunks; on 8 threads the first run is one chunk, so the wait matters.
 TEST(Threads, BottomPlateWithRowsBeyondTheFirstRunGivesTheSameSteps) {
-  SceneParameters scene = test_scenes::small_scene(0.01, true);
-  scene.cell.disk_count = 640;
-  scene.cell.length = 200;
-  scene.protocol.compression_time = 1500;
-  scene.protocol.relaxation_max_time = 100;
-  Protocol run(scene);
-  while (!run.finished()) run.advance(5000);
+  const Protocol run = run_to_end(640, 200, 1500, 1);  // a longer compression: the cell is 10 x wider
+  const SceneParameters& scene = run.cell().scene();
   const CellState& state = run.cell().state();
   const Particles& p = state.particles;
   std::size_t last_row = 0;
