@@ -159,7 +159,8 @@ double core_round_trip_ns() {
         pong.store(i, std::memory_order_release);
       }
     });
-    // Both threads spinning: the first handoffs wait for the other thread to start.
+    // Both sides spin (no yield, which would add a system call to each trip). The other
+    // thread's start-up falls into the first trip, a few microseconds of 20 000 trips.
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = base + 1; i <= base + trips; ++i) {
       ping.store(i, std::memory_order_release);

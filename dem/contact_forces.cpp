@@ -250,7 +250,7 @@ void ShearCell::force_passes(bool kick, bool next, std::uint64_t pass) {
       for (std::size_t r = first_row_chunk_[c]; r < run.begin; ++r) wait_for_pairs(r, pass);
       gather_and_kick(c);
     }
-  if (run.begin == 0) {
+  if (bottom_owner()) {
     for (std::size_t r = run.end; r < bottom_rows_end_; ++r) wait_for_pairs(r, pass);
     bottom_plate(kick, next, pass);
   }

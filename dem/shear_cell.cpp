@@ -161,9 +161,7 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass, ForceSpan forces)
     // The bottom plate's disks are drift_bottom_plate()'s.
     const std::size_t plates_end = std::min(all, (c + 1) * disk_chunk);
     const std::size_t plates_begin = std::clamp(p.top_begin(), c * disk_chunk, plates_end);
-    kick_plates(plates_begin, plates_end);
-    for (std::size_t i = plates_begin; i < plates_end; ++i)
-      rebuild |= drift_disk(x[i], y[i], image[i], vx[i], vy[i], dt, cell, list, xb[i], yb[i]);
+    rebuild |= kick_and_drift_plates(plates_begin, plates_end);
     opening_sums_[(pass + 1) & 1][c] = opening;
     moved_[(pass + 1) & 1][c] = rebuild != 0;
   }
@@ -183,16 +181,20 @@ void ShearCell::kick_and_drift(std::uint64_t pass) {
 }
 
 void ShearCell::drift_bottom_plate(std::uint64_t pass) {
+  const auto& p = state_.particles;
+  moved_[pass & 1][chunk_count()] = kick_and_drift_plates(p.bottom_begin(), p.top_begin());
+}
+
+bool ShearCell::kick_and_drift_plates(std::size_t begin, std::size_t end) {
   auto& p = state_.particles;
   const NeighborList& list = state_.list;
   const double dt = scene_.integration.time_step;
-  const std::size_t begin = p.bottom_begin(), end = p.top_begin();
   kick_plates(begin, end);
   bool rebuild = false;
   for (std::size_t i = begin; i < end; ++i)
     rebuild |= drift_disk(p.x[i], p.y[i], p.image[i], p.vx[i], p.vy[i], dt, cell_, list, list.x_at_build[i],
                           list.y_at_build[i]);
-  moved_[pass & 1][chunk_count()] = rebuild;
+  return rebuild;
 }
 
 bool ShearCell::bottom_owner() const {

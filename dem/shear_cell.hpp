@@ -98,8 +98,8 @@ class ShearCell {
   // kick, the next step's opening half kick and its drift done chunk by chunk in the
   // force pass, while the chunk is in the cache (docs/performance.md, "Several steps at
   // once"). If a step before the last fails (InstabilityError from its forces), the
-  // free disks have had their next half kick and drift; the diagnosis is that of the
-  // failing step.
+  // free disks have had their next half kick and drift, and their stored forces are an
+  // earlier step's; the diagnosis is that of the failing step.
   void advance(std::int64_t steps, Recording last_recording = Recording::none);
 
   // The force half of a step: forces for the current positions and (half-step)
@@ -214,6 +214,8 @@ class ShearCell {
   // evaluation pass + 1; then bottom_done_ is `pass`.
   void bottom_plate(bool kick, bool next, std::uint64_t pass);
   void drift_bottom_plate(std::uint64_t pass);  // the opening half kick and drift of evaluation `pass`
+  // The opening half kick and drift of plate disks [begin, end); true when one moved too far.
+  bool kick_and_drift_plates(std::size_t begin, std::size_t end);
   bool bottom_owner() const;  // within the enclosing parallel region
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
   // After a build or a change of the thread count: the per-pair arrays (the ring's size
@@ -279,10 +281,10 @@ class ShearCell {
   // power and the couplings' elastic energy, and per disk the coupling's viscous power
   // (added by finish_forces in disk order, as one thread would).
   PairsDone bottom_done_;
-  static void wait_for(const PairsDone& flag, std::uint64_t pass);  // until flag.pass is `pass`
   std::size_t bottom_rows_end_ = 0;
   double bottom_drive_power_ = 0, bottom_elastic_ = 0;
   std::vector<double> bottom_viscous_;
+  static void wait_for(const PairsDone& flag, std::uint64_t pass);  // until flag.pass is `pass`
   std::uint64_t force_evaluations_ = 0;
 };
 
