@@ -9,7 +9,7 @@
 // usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
 //                        [--friction MU] [--no-rotation] [--no-kinematics]
 //                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
-//                        [--shear-velocity V]
+//                        [--shear-velocity V] [--two-cells | --variants]
 // --skin D: a fixed skin D instead of the adaptive one (which starts at 0.1).
 // --shear-velocity V: v0 of the timed shear (5e-4 unless given; the paper's is 1e-6).
 // --threads T1,T2,...: the thread counts take turns, one block each per round, and the
@@ -17,6 +17,8 @@
 // --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
 // throughput of two independent copies of the cell stepped at once, against one alone;
 // and core_round_trip_ns, a cache line's trip to another core and back.
+// --variants: the full scene, frictionless, non-rotating and both, on copies of the same
+// prepared packing, in turns (variants below): the savings on equal contacts.
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
 // settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
@@ -207,6 +209,71 @@ int two_cells(const ShearCell& prepared, long steps, int repeats) {
   return 0;
 }
 
+// The savings of the lighter scenes on equal contacts: copies of one prepared cell
+// (prepared with the scene's μ and rotation), one per variant, sheared by the engine
+// alone (statistics recorded every 1000 steps) in turns, one block each per round, so
+// that every variant sees the same state of the machine. A frictionless or non-rotating
+// scene prepared on its own packs differently (denser, more pairs per disk) and so costs
+// what its packing asks; here only the engine's work per contact differs at the start.
+// Prints per variant the median ns per particle-step, its ratio to the full scene (the
+// median of the rounds' ratios), and the listed pairs per disk, the timed steps per
+// list build and the skin at the end.
+int variants(const ShearCell& prepared, long steps, int repeats) {
+  struct Variant {
+    const char* name;
+    bool friction, rotation;
+  };
+  const Variant list[] = {{"full", true, true},
+                          {"frictionless", false, true},
+                          {"non_rotating", true, false},
+                          {"frictionless_non_rotating", false, false}};
+  std::vector<ShearCell> cells;
+  cells.reserve(std::size(list));
+  for (const Variant& v : list) {
+    SceneParameters scene = prepared.scene();
+    CellState state = prepared.state();
+    if (!v.friction) {
+      scene.material.contact.friction = 0;
+      std::fill(state.list.tangential_displacement.begin(), state.list.tangential_displacement.end(), 0.0);
+    }
+    if (!v.rotation) {
+      scene.material.rotation = false;
+      std::fill(state.particles.spin.begin(), state.particles.spin.end(), 0.0);
+    }
+    cells.emplace_back(scene, std::move(state));
+  }
+  auto block = [steps](ShearCell& cell) {
+    for (long s = 0; s < steps; s += 1000) cell.advance(std::min(1000L, steps - s), Recording::statistics);
+  };
+  for (ShearCell& c : cells) block(c);
+  std::vector<std::uint64_t> builds_before;
+  for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
+  const double particle_steps = static_cast<double>(steps) * static_cast<double>(prepared.state().particles.size());
+  std::vector<std::vector<double>> ns(cells.size());
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t v = 0; v < cells.size(); ++v) {
+      const auto t0 = std::chrono::steady_clock::now();
+      block(cells[v]);
+      const auto t1 = std::chrono::steady_clock::now();
+      ns[v].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
+    }
+  std::printf("particles %zu\n", prepared.state().particles.size());
+  for (std::size_t v = 0; v < cells.size(); ++v) {
+    std::vector<double> ratio;
+    for (int r = 0; r < repeats; ++r) ratio.push_back(ns[v][r] / ns[0][r]);
+    const auto& st = cells[v].state();
+    std::printf("ns_per_particle_step_%s %.2f\n", list[v].name, median(ns[v]));
+    std::printf("ratio_to_full_%s %.3f\n", list[v].name, median(ratio));
+    std::printf("list_pairs_per_disk_%s %.2f\n", list[v].name,
+                static_cast<double>(st.list.pair_count()) / static_cast<double>(st.particles.size()));
+    const auto builds = std::max<std::uint64_t>(1, st.list.builds - builds_before[v]);
+    std::printf("timed_steps_per_build_%s %.0f\n", list[v].name,
+                static_cast<double>(steps) * repeats / static_cast<double>(builds));
+    std::printf("verlet_skin_%s %.4g\n", list[v].name, st.list.skin);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -215,7 +282,7 @@ int main(int argc, char** argv) {
   double skin = -1;
   double length = 80, friction = 0.5, shear_velocity = 5e-4;
   long steps = 20000;
-  bool rotation = true, length_given = false, kinematics = true, two = false;
+  bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -251,6 +318,7 @@ int main(int argc, char** argv) {
     else if (a == "--shear-velocity") shear_velocity = std::atof(next());
     else if (a == "--tile") tile = std::atoi(next());
     else if (a == "--two-cells") two = true;
+    else if (a == "--variants") variants_only = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -271,6 +339,7 @@ int main(int argc, char** argv) {
   while (run.stage() != Stage::shear) run.advance(10000);
   run.set_threads(threads.front());
   if (two) return two_cells(run.cell(), steps, repeats);
+  if (variants_only) return variants(run.cell(), steps, repeats);
   if (tile > 0) return tiled(run, scene, tile, threads, steps, repeats);
   auto advance = [&](long count) {
     run.advance(count);

@@ -16,15 +16,19 @@ void LinkedCells::build(const std::vector<double>& x, const std::vector<double>&
 
   const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
   start_.assign(cells + 1, 0);
-  std::vector<std::uint32_t> cell_of(count);
+  cell_of_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    cell_of[i] = static_cast<std::uint32_t>(cell_y(y[i]) * nx_ + cell_x(x[i]));
-    ++start_[cell_of[i] + 1];
+    cell_of_[i] = static_cast<std::uint32_t>(cell_y(y[i]) * nx_ + cell_x(x[i]));
+    ++start_[cell_of_[i] + 1];
   }
-  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  max_per_cell_ = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    max_per_cell_ = std::max<std::size_t>(max_per_cell_, start_[c + 1]);
+    start_[c + 1] += start_[c];
+  }
   sorted_.resize(count);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < count; ++i) sorted_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < count; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 int LinkedCells::cell_x(double x) const {

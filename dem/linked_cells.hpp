@@ -2,6 +2,8 @@
 // Linked-cell grid over the shear cell (periodic in x, bounded in y), built by a
 // counting sort so that the disks of one cell are contiguous. Used to build the
 // Verlet list.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,33 +20,33 @@ class LinkedCells {
   int ny() const { return ny_; }
   int cell_x(double x) const;
   int cell_y(double y) const;
+  // The most points for_each_near_cell can pass for one point: nine times the fullest cell.
+  std::size_t max_near() const { return 9 * max_per_cell_; }
 
-  // Calls f(j) for every binned point j in the cells adjacent to (cx, cy), including
-  // it; periodic in x without visiting a cell twice when there are fewer than three
-  // columns.
+  // Calls f(first, last) with the binned points [first, last) of each cell adjacent to
+  // that of point i (binned by the last build), its own included: periodic in x without
+  // visiting a cell twice when there are fewer than three columns. Each cell's points
+  // are in ascending order.
   template <class F>
-  void for_each_near(int cx, int cy, F&& f) const {
-    int columns[3];
-    int column_count = 0;
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int c = ((cx + dx) % nx_ + nx_) % nx_;
-      bool seen = false;
-      for (int k = 0; k < column_count; ++k) seen = seen || columns[k] == c;
-      if (!seen) columns[column_count++] = c;
-    }
-    for (int k = 0; k < column_count; ++k) {
-      for (int cyy = cy - 1; cyy <= cy + 1; ++cyy) {
-        if (cyy < 0 || cyy >= ny_) continue;
-        const int cell = cyy * nx_ + columns[k];
-        for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) f(sorted_[s]);
+  void for_each_near_cell(std::size_t i, F&& f) const {
+    const int cell = static_cast<int>(cell_of_[i]);
+    const int cy = cell / nx_, cx = cell - cy * nx_;
+    int columns[3] = {cx, 0, 0};
+    int column_count = 1;
+    if (nx_ > 1) columns[column_count++] = cx == 0 ? nx_ - 1 : cx - 1;
+    if (nx_ > 2) columns[column_count++] = cx == nx_ - 1 ? 0 : cx + 1;
+    for (int k = 0; k < column_count; ++k)
+      for (int cyy = std::max(cy - 1, 0); cyy <= std::min(cy + 1, ny_ - 1); ++cyy) {
+        const int c = cyy * nx_ + columns[k];
+        f(sorted_.data() + start_[c], sorted_.data() + start_[c + 1]);
       }
-    }
   }
 
  private:
   int nx_ = 1, ny_ = 1;
+  std::size_t max_per_cell_ = 0;
   double cell_width_ = 1, cell_height_ = 1, y_min_ = 0;
-  std::vector<std::uint32_t> start_, sorted_;
+  std::vector<std::uint32_t> start_, sorted_, cell_of_;
 };
 
 }  // namespace gouge::dem

@@ -20,6 +20,9 @@ void NeighborList::start_build(const Particles& p, const PeriodicCell& cell) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]))
       throw std::runtime_error("disk " + std::to_string(i) + " has a non-finite position (x = " +
                                std::to_string(p.x[i]) + ", y = " + std::to_string(p.y[i]) + ")");
+    if ((p.kind[i] == DiskKind::free) != (i < p.free_count))
+      throw std::logic_error("disk " + std::to_string(i) + " is out of order: free disks come first (free_count " +
+                             std::to_string(p.free_count) + ")");
     y_min = i == 0 ? p.y[i] : std::min(y_min, p.y[i]);
     y_max = i == 0 ? p.y[i] : std::max(y_max, p.y[i]);
     r_max = std::max(r_max, p.radius[i]);
@@ -35,7 +38,9 @@ void NeighborList::build_rows(const Particles& p, const PeriodicCell& cell) {
 }
 
 // The rows of the block's disks, with the history of the pairs the old list held: both
-// rows are sorted by partner, so a merge finds them.
+// rows are sorted by partner, so a merge finds them. The candidates of a disk (about 20,
+// from the cells around it) are copied into one array and tested in a loop without
+// branches, which vectorises; the row is then compacted from the flags.
 void NeighborList::build_block(std::size_t block, const Particles& p, const PeriodicCell& cell) {
   const std::size_t n = p.size();
   const bool have_old = offsets.size() == n + 1;
@@ -43,33 +48,63 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
   out.row_end.clear();
   out.partner.clear();
   out.history.clear();
-  out.within_half_skin = 0;
-  std::vector<std::uint32_t>& row = out.near;
+  std::uint64_t within_half_skin = 0;
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+  const double* radius = p.radius.data();
+  const std::size_t free = p.free_count;
+  const double half_skin = 0.5 * skin;
+  if (out.near.size() < grid_.max_near()) {
+    out.near.resize(grid_.max_near());
+    out.keep.resize(grid_.max_near());
+  }
+  std::uint32_t* near = out.near.data();
+  std::uint32_t* keep = out.keep.data();
   for (std::size_t i = block * row_block; i < std::min(n, (block + 1) * row_block); ++i) {
-    row.clear();
-    const bool i_plate = p.kind[i] != DiskKind::free;
-    grid_.for_each_near(grid_.cell_x(p.x[i]), grid_.cell_y(p.y[i]), [&](std::uint32_t j) {
-      if (j <= i) return;
-      if (i_plate && p.kind[j] != DiskKind::free) return;
-      const double dx = cell.minimum_image(p.x[j] - p.x[i]);
-      const double dy = p.y[j] - p.y[i];
-      const double contact = p.radius[i] + p.radius[j], reach = contact + skin, half = contact + 0.5 * skin;
-      const double r2 = dx * dx + dy * dy;
-      if (r2 < reach * reach) row.push_back(j);
-      out.within_half_skin += r2 < half * half;
+    std::size_t m = 0;
+    grid_.for_each_near_cell(i, [&](const std::uint32_t* a, const std::uint32_t* b) {
+      while (a != b) near[m++] = *a++;  // a cell holds two or three: no call of memmove
     });
-    std::sort(row.begin(), row.end());
+    // Pairs of two plate disks are not listed: as the plates' disks come after the free
+    // ones (checked by start_build), a plate disk's row is empty.
+    const std::uint32_t i_free = i < free;
+    const auto self = static_cast<std::uint32_t>(i);
+    const double xi = x[i], yi = y[i], ri = radius[i];
+    std::uint64_t within = 0;
+#pragma omp simd reduction(+ : within)
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t j = near[q];
+      const double dx = cell.minimum_image(x[j] - xi);
+      const double dy = y[j] - yi;
+      const double contact = ri + radius[j], reach = contact + skin, half = contact + half_skin;
+      const double r2 = dx * dx + dy * dy;
+      const std::uint32_t eligible = (j > self) & i_free;
+      keep[q] = eligible & (r2 < reach * reach);
+      within += eligible & (r2 < half * half);
+    }
+    within_half_skin += within;
+    std::size_t count = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      near[count] = near[q];
+      count += keep[q];
+    }
+    std::sort(near, near + count);
 
     std::uint32_t k_old = have_old ? offsets[i] : 0;
     const std::uint32_t k_old_end = have_old ? offsets[i + 1] : 0;
-    for (const std::uint32_t j : row) {
+    const std::size_t row_begin = out.partner.size();
+    out.partner.resize(row_begin + count);
+    out.history.resize(row_begin + count);
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::uint32_t j = near[q];
       while (k_old < k_old_end && partner[k_old] < j) ++k_old;
       const bool kept = k_old < k_old_end && partner[k_old] == j;
-      out.partner.push_back(j);
-      out.history.push_back(kept ? tangential_displacement[k_old] : 0.0);
+      out.partner[row_begin + q] = j;
+      out.history[row_begin + q] = kept ? tangential_displacement[k_old] : 0.0;
     }
     out.row_end.push_back(static_cast<std::uint32_t>(out.partner.size()));
   }
+  out.within_half_skin = within_half_skin;
 }
 
 void NeighborList::finish_build(const Particles& p) {
@@ -100,7 +135,8 @@ void NeighborList::finish_build(const Particles& p) {
 std::size_t NeighborList::scratch_bytes() const {
   std::size_t bytes = blocks_.capacity() * sizeof(RowBlock);
   for (const RowBlock& b : blocks_)
-    bytes += (b.row_end.capacity() + b.partner.capacity() + b.near.capacity()) * sizeof(std::uint32_t) +
+    bytes += (b.row_end.capacity() + b.partner.capacity() + b.near.capacity() + b.keep.capacity()) *
+                 sizeof(std::uint32_t) +
              b.history.capacity() * sizeof(double);
   return bytes;
 }

@@ -81,7 +81,8 @@ struct NeighborList {
     std::vector<std::uint32_t> row_end;  // per disk of the block, its end in `partner`
     std::vector<std::uint32_t> partner;
     std::vector<double> history;
-    std::vector<std::uint32_t> near;  // one row's candidates
+    std::vector<std::uint32_t> near;  // one row's candidates, then its pairs
+    std::vector<std::uint32_t> keep;  // per candidate: 1 if listed
     std::uint64_t within_half_skin = 0;
   };
   void build_block(std::size_t block, const Particles& p, const PeriodicCell& cell);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite; then builds the
-# unit tests with AddressSanitizer + UBSan (build-asan/) and runs them there.
+# unit tests with AddressSanitizer + UBSan (build-asan/) and runs the fast and the
+# threads tests there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -12,5 +13,8 @@ if [ ! -f build-asan/CMakeCache.txt ]; then
     -DGOUGE_WITH_CONTINUUM=OFF -DGOUGE_WITH_BENCHMARKS=OFF
 fi
 cmake --build build-asan -j"$(nproc)"
-(cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j2 -L fast --timeout 900)
+# The fast tests, and the threads tests: their per-chunk flags and shared arrays are
+# where an out-of-range index or a race on a buffer would hide.
+(cd build-asan && export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 &&
+  ctest --output-on-failure -j2 -L fast --timeout 900 &&
+  ctest --output-on-failure -j2 -R '^Threads[.]' --timeout 900)

@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "dem/neighbor_list.hpp"
@@ -164,6 +165,23 @@ TEST(NeighborList, NeedsRebuildAtHalfTheSkin) {
   p.y[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(list.needs_rebuild(p, cell));
   EXPECT_THROW(list.build(p, cell), std::runtime_error);
+}
+
+// The build leaves the rows of plate disks empty because they come after the free ones;
+// a state that breaks that order is refused, not listed wrongly.
+TEST(NeighborList, RefusesPlateDisksBeforeFreeOnes) {
+  const PeriodicCell cell{20};
+  Particles p;
+  p.add(5, 5, 1, 1, DiskKind::bottom_plate);
+  p.add(6.5, 5, 1, 1, DiskKind::free);
+  p.free_count = 1;
+  NeighborList list;
+  try {
+    list.build(p, cell);
+    FAIL() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("disk 0 is out of order"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
