@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/scene_prm.hpp"
 
 extern char** environ;

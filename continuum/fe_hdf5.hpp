@@ -1,6 +1,7 @@
-// fe.h5 writer (layout in docs/data-format-fe.md). Plain HDF5 C API, called
-// on one rank; the whole file is rewritten at each checkpoint so that it
-// always holds the last converged state.
+// fe.h5 writer (layout in docs/data-format-fe.md), over the project's HDF5
+// layer (io/hdf5_file.hpp), called on one rank; the whole file is rewritten
+// atomically at each checkpoint so that it always holds the last converged
+// state.
 #pragma once
 
 #include "continuum/shear_layer.hpp"

@@ -24,8 +24,8 @@ if(GOUGE_NATIVE)
 endif()
 
 # Output at the edges: HDF5 run files and checkpoints, VTK snapshots.
-add_library(gouge_dem_io io/hdf5_file.cpp io/run_file.cpp)
-target_link_libraries(gouge_dem_io PUBLIC gouge_dem HDF5::HDF5 MPI::MPI_C PRIVATE gouge_warnings)
+add_library(gouge_dem_io io/run_file.cpp)
+target_link_libraries(gouge_dem_io PUBLIC gouge_dem gouge_hdf5 PRIVATE gouge_warnings)
 if(GOUGE_WITH_VTK)
   target_sources(gouge_dem_io PRIVATE io/vtk_snapshot.cpp)
   target_link_libraries(gouge_dem_io PRIVATE ${VTK_LIBRARIES})

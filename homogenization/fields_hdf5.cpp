@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace gouge::homogenization {
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
 
 namespace gouge::homogenization {

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace gouge::io {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "dem/critical_state.hpp"
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/protocol.hpp"
 #include "dem/snapshot.hpp"
 

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace gouge::io {
 namespace {

@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "cli_helpers.hpp"
-#include "dem/io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/scene_prm.hpp"
 
 namespace gouge::testing {
@@ -23,6 +23,8 @@ TEST(Hdf5, DatasetsAndAttributesRoundTrip) {
     g.set_attribute("x", 0.125);
     g.set_attribute("n", std::int64_t{-7});
     g.set_attribute("s", std::string("critical state"));
+    g.write_string("text", "line 1\nline 2");
+    g.write_string("empty", "");
   }
   const auto f = io::open_file_read(dir / "a.h5");
   ASSERT_TRUE(f.exists("a/b/d"));
@@ -33,6 +35,10 @@ TEST(Hdf5, DatasetsAndAttributesRoundTrip) {
   EXPECT_EQ(g.attribute_double("x"), 0.125);
   EXPECT_EQ(g.attribute_int("n"), -7);
   EXPECT_EQ(g.attribute_string("s"), "critical state");
+  EXPECT_EQ(g.read_string("text"), "line 1\nline 2");
+  EXPECT_EQ(g.read_string("empty"), "");
+  EXPECT_EQ(g.extents("d"), (std::vector<std::size_t>{4}));
+  EXPECT_EQ(g.extents("pairs"), (std::vector<std::size_t>{3, 2}));
 }
 
 TEST(Hdf5, MissingObjectsGiveErrorsNamingThem) {

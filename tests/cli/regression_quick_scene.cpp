@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "cli_helpers.hpp"
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
 #include "dem/io/scene_prm.hpp"
 

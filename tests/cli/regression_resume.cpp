@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_helpers.hpp"
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
 
 namespace gouge::testing {

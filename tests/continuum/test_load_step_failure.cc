@@ -48,6 +48,7 @@ TEST(LoadStepFailure, StopsWithLastConvergedStateWritten)
     {
       const std::string file = p.output_directory + "/fe.h5";
       ASSERT_TRUE(std::filesystem::exists(file));
+      EXPECT_FALSE(std::filesystem::exists(file + ".partial")); // renamed over fe.h5
       EXPECT_EQ(read_fe_status(file).rfind("stopped: load step from top displacement 0", 0), 0u) << read_fe_status(file);
       const auto ux = read_fe_load_steps(file, "top_displacement_x");
       ASSERT_EQ(ux.size(), 1u);

@@ -7,7 +7,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
 #include "dem/protocol.hpp"
 #include "homogenization/cg_command.hpp"

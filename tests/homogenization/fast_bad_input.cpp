@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cg_helpers.hpp"
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "homogenization/coarse_grain.hpp"
 
 namespace gouge::testing {

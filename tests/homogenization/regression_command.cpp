@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "cg_helpers.hpp"
-#include "dem/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "homogenization/fields.hpp"
 
 namespace gouge::testing {

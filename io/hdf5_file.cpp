@@ -1,4 +1,4 @@
-#include "hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -125,6 +125,52 @@ std::vector<T> Hdf5Object::read(const std::string& name) const {
   return data;
 }
 
+std::vector<std::size_t> Hdf5Object::extents(const std::string& name) const {
+  const std::string w = where_ + ":" + name;
+  Hdf5Object set(check(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), "open dataset", w), H5Dclose, w);
+  Hdf5Object space(check(H5Dget_space(set.id()), "get dataspace", w), H5Sclose, w);
+  hsize_t dims[H5S_MAX_RANK];
+  const int rank = H5Sget_simple_extent_dims(space.id(), dims, nullptr);
+  if (rank < 0) fail("get extents", w);
+  return {dims, dims + rank};
+}
+
+namespace {
+// A fixed-length, NUL-terminated string type for `value`.
+Hdf5Object string_type(const std::string& value, const std::string& where) {
+  Hdf5Object type(check(H5Tcopy(H5T_C_S1), "copy string type", where), H5Tclose, where);
+  H5Tset_size(type.id(), value.size() + 1);
+  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+  return type;
+}
+
+// What H5Dread/H5Aread of a fixed-length string gave: up to its first NUL.
+std::string trimmed(std::string value) {
+  const std::size_t end = value.find('\0');
+  if (end != std::string::npos) value.resize(end);
+  return value;
+}
+}  // namespace
+
+void Hdf5Object::write_string(const std::string& name, const std::string& value) const {
+  const std::string w = where_ + ":" + name;
+  const Hdf5Object type = string_type(value, w);
+  Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
+  Hdf5Object set(check(H5Dcreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                       "create dataset", w),
+                 H5Dclose, w);
+  if (H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()) < 0) fail("write dataset", w);
+}
+
+std::string Hdf5Object::read_string(const std::string& name) const {
+  const std::string w = where_ + ":" + name;
+  Hdf5Object set(check(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), "open dataset", w), H5Dclose, w);
+  Hdf5Object type(check(H5Dget_type(set.id()), "get dataset type", w), H5Tclose, w);
+  std::string value(H5Tget_size(type.id()), '\0');
+  if (H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.data()) < 0) fail("read dataset", w);
+  return trimmed(std::move(value));
+}
+
 #define GOUGE_HDF5_INSTANTIATE(T)                                                                  \
   template void Hdf5Object::write<T>(const std::string&, const std::vector<T>&, std::size_t) const; \
   template std::vector<T> Hdf5Object::read<T>(const std::string&) const;
@@ -166,9 +212,7 @@ void Hdf5Object::set_attribute(const std::string& name, std::int64_t value) cons
 void Hdf5Object::set_attribute(const std::string& name, const std::string& value) const {
   const std::string w = where_ + "@" + name;
   if (H5Aexists(id_, name.c_str()) > 0) H5Adelete(id_, name.c_str());
-  Hdf5Object type(check(H5Tcopy(H5T_C_S1), "copy string type", w), H5Tclose, w);
-  H5Tset_size(type.id(), value.size() + 1);
-  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+  const Hdf5Object type = string_type(value, w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
   Hdf5Object attr(check(H5Acreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
                         "create attribute", w),
@@ -186,11 +230,9 @@ std::string Hdf5Object::attribute_string(const std::string& name) const {
   const std::string w = where_ + "@" + name;
   Hdf5Object attr(check(H5Aopen(id_, name.c_str(), H5P_DEFAULT), "open attribute", w), H5Aclose, w);
   Hdf5Object type(check(H5Aget_type(attr.id()), "get attribute type", w), H5Tclose, w);
-  const std::size_t size = H5Tget_size(type.id());
-  std::string value(size, '\0');
+  std::string value(H5Tget_size(type.id()), '\0');
   if (H5Aread(attr.id(), type.id(), value.data()) < 0) fail("read attribute", w);
-  value.resize(value.find('\0') == std::string::npos ? size : value.find('\0'));
-  return value;
+  return trimmed(std::move(value));
 }
 bool Hdf5Object::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
 

@@ -36,6 +36,11 @@ class Hdf5Object {
   void write(const std::string& name, const std::vector<T>& data, std::size_t columns = 1) const;
   template <class T>
   std::vector<T> read(const std::string& name) const;
+  // The extents of a dataset: {N} or {N, columns}.
+  std::vector<std::size_t> extents(const std::string& name) const;
+  // A scalar string dataset (for texts too long to be attributes comfortably).
+  void write_string(const std::string& name, const std::string& value) const;
+  std::string read_string(const std::string& name) const;
 
   void set_attribute(const std::string& name, double value) const;
   void set_attribute(const std::string& name, std::int64_t value) const;
