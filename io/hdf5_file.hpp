@@ -1,7 +1,9 @@
 #pragma once
 // A thin RAII layer over the HDF5 C API (the OpenMPI flavour that deal.II links has
-// no C++ API): files, groups, one-dimensional or N×k datasets of plain numbers, and
-// scalar/string attributes. Errors throw std::runtime_error naming the file and object.
+// no C++ API): files, groups, one-dimensional or N×k datasets of plain numbers, scalar
+// string datasets, and scalar/string attributes. Errors throw std::runtime_error naming
+// the file and object. The one HDF5 layer of the project: the DEM, the coarse-graining
+// and the FE model all write and read through it.
 #include <hdf5.h>
 
 #include <cstdint>
