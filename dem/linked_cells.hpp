@@ -22,6 +22,9 @@ class LinkedCells {
   int cell_y(double y) const;
   // The most points for_each_near_cell can pass for one point: nine times the fullest cell.
   std::size_t max_near() const { return 9 * max_per_cell_; }
+  std::size_t bytes() const {
+    return (start_.capacity() + sorted_.capacity() + cell_of_.capacity()) * sizeof(std::uint32_t);
+  }
 
   // Calls f(first, last) with the binned points [first, last) of each cell adjacent to
   // that of point i (binned by the last build), its own included: periodic in x without

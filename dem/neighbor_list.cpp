@@ -63,7 +63,7 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
   for (std::size_t i = block * row_block; i < std::min(n, (block + 1) * row_block); ++i) {
     std::size_t m = 0;
     grid_.for_each_near_cell(i, [&](const std::uint32_t* a, const std::uint32_t* b) {
-      while (a != b) near[m++] = *a++;  // a cell holds two or three: no call of memmove
+      while (a != b) near[m++] = *a++;  // a few per cell: no call of memmove
     });
     // Pairs of two plate disks are not listed: as the plates' disks come after the free
     // ones (checked by start_build), a plate disk's row is empty.
@@ -138,7 +138,7 @@ std::size_t NeighborList::scratch_bytes() const {
     bytes += (b.row_end.capacity() + b.partner.capacity() + b.near.capacity() + b.keep.capacity()) *
                  sizeof(std::uint32_t) +
              b.history.capacity() * sizeof(double);
-  return bytes;
+  return bytes + grid_.bytes();
 }
 
 void NeighborList::index_pairs(const Particles& p) {
