@@ -9,7 +9,8 @@
 // usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
 //                        [--friction MU] [--no-rotation] [--no-kinematics]
 //                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
-//                        [--shear-velocity V] [--two-cells | --variants]
+//                        [--shear-velocity V] [--two-cells | --variants | --scaling K]
+//                        [--settle-time T]
 // --skin D: a fixed skin D instead of the adaptive one (which starts at 0.1).
 // --shear-velocity V: v0 of the timed shear (5e-4 unless given; the paper's is 1e-6).
 // --threads T1,T2,...: the thread counts take turns, one block each per round, and the
@@ -19,6 +20,10 @@
 // and core_round_trip_ns, a cache line's trip to another core and back.
 // --variants: the full scene, frictionless, non-rotating and both, on copies of the same
 // prepared packing, in turns (variants below): the savings on equal contacts.
+// --scaling K: the tiled cell of --tile K and the paper cell, settled and sheared the
+// same way, one block each per round in turn (scaling below): scaling_ratio in one
+// invocation.
+// --settle-time T: how long --tile and --scaling settle the tiled cell (20 unless given).
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
 // settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
@@ -123,24 +128,78 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
   return 0;
 }
 
-int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const std::vector<int>& threads, long steps,
-          int repeats) {
+// The prepared cell repeated `tile` × `tile` times, settled under p0 with the preparation
+// viscosity for `settle_time` (which closes the gaps between the copies) and set to shear: what --tile and --scaling
+// time. With tile 1 it is the prepared cell itself, settled the same way.
+ShearCell tiled_cell(const Protocol& prepared, const SceneParameters& base, int tile, int threads,
+                     double settle_time) {
   SceneParameters scene = base;
   scene.cell.disk_count *= tile * tile;
   scene.cell.length *= tile;
   ShearCell cell(scene, tile_cell(prepared.cell().state(), base, tile));
-  cell.set_threads(threads.front());
+  cell.set_threads(threads);
   const double dt = scene.integration.time_step;
   cell.set_body_viscosity(scene.protocol.preparation_viscosity);
-  cell.advance(static_cast<long>(20 / dt));  // close the gaps between the copies
+  cell.advance(static_cast<long>(settle_time / dt));
   cell.set_body_viscosity(scene.material.body_viscosity);
   cell.set_drive_velocity(scene.loading.shear_velocity);
-  auto advance = [&](long count) {
-    for (long s = 0; s < count; s += 1000)  // statistics recorded at the end of every block
-      cell.advance(std::min(1000L, count - s), Recording::statistics);
-  };
-  return time_and_report(advance, [&](int t) { cell.set_threads(t); }, cell, scene.cell.disk_count, threads, steps,
-                         repeats);
+  return cell;
+}
+
+// `count` steps of the engine alone, statistics recorded at the end of every 1000.
+void engine_block(ShearCell& cell, long count) {
+  for (long s = 0; s < count; s += 1000) cell.advance(std::min(1000L, count - s), Recording::statistics);
+}
+
+int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const std::vector<int>& threads, long steps,
+          int repeats, double settle_time) {
+  ShearCell cell = tiled_cell(prepared, base, tile, threads.front(), settle_time);
+  return time_and_report([&](long count) { engine_block(cell, count); }, [&](int t) { cell.set_threads(t); }, cell,
+                         cell.scene().cell.disk_count, threads, steps, repeats);
+}
+
+// The scaling ratio in one invocation: the tiled cell and the prepared cell settled the
+// same way take turns, one block of `steps` steps each per round, so that both see the
+// same state of the machine and are at the same time of the shear; scaling_ratio is the
+// median of the rounds' ratios of ns per particle-step, tiled over the paper cell.
+int scaling(const Protocol& prepared, const SceneParameters& base, int tile, long steps, int repeats,
+            double settle_time) {
+  ShearCell large = tiled_cell(prepared, base, tile, 1, settle_time);
+  ShearCell small = tiled_cell(prepared, base, 1, 1, settle_time);
+  const double n_large = static_cast<double>(large.state().particles.size());
+  const double n_small = static_cast<double>(small.state().particles.size());
+  // The same steps for both, so that both are at the same time of the shear (the skin
+  // adapts as the cells settle from the tiling and start to shear).
+  const long small_steps = steps;
+  engine_block(large, steps);
+  engine_block(small, small_steps);
+  std::vector<double> ns_large, ns_small, ratio;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    engine_block(large, steps);
+    const auto t1 = std::chrono::steady_clock::now();
+    engine_block(small, small_steps);
+    const auto t2 = std::chrono::steady_clock::now();
+    ns_large.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / (static_cast<double>(steps) * n_large));
+    ns_small.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() /
+                       (static_cast<double>(small_steps) * n_small));
+    ratio.push_back(ns_large.back() / ns_small.back());
+  }
+  std::printf("particles_large %.0f\n", n_large);
+  std::printf("particles_small %.0f\n", n_small);
+  std::printf("ns_per_particle_step_large %.2f\n", median(ns_large));
+  std::printf("ns_per_particle_step_small %.2f\n", median(ns_small));
+  std::printf("scaling_ratio %.3f\n", median(ratio));
+  std::printf("scaling_ratio_min %.3f\n", *std::min_element(ratio.begin(), ratio.end()));
+  std::printf("scaling_ratio_max %.3f\n", *std::max_element(ratio.begin(), ratio.end()));
+  std::printf("memory_bytes_per_disk_large %.0f\n", static_cast<double>(large.memory_bytes()) / n_large);
+  for (const auto& [name, cell] : {std::pair{"large", &large}, std::pair{"small", &small}}) {
+    const auto& st = cell->state();
+    std::printf("list_pairs_per_disk_%s %.2f\n", name,
+                static_cast<double>(st.list.pair_count()) / static_cast<double>(st.particles.size()));
+    std::printf("verlet_skin_%s %.4g\n", name, st.list.skin);
+  }
+  return 0;
 }
 
 // The time for one cache line to go from one core to another and back: two threads
@@ -182,9 +241,7 @@ double core_round_trip_ns() {
 // ratio 2 t_alone / t_both is what two threads could give at most.
 int two_cells(const ShearCell& prepared, long steps, int repeats) {
   ShearCell a(prepared.scene(), prepared.state()), b(prepared.scene(), prepared.state());
-  auto block = [steps](ShearCell& cell) {
-    for (long s = 0; s < steps; s += 1000) cell.advance(std::min(1000L, steps - s), Recording::statistics);
-  };
+  auto block = [steps](ShearCell& cell) { engine_block(cell, steps); };
   block(a);
   block(b);
   std::vector<double> alone, both, ratio;
@@ -242,10 +299,7 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
     }
     cells.emplace_back(scene, std::move(state));
   }
-  auto block = [steps](ShearCell& cell) {
-    for (long s = 0; s < steps; s += 1000) cell.advance(std::min(1000L, steps - s), Recording::statistics);
-  };
-  for (ShearCell& c : cells) block(c);
+  for (ShearCell& c : cells) engine_block(c, steps);
   std::vector<std::uint64_t> builds_before;
   for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
   const double particle_steps = static_cast<double>(steps) * static_cast<double>(prepared.state().particles.size());
@@ -253,7 +307,7 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
   for (int r = 0; r < repeats; ++r)
     for (std::size_t v = 0; v < cells.size(); ++v) {
       const auto t0 = std::chrono::steady_clock::now();
-      block(cells[v]);
+      engine_block(cells[v], steps);
       const auto t1 = std::chrono::steady_clock::now();
       ns[v].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
     }
@@ -277,10 +331,10 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int disks = 1600, repeats = 5, tile = 0;
+  int disks = 1600, repeats = 5, tile = 0, scaling_tile = 0;
   std::vector<int> threads{1};
   double skin = -1;
-  double length = 80, friction = 0.5, shear_velocity = 5e-4;
+  double length = 80, friction = 0.5, shear_velocity = 5e-4, settle_time = 20;
   long steps = 20000;
   bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false;
   for (int i = 1; i < argc; ++i) {
@@ -317,6 +371,8 @@ int main(int argc, char** argv) {
     else if (a == "--skin") skin = std::atof(next());
     else if (a == "--shear-velocity") shear_velocity = std::atof(next());
     else if (a == "--tile") tile = std::atoi(next());
+    else if (a == "--scaling") scaling_tile = std::atoi(next());
+    else if (a == "--settle-time") settle_time = std::atof(next());
     else if (a == "--two-cells") two = true;
     else if (a == "--variants") variants_only = true;
     else {
@@ -340,7 +396,8 @@ int main(int argc, char** argv) {
   run.set_threads(threads.front());
   if (two) return two_cells(run.cell(), steps, repeats);
   if (variants_only) return variants(run.cell(), steps, repeats);
-  if (tile > 0) return tiled(run, scene, tile, threads, steps, repeats);
+  if (tile > 0) return tiled(run, scene, tile, threads, steps, repeats, settle_time);
+  if (scaling_tile > 0) return scaling(run, scene, scaling_tile, steps, repeats, settle_time);
   auto advance = [&](long count) {
     run.advance(count);
     run.pending_snapshots.clear();
