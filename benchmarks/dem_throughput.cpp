@@ -25,7 +25,7 @@
 // invocation.
 // --settle-time T: how long --tile and --scaling settle the tiled cell (20 unless given).
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
-// settled under p0 for 20 time units and sheared by the engine alone (ShearCell::advance,
+// settled under p0 (--settle-time) and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
 // The cell is prepared first (compression and relaxation with a large preparation
 // viscosity, not timed), then sheared at v0 (5e-4) for R timed blocks of S steps.
