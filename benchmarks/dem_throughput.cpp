@@ -170,19 +170,19 @@ int scaling(const Protocol& prepared, const SceneParameters& base, int tile, lon
   const double n_small = static_cast<double>(small.state().particles.size());
   // The same steps for both, so that both are at the same time of the shear (the skin
   // adapts as the cells settle from the tiling and start to shear).
-  const long small_steps = steps;
+  const double particle_steps_large = static_cast<double>(steps) * n_large;
+  const double particle_steps_small = static_cast<double>(steps) * n_small;
   engine_block(large, steps);
-  engine_block(small, small_steps);
+  engine_block(small, steps);
   std::vector<double> ns_large, ns_small, ratio;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     engine_block(large, steps);
     const auto t1 = std::chrono::steady_clock::now();
-    engine_block(small, small_steps);
+    engine_block(small, steps);
     const auto t2 = std::chrono::steady_clock::now();
-    ns_large.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / (static_cast<double>(steps) * n_large));
-    ns_small.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() /
-                       (static_cast<double>(small_steps) * n_small));
+    ns_large.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps_large);
+    ns_small.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / particle_steps_small);
     ratio.push_back(ns_large.back() / ns_small.back());
   }
   std::printf("particles_large %.0f\n", n_large);
@@ -241,17 +241,16 @@ double core_round_trip_ns() {
 // ratio 2 t_alone / t_both is what two threads could give at most.
 int two_cells(const ShearCell& prepared, long steps, int repeats) {
   ShearCell a(prepared.scene(), prepared.state()), b(prepared.scene(), prepared.state());
-  auto block = [steps](ShearCell& cell) { engine_block(cell, steps); };
-  block(a);
-  block(b);
+  engine_block(a, steps);
+  engine_block(b, steps);
   std::vector<double> alone, both, ratio;
   const double particle_steps = static_cast<double>(steps) * static_cast<double>(a.state().particles.size());
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    block(a);
+    engine_block(a, steps);
     const auto t1 = std::chrono::steady_clock::now();
-    std::thread other([&] { block(b); });
-    block(a);
+    std::thread other([&] { engine_block(b, steps); });
+    engine_block(a, steps);
     other.join();
     const auto t2 = std::chrono::steady_clock::now();
     alone.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
