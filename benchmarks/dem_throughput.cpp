@@ -10,7 +10,7 @@
 //                        [--friction MU] [--no-rotation] [--no-kinematics]
 //                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
 //                        [--shear-velocity V] [--two-cells | --variants | --scaling K]
-//                        [--settle-time T]
+//                        [--settle-time T] [--tall]
 // --skin D: a fixed skin D instead of the adaptive one (which starts at 0.1).
 // --shear-velocity V: v0 of the timed shear (5e-4 unless given; the paper's is 1e-6).
 // --threads T1,T2,...: the thread counts take turns, one block each per round, and the
@@ -27,6 +27,10 @@
 // --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
 // settled under p0 (--settle-time) and sheared by the engine alone (ShearCell::advance,
 // statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
+// --tall: with --tile K or --scaling K, the K^2 copies are stacked in one column (the
+// paper cell's length, K^2 times its height) instead of K x K: as many disks, with the
+// paper cell's rows, which tells the cost of a large cell's size from that of its
+// long rows.
 // The cell is prepared first (compression and relaxation with a large preparation
 // viscosity, not timed), then sheared at v0 (5e-4) for R timed blocks of S steps.
 #include <sys/resource.h>
@@ -128,15 +132,17 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
   return 0;
 }
 
-// The prepared cell repeated `tile` × `tile` times, settled under p0 with the preparation
-// viscosity for `settle_time` (which closes the gaps between the copies) and set to shear: what --tile and --scaling
-// time. With tile 1 it is the prepared cell itself, settled the same way.
-ShearCell tiled_cell(const Protocol& prepared, const SceneParameters& base, int tile, int threads,
+// The prepared cell repeated `tile` × `tile` times (1 × tile² when `tall`), settled under
+// p0 with the preparation viscosity for `settle_time` (which closes the gaps between the
+// copies) and set to shear: what --tile and --scaling time. With tile 1 it is the prepared
+// cell itself, settled the same way.
+ShearCell tiled_cell(const Protocol& prepared, const SceneParameters& base, int tile, bool tall, int threads,
                      double settle_time) {
+  const int along = tall ? 1 : tile, across = tall ? tile * tile : tile;
   SceneParameters scene = base;
   scene.cell.disk_count *= tile * tile;
-  scene.cell.length *= tile;
-  ShearCell cell(scene, tile_cell(prepared.cell().state(), base, tile));
+  scene.cell.length *= along;
+  ShearCell cell(scene, tile_cell(prepared.cell().state(), base, along, across));
   cell.set_threads(threads);
   const double dt = scene.integration.time_step;
   cell.set_body_viscosity(scene.protocol.preparation_viscosity);
@@ -151,9 +157,9 @@ void engine_block(ShearCell& cell, long count) {
   for (long s = 0; s < count; s += 1000) cell.advance(std::min(1000L, count - s), Recording::statistics);
 }
 
-int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const std::vector<int>& threads, long steps,
-          int repeats, double settle_time) {
-  ShearCell cell = tiled_cell(prepared, base, tile, threads.front(), settle_time);
+int tiled(const Protocol& prepared, const SceneParameters& base, int tile, bool tall, const std::vector<int>& threads,
+          long steps, int repeats, double settle_time) {
+  ShearCell cell = tiled_cell(prepared, base, tile, tall, threads.front(), settle_time);
   return time_and_report([&](long count) { engine_block(cell, count); }, [&](int t) { cell.set_threads(t); }, cell,
                          cell.scene().cell.disk_count, threads, steps, repeats);
 }
@@ -162,10 +168,10 @@ int tiled(const Protocol& prepared, const SceneParameters& base, int tile, const
 // same way take turns, one block of `steps` steps each per round, so that both see the
 // same state of the machine and are at the same time of the shear; scaling_ratio is the
 // median of the rounds' ratios of ns per particle-step, tiled over the paper cell.
-int scaling(const Protocol& prepared, const SceneParameters& base, int tile, long steps, int repeats,
+int scaling(const Protocol& prepared, const SceneParameters& base, int tile, bool tall, long steps, int repeats,
             double settle_time) {
-  ShearCell large = tiled_cell(prepared, base, tile, 1, settle_time);
-  ShearCell small = tiled_cell(prepared, base, 1, 1, settle_time);
+  ShearCell large = tiled_cell(prepared, base, tile, tall, 1, settle_time);
+  ShearCell small = tiled_cell(prepared, base, 1, false, 1, settle_time);
   const double n_large = static_cast<double>(large.state().particles.size());
   const double n_small = static_cast<double>(small.state().particles.size());
   // The same steps for both, so that both are at the same time of the shear (the skin
@@ -187,6 +193,7 @@ int scaling(const Protocol& prepared, const SceneParameters& base, int tile, lon
   }
   std::printf("particles_large %.0f\n", n_large);
   std::printf("particles_small %.0f\n", n_small);
+  std::printf("cell_length_large %g\n", large.cell().length);
   std::printf("ns_per_particle_step_large %.2f\n", median(ns_large));
   std::printf("ns_per_particle_step_small %.2f\n", median(ns_small));
   std::printf("scaling_ratio %.3f\n", median(ratio));
@@ -335,7 +342,7 @@ int main(int argc, char** argv) {
   double skin = -1;
   double length = 80, friction = 0.5, shear_velocity = 5e-4, settle_time = 20;
   long steps = 20000;
-  bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false;
+  bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false, tall = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -374,6 +381,7 @@ int main(int argc, char** argv) {
     else if (a == "--settle-time") settle_time = std::atof(next());
     else if (a == "--two-cells") two = true;
     else if (a == "--variants") variants_only = true;
+    else if (a == "--tall") tall = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -395,8 +403,8 @@ int main(int argc, char** argv) {
   run.set_threads(threads.front());
   if (two) return two_cells(run.cell(), steps, repeats);
   if (variants_only) return variants(run.cell(), steps, repeats);
-  if (tile > 0) return tiled(run, scene, tile, threads, steps, repeats, settle_time);
-  if (scaling_tile > 0) return scaling(run, scene, scaling_tile, steps, repeats, settle_time);
+  if (tile > 0) return tiled(run, scene, tile, tall, threads, steps, repeats, settle_time);
+  if (scaling_tile > 0) return scaling(run, scene, scaling_tile, tall, steps, repeats, settle_time);
   auto advance = [&](long count) {
     run.advance(count);
     run.pending_snapshots.clear();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace gouge::dem {
 namespace {
@@ -65,8 +67,11 @@ std::vector<std::uint32_t> strip_order(const std::vector<double>& x, const std::
 
 }  // namespace
 
-CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int copies) {
-  if (copies < 1) throw ParameterError("tile_cell: copies = " + std::to_string(copies) + " must be >= 1");
+CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int along, int across) {
+  for (const auto& [name, copies] : {std::pair{"along", along}, std::pair{"across", across}})
+    if (copies < 1)
+      throw ParameterError(std::string("tile_cell: copies ") + name + " = " + std::to_string(copies) +
+                           " must be >= 1");
   const Particles& b = base.particles;
   const double L = base_scene.cell.length;
   const double r_max = base_scene.cell.max_radius_factor * base_scene.material.contact.mean_radius;
@@ -78,8 +83,8 @@ CellState tile_cell(const CellState& base, const SceneParameters& base_scene, in
   const double layer = hi - lo;  // copies stacked this far apart do not overlap
   std::vector<double> x, y;
   std::vector<std::size_t> source;
-  for (int ty = 0; ty < copies; ++ty)
-    for (int tx = 0; tx < copies; ++tx)
+  for (int ty = 0; ty < across; ++ty)
+    for (int tx = 0; tx < along; ++tx)
       for (std::size_t i = 0; i < b.free_count; ++i) {
         x.push_back(b.x[i] + tx * L);
         y.push_back(b.y[i] + ty * layer);
@@ -95,19 +100,19 @@ CellState tile_cell(const CellState& base, const SceneParameters& base_scene, in
     p.spin.back() = b.spin[source[k]];
   }
   p.free_count = p.size();
-  const double lift = (copies - 1) * layer;
+  const double lift = (across - 1) * layer;
   for (DiskKind kind : {DiskKind::bottom_plate, DiskKind::top_plate})
-    for (int tx = 0; tx < copies; ++tx)
+    for (int tx = 0; tx < along; ++tx)
       for (std::size_t k = b.free_count; k < b.size(); ++k)
         if (b.kind[k] == kind) {
           p.add(b.x[k] + tx * L, b.y[k] + (kind == DiskKind::top_plate ? lift : 0.0), b.radius[k], rho, kind);
           p.rest_offset.back() = b.rest_offset[k];
         }
-  p.bottom_count = static_cast<std::size_t>(copies) * b.bottom_count;
+  p.bottom_count = static_cast<std::size_t>(along) * b.bottom_count;
   state.walls = base.walls;
   state.walls.top_y += lift;
-  state.walls.load *= copies;
-  state.walls.top_mass *= copies;
+  state.walls.load *= along;
+  state.walls.top_mass *= along;
   state.body_viscosity = base.body_viscosity;
   return state;
 }

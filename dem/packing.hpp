@@ -12,11 +12,12 @@ namespace gouge::dem {
 // disks cannot be placed.
 CellState make_loose_packing(const SceneParameters& scene);
 
-// A cell `copies` times as long and as high as `base` (a prepared cell of
-// `base_scene`): its free disks repeated copies × copies times, stacked without overlap
+// A cell `along` times as long and `across` times as high as `base` (a prepared cell of
+// `base_scene`): its free disks repeated along × across times, stacked without overlap
 // (so with thin gaps between the layers, closed by a short compression), between
 // plates repeated along x. For scaling studies of large cells, whose preparation from a
-// loose packing would take far longer than the study itself.
-CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int copies);
+// loose packing would take far longer than the study itself. Throws ParameterError for
+// a count below 1.
+CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int along, int across);
 
 }  // namespace gouge::dem

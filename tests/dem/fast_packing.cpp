@@ -1,7 +1,9 @@
 // The loose random packing (dem/packing.cpp): the requested disks, radii in range,
-// no overlap, determinism per seed, and a clear error when the fraction is impossible.
+// no overlap, determinism per seed, and a clear error when the fraction is impossible;
+// the tiled cells of the scaling study (tile_cell).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "dem/packing.hpp"
@@ -88,6 +90,72 @@ TEST(Packing, ImpossibleSolidFractionThrowsNamingIt) {
     ADD_FAILURE() << "placed 1000 disks at solid fraction 0.6";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("'Initial solid fraction' = 0.6"), std::string::npos) << e.what();
+  }
+}
+
+// 2 copies along x and 3 across: six copies of every free disk at offsets (tx L, ty h)
+// for one layer height h, without overlap, in strips (y never falls by more than a strip
+// from one disk to the next), between plates twice as long, with the load and the top
+// plate's mass of a cell twice as long.
+TEST(Packing, TiledCellRepeatsTheFreeDisksWithoutOverlap) {
+  const SceneParameters scene = small_scene(4);
+  const CellState base = make_loose_packing(scene);
+  const Particles& b = base.particles;
+  const CellState tiled = tile_cell(base, scene, 2, 3);
+  const Particles& p = tiled.particles;
+  const double L = scene.cell.length, r_max = scene.cell.max_radius_factor * scene.material.contact.mean_radius;
+  ASSERT_EQ(p.free_count, 6 * b.free_count);
+  ASSERT_EQ(p.bottom_count, 2 * b.bottom_count);
+  ASSERT_EQ(p.size() - p.top_begin(), 2 * (b.size() - b.top_begin()));
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t i = 0; i < b.free_count; ++i) {
+    lo = std::min(lo, b.y[i] - b.radius[i]);
+    hi = std::max(hi, b.y[i] + b.radius[i]);
+  }
+  const double layer = hi - lo;
+  // Each base disk appears once per copy, at its offsets.
+  for (std::size_t i = 0; i < b.free_count; ++i) {
+    int found = 0;
+    for (std::size_t k = 0; k < p.free_count; ++k) {
+      const double tx = (p.x[k] - b.x[i]) / L, ty = (p.y[k] - b.y[i]) / layer;
+      const bool at_offsets = std::abs(tx - std::round(tx)) < 1e-9 && std::abs(ty - std::round(ty)) < 1e-9 &&
+                              tx > -0.5 && tx < 1.5 && ty > -0.5 && ty < 2.5;
+      if (at_offsets && p.radius[k] == b.radius[i]) ++found;
+    }
+    EXPECT_EQ(found, 6) << "base disk " << i;
+  }
+  const PeriodicCell cell{2 * L};
+  for (std::size_t i = 0; i < p.free_count; ++i) {
+    EXPECT_EQ(p.kind[i], DiskKind::free);
+    EXPECT_GE(p.x[i], 0);
+    EXPECT_LT(p.x[i], 2 * L);
+    if (i > 0) {
+      EXPECT_GT(p.y[i], p.y[i - 1] - 2 * r_max) << i;
+    }
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
+      const double reach = p.radius[i] + p.radius[j];
+      EXPECT_GE(dx * dx + dy * dy, reach * reach) << i << " " << j;
+    }
+  }
+  for (std::size_t k = p.bottom_begin(); k < p.top_begin(); ++k) EXPECT_EQ(p.kind[k], DiskKind::bottom_plate);
+  for (std::size_t k = p.top_begin(); k < p.size(); ++k) {
+    EXPECT_EQ(p.kind[k], DiskKind::top_plate);
+    EXPECT_DOUBLE_EQ(p.y[k], tiled.walls.top_y - p.radius[k]);
+  }
+  EXPECT_DOUBLE_EQ(tiled.walls.top_y, base.walls.top_y + 2 * layer);
+  EXPECT_DOUBLE_EQ(tiled.walls.load, 2 * base.walls.load);
+  EXPECT_DOUBLE_EQ(tiled.walls.top_mass, 2 * base.walls.top_mass);
+}
+
+TEST(Packing, TiledCellRefusesACountBelowOneNamingIt) {
+  const SceneParameters scene = small_scene(4);
+  const CellState base = make_loose_packing(scene);
+  try {
+    tile_cell(base, scene, 2, 0);
+    ADD_FAILURE() << "tiled 0 copies across";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("across = 0"), std::string::npos) << e.what();
   }
 }
 
