@@ -6,33 +6,7 @@
 //   pair_ring_slots (the ring of pair forces on one thread), timed_steps_per_build,
 //   verlet_skin (the skin at the end).
 //
-// usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
-//                        [--friction MU] [--no-rotation] [--no-kinematics]
-//                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
-//                        [--shear-velocity V] [--two-cells | --variants | --scaling K]
-//                        [--settle-time T] [--tall]
-// --skin D: a fixed skin D instead of the adaptive one (which starts at 0.1).
-// --shear-velocity V: v0 of the timed shear (5e-4 unless given; the paper's is 1e-6).
-// --threads T1,T2,...: the thread counts take turns, one block each per round, and the
-// figures are printed per count with the speed-up over T1 (ratios within each round).
-// --two-cells: the machine's ceiling for two threads (two_cells below): one-thread
-// throughput of two independent copies of the cell stepped at once, against one alone;
-// and core_round_trip_ns, a cache line's trip to another core and back.
-// --variants: the full scene, frictionless, non-rotating and both, on copies of the same
-// prepared packing, in turns (variants below): the savings on equal contacts.
-// --scaling K: the tiled cell of --tile K and the paper cell, settled and sheared the
-// same way, one block each per round in turn (scaling below): scaling_ratio in one
-// invocation.
-// --settle-time T: how long --tile and --scaling settle the tiled cell (20 unless given).
-// --tile K (K >= 1): the prepared cell is repeated K x K times (dem/packing.hpp, tile_cell),
-// settled under p0 (--settle-time) and sheared by the engine alone (ShearCell::advance,
-// statistics recorded every 1000 steps): the scaling study at 10^3 - 10^6 disks.
-// --tall: with --tile K or --scaling K, the K^2 copies are stacked in one column (the
-// paper cell's length, K^2 times its height) instead of K x K: as many disks, with the
-// paper cell's rows, which tells the cost of a large cell's size from that of its
-// long rows.
-// The cell is prepared first (compression and relaxation with a large preparation
-// viscosity, not timed), then sheared at v0 (5e-4) for R timed blocks of S steps.
+// The options: `gouge_bench_dem --help` (the text `usage` below).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -53,6 +27,36 @@
 using namespace gouge::dem;
 
 namespace {
+
+constexpr const char* usage = R"(usage: gouge_bench_dem [--disks N] [--length L] [--steps S] [--repeats R]
+                       [--friction MU] [--no-rotation] [--no-kinematics]
+                       [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
+                       [--shear-velocity V] [--two-cells | --variants | --scenes | --scaling K]
+                       [--settle-time T] [--tall]
+The paper's cell (1600 disks, L = 80, or N disks at its aspect ratio) is prepared first
+(compression and relaxation with a large preparation viscosity, not timed), then
+sheared at v0 for R timed blocks of S steps (defaults: S = 20000, R = 5). One figure per
+line, `name value`; docs/performance.md explains each.
+  --disks N, --length L  free disks (1600) and cell length (80 sqrt(N / 1600))
+  --friction MU        μ of the scene (0.5); --no-rotation, --no-kinematics as named
+  --skin D             a fixed skin D instead of the adaptive one (which starts at 0.1)
+  --shear-velocity V   v0 of the timed shear (5e-4 unless given; the paper's is 1e-6)
+  --threads T1,T2,...  the thread counts take turns, one block each per round; figures
+                       per count, with the speed-up over T1 (ratios within each round)
+  --two-cells          the machine's ceiling for two threads: two independent copies of
+                       the cell stepped at once against one alone; and core_round_trip_ns
+  --variants           full scene, frictionless, non-rotating and both, on copies of the
+                       same prepared packing, in turns: the savings on equal contacts
+  --scenes             the same four scenes, each prepared on its own to rest, in turns:
+                       what each scene costs as a user runs it
+  --tile K             the prepared cell repeated K x K times, settled under p0
+                       (--settle-time) and sheared by the engine alone: 10^3 - 10^6 disks
+  --scaling K          the cell of --tile K and the paper cell, settled and sheared the
+                       same way, in turns: scaling_ratio in one invocation
+  --tall               with --tile K or --scaling K, the K^2 copies in one column (the
+                       paper cell's length and strips) instead of K x K
+  --settle-time T      how long --tile and --scaling settle the tiled cell (20)
+)";
 
 double cpu_seconds() {
   timespec t{};
@@ -272,27 +276,62 @@ int two_cells(const ShearCell& prepared, long steps, int repeats) {
   return 0;
 }
 
+// The full scene and its lighter variants, in this order.
+struct Variant {
+  const char* name;
+  bool friction, rotation;
+};
+constexpr Variant scene_variants[] = {{"full", true, true},
+                                      {"frictionless", false, true},
+                                      {"non_rotating", true, false},
+                                      {"frictionless_non_rotating", false, false}};
+
+// The cells of scene_variants sheared by the engine alone (statistics recorded every
+// 1000 steps) in turns, one block each per round, so that every one sees the same state
+// of the machine. Prints per variant the median ns per particle-step, its ratio to the
+// full scene (the median of the rounds' ratios), the listed and the touching pairs per
+// disk, the timed steps per list build and the skin at the end.
+int compare_variants(std::vector<ShearCell>& cells, long steps, int repeats) {
+  for (ShearCell& c : cells) engine_block(c, steps);
+  std::vector<std::uint64_t> builds_before;
+  for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
+  const double particles = static_cast<double>(cells.front().state().particles.size());
+  std::vector<std::vector<double>> ns(cells.size());
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t v = 0; v < cells.size(); ++v) {
+      const double n = static_cast<double>(cells[v].state().particles.size());
+      const auto t0 = std::chrono::steady_clock::now();
+      engine_block(cells[v], steps);
+      const auto t1 = std::chrono::steady_clock::now();
+      ns[v].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / (static_cast<double>(steps) * n));
+    }
+  std::printf("particles %.0f\n", particles);
+  for (std::size_t v = 0; v < cells.size(); ++v) {
+    const char* name = scene_variants[v].name;
+    std::vector<double> ratio;
+    for (int r = 0; r < repeats; ++r) ratio.push_back(ns[v][r] / ns[0][r]);
+    const auto& st = cells[v].state();
+    const double n = static_cast<double>(st.particles.size());
+    std::printf("ns_per_particle_step_%s %.2f\n", name, median(ns[v]));
+    std::printf("ratio_to_full_%s %.3f\n", name, median(ratio));
+    std::printf("list_pairs_per_disk_%s %.2f\n", name, static_cast<double>(st.list.pair_count()) / n);
+    // Touching pairs at the last recorded step.
+    std::printf("contacts_per_disk_%s %.2f\n", name, static_cast<double>(cells[v].statistics().contacts) / n);
+    const auto builds = std::max<std::uint64_t>(1, st.list.builds - builds_before[v]);
+    std::printf("timed_steps_per_build_%s %.0f\n", name,
+                static_cast<double>(steps) * repeats / static_cast<double>(builds));
+    std::printf("verlet_skin_%s %.4g\n", name, st.list.skin);
+  }
+  return 0;
+}
+
 // The savings of the lighter scenes on equal contacts: copies of one prepared cell
-// (prepared with the scene's μ and rotation), one per variant, sheared by the engine
-// alone (statistics recorded every 1000 steps) in turns, one block each per round, so
-// that every variant sees the same state of the machine. A frictionless or non-rotating
-// scene prepared on its own packs differently (denser, more pairs per disk) and so costs
-// what its packing asks; here only the engine's work per contact differs at the start.
-// Prints per variant the median ns per particle-step, its ratio to the full scene (the
-// median of the rounds' ratios), and the listed pairs per disk, the timed steps per
-// list build and the skin at the end.
+// (prepared with the scene's μ and rotation), one per variant. A frictionless copy of a
+// frictional packing does not keep its contacts: it gives way under the load.
 int variants(const ShearCell& prepared, long steps, int repeats) {
-  struct Variant {
-    const char* name;
-    bool friction, rotation;
-  };
-  const Variant list[] = {{"full", true, true},
-                          {"frictionless", false, true},
-                          {"non_rotating", true, false},
-                          {"frictionless_non_rotating", false, false}};
   std::vector<ShearCell> cells;
-  cells.reserve(std::size(list));
-  for (const Variant& v : list) {
+  cells.reserve(std::size(scene_variants));
+  for (const Variant& v : scene_variants) {
     SceneParameters scene = prepared.scene();
     CellState state = prepared.state();
     if (!v.friction) {
@@ -305,33 +344,26 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
     }
     cells.emplace_back(scene, std::move(state));
   }
-  for (ShearCell& c : cells) engine_block(c, steps);
-  std::vector<std::uint64_t> builds_before;
-  for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
-  const double particle_steps = static_cast<double>(steps) * static_cast<double>(prepared.state().particles.size());
-  std::vector<std::vector<double>> ns(cells.size());
-  for (int r = 0; r < repeats; ++r)
-    for (std::size_t v = 0; v < cells.size(); ++v) {
-      const auto t0 = std::chrono::steady_clock::now();
-      engine_block(cells[v], steps);
-      const auto t1 = std::chrono::steady_clock::now();
-      ns[v].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / particle_steps);
-    }
-  std::printf("particles %zu\n", prepared.state().particles.size());
-  for (std::size_t v = 0; v < cells.size(); ++v) {
-    std::vector<double> ratio;
-    for (int r = 0; r < repeats; ++r) ratio.push_back(ns[v][r] / ns[0][r]);
-    const auto& st = cells[v].state();
-    std::printf("ns_per_particle_step_%s %.2f\n", list[v].name, median(ns[v]));
-    std::printf("ratio_to_full_%s %.3f\n", list[v].name, median(ratio));
-    std::printf("list_pairs_per_disk_%s %.2f\n", list[v].name,
-                static_cast<double>(st.list.pair_count()) / static_cast<double>(st.particles.size()));
-    const auto builds = std::max<std::uint64_t>(1, st.list.builds - builds_before[v]);
-    std::printf("timed_steps_per_build_%s %.0f\n", list[v].name,
-                static_cast<double>(steps) * repeats / static_cast<double>(builds));
-    std::printf("verlet_skin_%s %.4g\n", list[v].name, st.list.skin);
+  return compare_variants(cells, steps, repeats);
+}
+
+// The lighter scenes as a user runs them: each variant of `base` prepared on its own
+// (compression and relaxation, to rest), then sheared in turns. Each packs as its
+// friction and rotation make it, so this is what each scene costs.
+int scenes(const SceneParameters& base, long steps, int repeats) {
+  std::vector<ShearCell> cells;
+  cells.reserve(std::size(scene_variants));
+  for (const Variant& v : scene_variants) {
+    SceneParameters scene = base;
+    if (!v.friction) scene.material.contact.friction = 0;
+    scene.material.rotation = v.rotation;
+    Protocol run(scene);
+    while (run.stage() != Stage::shear) run.advance(10000);
+    for (const std::string& w : run.warnings) std::fprintf(stderr, "warning (%s): %s\n", v.name, w.c_str());
+    std::printf("prepared_at_rest_%s %d\n", v.name, run.warnings.empty() ? 1 : 0);
+    cells.push_back(run.cell());
   }
-  return 0;
+  return compare_variants(cells, steps, repeats);
 }
 
 }  // namespace
@@ -342,7 +374,8 @@ int main(int argc, char** argv) {
   double skin = -1;
   double length = 80, friction = 0.5, shear_velocity = 5e-4, settle_time = 20;
   long steps = 20000;
-  bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false, tall = false;
+  bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false, tall = false,
+       scenes_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -381,9 +414,13 @@ int main(int argc, char** argv) {
     else if (a == "--settle-time") settle_time = std::atof(next());
     else if (a == "--two-cells") two = true;
     else if (a == "--variants") variants_only = true;
+    else if (a == "--scenes") scenes_only = true;
     else if (a == "--tall") tall = true;
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+    else if (a == "--help") {
+      std::fputs(usage, stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n%s", a.c_str(), usage);
       return 2;
     }
   }
@@ -398,8 +435,13 @@ int main(int argc, char** argv) {
     scene.integration.verlet_skin = skin;
     scene.integration.adaptive_skin = false;
   }
+  if (scenes_only) return scenes(scene, steps, repeats);
   Protocol run(scene);
   while (run.stage() != Stage::shear) run.advance(10000);
+  // A preparation that did not come to rest would time a packing still on the move.
+  for (const std::string& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::printf("prepared_at_rest %d\n", run.warnings.empty() ? 1 : 0);
+  run.warnings.clear();
   run.set_threads(threads.front());
   if (two) return two_cells(run.cell(), steps, repeats);
   if (variants_only) return variants(run.cell(), steps, repeats);

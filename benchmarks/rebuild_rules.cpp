@@ -6,7 +6,10 @@
 //   max_half: some disk moved δ/2 (the paper's rule, the engine's);
 //   top_two: the two largest displacements add up to δ;
 //   ideal: some pair of disks within R_i + R_j + 2δ at the reference has moved apart or
-//          together by δ (or some disk by δ): the least any rule on displacements can ask.
+//          together by δ (or some disk by δ): the least any rule on displacements can ask;
+//   max_speed: the largest one-step displacement, summed over the steps since the build,
+//          exceeds δ/2 (a bound on every displacement that needs no reference positions,
+//          so the drift would not read them).
 //
 // usage: gouge_bench_rebuild_rules [--friction MU] [--steps S] [--skin D] [--shear-velocity V]
 #include <algorithm>
@@ -36,15 +39,24 @@ struct Replayed {
 int main(int argc, char** argv) {
   double friction = 0.5, skin = 0.1, shear_velocity = 5e-4;
   long steps = 20000;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  const char* usage = "usage: gouge_bench_rebuild_rules [--friction MU] [--steps S] [--skin D] [--shear-velocity V]\n";
+  if (argc == 2 && std::string(argv[1]) == "--help") {
+    std::fputs(usage, stdout);
+    return 0;
+  }
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value\n%s", a.c_str(), usage);
+      return 2;
+    }
     const double v = std::atof(argv[i + 1]);
     if (a == "--friction") friction = v;
     else if (a == "--steps") steps = static_cast<long>(v);
     else if (a == "--skin") skin = v;
     else if (a == "--shear-velocity") shear_velocity = v;
     else {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      std::fprintf(stderr, "unknown argument %s\n%s", a.c_str(), usage);
       return 2;
     }
   }
@@ -59,11 +71,14 @@ int main(int argc, char** argv) {
   const Particles& p = run.cell().state().particles;
   const PeriodicCell& cell = run.cell().cell();
   const std::size_t n = p.size();
-  Replayed rules[3] = {{"max_half", {}, {}, {}, 0}, {"top_two", {}, {}, {}, 0}, {"ideal", {}, {}, {}, 0}};
+  Replayed rules[4] = {
+      {"max_half", {}, {}, {}, 0}, {"top_two", {}, {}, {}, 0}, {"ideal", {}, {}, {}, 0}, {"max_speed", {}, {}, {}, 0}};
+  double swept = 0;  // max_speed: Σ over steps of the largest one-step displacement
   auto rebuild = [&](Replayed& r) {
     r.x = p.x;
     r.y = p.y;
     ++r.builds;
+    if (&r == &rules[3]) swept = 0;
     if (&r != &rules[2]) return;
     r.near.clear();
     for (std::uint32_t i = 0; i < n; ++i)
@@ -76,10 +91,16 @@ int main(int argc, char** argv) {
   for (Replayed& r : rules) rebuild(r);
   for (Replayed& r : rules) r.builds = 0;
   const std::uint64_t engine_builds = run.cell().state().list.builds;
-  std::vector<double> dx(n), dy(n);
+  std::vector<double> dx(n), dy(n), x_before, y_before;
   for (long s = 0; s < steps; ++s) {
+    x_before = p.x;
+    y_before = p.y;
     run.advance(1);
     run.pending_snapshots.clear();
+    double fastest = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      fastest = std::max(fastest, std::hypot(cell.minimum_image(p.x[i] - x_before[i]), p.y[i] - y_before[i]));
+    swept += fastest;
     for (Replayed& r : rules) {
       double first = 0, second = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -92,6 +113,7 @@ int main(int argc, char** argv) {
       bool due = false;
       if (&r == &rules[0]) due = first > 0.5 * skin;
       else if (&r == &rules[1]) due = first + second > skin;
+      else if (&r == &rules[3]) due = swept > 0.5 * skin;
       else {
         due = first > skin;  // beyond, a pair from outside `near` could meet
         for (const auto& [i, j] : r.near) due = due || std::hypot(dx[i] - dx[j], dy[i] - dy[j]) > skin;
