@@ -32,7 +32,7 @@ constexpr const char* usage = R"(usage: gouge_bench_dem [--disks N] [--length L]
                        [--friction MU] [--no-rotation] [--no-kinematics]
                        [--threads T | --threads T1,T2,...] [--skin D] [--tile K]
                        [--shear-velocity V] [--two-cells | --variants | --scenes | --scaling K]
-                       [--settle-time T] [--tall]
+                       [--settle-time T] [--tall] [--no-skin-per-disk]
 The paper's cell (1600 disks, L = 80, or N disks at its aspect ratio) is prepared first
 (compression and relaxation with a large preparation viscosity, not timed), then
 sheared at v0 for R timed blocks of S steps (defaults: S = 20000, R = 5). One figure per
@@ -40,6 +40,7 @@ line, `name value`; docs/performance.md explains each.
   --disks N, --length L  free disks (1600) and cell length (80 sqrt(N / 1600))
   --friction MU        μ of the scene (0.5); --no-rotation, --no-kinematics as named
   --skin D             a fixed skin D instead of the adaptive one (which starts at 0.1)
+  --no-skin-per-disk   the adaptive skin without a skin per disk (one δ for all disks)
   --shear-velocity V   v0 of the timed shear (5e-4 unless given; the paper's is 1e-6)
   --threads T1,T2,...  the thread counts take turns, one block each per round; figures
                        per count, with the speed-up over T1 (ratios within each round)
@@ -286,12 +287,13 @@ constexpr Variant scene_variants[] = {{"full", true, true},
                                       {"non_rotating", true, false},
                                       {"frictionless_non_rotating", false, false}};
 
-// The cells of scene_variants sheared by the engine alone (statistics recorded every
-// 1000 steps) in turns, one block each per round, so that every one sees the same state
-// of the machine. Prints per variant the median ns per particle-step, its ratio to the
-// full scene (the median of the rounds' ratios), the listed and the touching pairs per
-// disk, the timed steps per list build and the skin at the end.
-int compare_variants(std::vector<ShearCell>& cells, long steps, int repeats) {
+// The cells, named `names`, the first the full scene, sheared by the engine alone
+// (statistics recorded every 1000 steps) in turns, one block each per round, so that
+// every one sees the same state of the machine. Prints per cell the median ns per
+// particle-step, its ratio to the first (the median of the rounds' ratios), the listed and
+// the touching pairs per disk, the timed steps per list build and the skin at the end.
+int compare_variants(std::vector<ShearCell>& cells, const std::vector<std::string>& names, long steps,
+                     int repeats) {
   for (ShearCell& c : cells) engine_block(c, steps);
   std::vector<std::uint64_t> builds_before;
   for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
@@ -307,7 +309,7 @@ int compare_variants(std::vector<ShearCell>& cells, long steps, int repeats) {
     }
   std::printf("particles %.0f\n", particles);
   for (std::size_t v = 0; v < cells.size(); ++v) {
-    const char* name = scene_variants[v].name;
+    const char* name = names[v].c_str();
     std::vector<double> ratio;
     for (int r = 0; r < repeats; ++r) ratio.push_back(ns[v][r] / ns[0][r]);
     const auto& st = cells[v].state();
@@ -344,15 +346,19 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
     }
     cells.emplace_back(scene, std::move(state));
   }
-  return compare_variants(cells, steps, repeats);
+  std::vector<std::string> names;
+  for (const Variant& v : scene_variants) names.emplace_back(v.name);
+  return compare_variants(cells, names, steps, repeats);
 }
 
 // The lighter scenes as a user runs them: each variant of `base` prepared on its own
 // (compression and relaxation, to rest), then sheared in turns. Each packs as its
-// friction and rotation make it, so this is what each scene costs.
+// friction and rotation make it, so this is what each scene costs. With a skin per disk,
+// a copy of each cell with one skin for all (`<variant>_one_skin`) takes its turn too.
 int scenes(const SceneParameters& base, long steps, int repeats) {
   std::vector<ShearCell> cells;
-  cells.reserve(std::size(scene_variants));
+  std::vector<std::string> names;
+  cells.reserve(2 * std::size(scene_variants));
   for (const Variant& v : scene_variants) {
     SceneParameters scene = base;
     if (!v.friction) scene.material.contact.friction = 0;
@@ -362,8 +368,16 @@ int scenes(const SceneParameters& base, long steps, int repeats) {
     for (const std::string& w : run.warnings) std::fprintf(stderr, "warning (%s): %s\n", v.name, w.c_str());
     std::printf("prepared_at_rest_%s %d\n", v.name, run.warnings.empty() ? 1 : 0);
     cells.push_back(run.cell());
+    names.emplace_back(v.name);
   }
-  return compare_variants(cells, steps, repeats);
+  if (base.integration.skin_per_disk)
+    for (std::size_t v = 0; v < std::size(scene_variants); ++v) {
+      SceneParameters scene = cells[v].scene();
+      scene.integration.skin_per_disk = false;
+      cells.emplace_back(scene, cells[v].state());
+      names.push_back(names[v] + "_one_skin");
+    }
+  return compare_variants(cells, names, steps, repeats);
 }
 
 }  // namespace
@@ -375,7 +389,7 @@ int main(int argc, char** argv) {
   double length = 80, friction = 0.5, shear_velocity = 5e-4, settle_time = 20;
   long steps = 20000;
   bool rotation = true, length_given = false, kinematics = true, two = false, variants_only = false, tall = false,
-       scenes_only = false;
+       scenes_only = false, skin_per_disk = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -416,6 +430,7 @@ int main(int argc, char** argv) {
     else if (a == "--variants") variants_only = true;
     else if (a == "--scenes") scenes_only = true;
     else if (a == "--tall") tall = true;
+    else if (a == "--no-skin-per-disk") skin_per_disk = false;
     else if (a == "--help") {
       std::fputs(usage, stdout);
       return 0;
@@ -431,6 +446,7 @@ int main(int argc, char** argv) {
   scene.cell.length = length;
   scene.material.rotation = rotation;
   scene.output.contact_kinematics = kinematics;
+  scene.integration.skin_per_disk = skin_per_disk;
   if (skin > 0) {  // a fixed skin, for the skin sweep
     scene.integration.verlet_skin = skin;
     scene.integration.adaptive_skin = false;

@@ -27,7 +27,14 @@ void NeighborList::start_build(const Particles& p, const PeriodicCell& cell) {
     y_max = i == 0 ? p.y[i] : std::max(y_max, p.y[i]);
     r_max = std::max(r_max, p.radius[i]);
   }
-  grid_.build(p.x, p.y, n, cell.length, y_min, y_max, 2 * r_max + skin);
+  if (extra_skin.size() < n) extra_skin.resize(n, 0.0);
+  largest_extra_skin = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(extra_skin[i] >= 0))
+      throw std::logic_error("disk " + std::to_string(i) + " has a negative or non-finite extra skin");
+    largest_extra_skin = std::max(largest_extra_skin, extra_skin[i]);
+  }
+  grid_.build(p.x, p.y, n, cell.length, y_min, y_max, 2 * r_max + skin + largest_extra_skin);
   blocks_.resize((n + row_block - 1) / row_block);
 }
 
@@ -52,6 +59,7 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
   const double* x = p.x.data();
   const double* y = p.y.data();
   const double* radius = p.radius.data();
+  const double* extra = extra_skin.data();
   const std::size_t free = p.free_count;
   const double half_skin = 0.5 * skin;
   if (out.near.size() < grid_.max_near()) {
@@ -69,14 +77,15 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
     // ones (checked by start_build), a plate disk's row is empty.
     const std::uint32_t i_free = i < free;
     const auto self = static_cast<std::uint32_t>(i);
-    const double xi = x[i], yi = y[i], ri = radius[i];
+    const double xi = x[i], yi = y[i], ri = radius[i], ei = extra[i];
     std::uint64_t within = 0;
 #pragma omp simd reduction(+ : within)
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t j = near[q];
       const double dx = cell.minimum_image(x[j] - xi);
       const double dy = y[j] - yi;
-      const double contact = ri + radius[j], reach = contact + skin, half = contact + half_skin;
+      const double contact = ri + radius[j], half = contact + half_skin;
+      const double reach = contact + skin + 0.5 * (ei + extra[j]);
       const double r2 = dx * dx + dy * dy;
       const std::uint32_t eligible = (j > self) & i_free;
       keep[q] = eligible & (r2 < reach * reach);
@@ -163,7 +172,7 @@ void NeighborList::index_pairs(const Particles& p) {
 bool NeighborList::needs_rebuild(const Particles& p, const PeriodicCell& cell) const {
   if (x_at_build.size() != p.size()) return true;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (moved_too_far(cell.minimum_image(p.x[i] - x_at_build[i]), p.y[i] - y_at_build[i])) return true;
+    if (moved_beyond_own_skin(i, cell.minimum_image(p.x[i] - x_at_build[i]), p.y[i] - y_at_build[i])) return true;
   return false;
 }
 

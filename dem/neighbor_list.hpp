@@ -26,6 +26,14 @@ struct NeighborList {
   std::vector<std::uint32_t> incoming_offsets, incoming;
   std::vector<double> x_at_build, y_at_build;
   double skin = 0.1;
+  // Per disk, a skin e_i >= 0 on top of δ (a skin per disk, set by the engine before a
+  // build; empty or shorter than the disks: 0). Disk i's own skin is δ_i = δ + e_i: a pair
+  // is listed when its gap is below (δ_i + δ_j)/2, and the list holds until some disk
+  // moved more than its own δ_i/2 (then both disks of a pair moved at most half the gap
+  // it was listed by). Not kept in checkpoints: a list read back is tested against δ
+  // alone, which is stricter.
+  std::vector<double> extra_skin;
+  double largest_extra_skin = 0;  // of the last build
   std::uint64_t builds = 0;
   // For the adaptive skin (adaptive_skin.hpp), kept in checkpoints: the pairs whose gap
   // was below δ/2 at the build (counted by it), the step count (Totals::steps) at the
@@ -68,8 +76,13 @@ struct NeighborList {
   bool needs_rebuild(const Particles& p, const PeriodicCell& cell) const;
 
   // The rule for one disk displaced by (dx, dy) since the build: beyond δ/2, or not
-  // finite. The engine applies it inside its drift loop.
+  // finite. The engine applies it inside its drift loop; where it holds for a disk with
+  // a skin of its own, the disk's own rule decides (moved_beyond_own_skin).
   bool moved_too_far(double dx, double dy) const { return !(dx * dx + dy * dy <= 0.25 * skin * skin); }
+  bool moved_beyond_own_skin(std::size_t i, double dx, double dy) const {
+    const double own = skin + (i < extra_skin.size() ? extra_skin[i] : 0.0);
+    return !(dx * dx + dy * dy <= 0.25 * own * own);
+  }
 
   std::size_t scratch_bytes() const;  // held by the build between builds
 

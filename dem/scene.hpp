@@ -48,6 +48,10 @@ struct IntegrationParameters {
   bool adaptive_skin = true;
   double minimum_skin = 0.005;
   double maximum_skin = 0.5;
+  // With the adaptive skin: the few fastest free disks (rattlers) get a skin of their own
+  // at each rebuild, so that they do not set the skin of all (docs/performance.md,
+  // "A skin per disk"). Changes no trajectory either.
+  bool skin_per_disk = true;
 };
 
 struct ProtocolParameters {

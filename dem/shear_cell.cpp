@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <sstream>
 
 #include <omp.h>
@@ -158,6 +159,13 @@ void ShearCell::sweep_chunk(std::size_t c, std::uint64_t pass, ForceSpan forces)
     }
   }
   if constexpr (Opening) {
+    // A disk with a skin of its own that moved beyond δ/2 asks for a rebuild only beyond
+    // its own δ_i/2 (rare: a few disks in a chunk or two).
+    if (rebuild != 0 && list.largest_extra_skin > 0) {
+      rebuild = 0;
+      for (std::size_t i = begin; i < end; ++i)
+        rebuild |= list.moved_beyond_own_skin(i, cell.minimum_image(x[i] - xb[i]), y[i] - yb[i]);
+    }
     // The bottom plate's disks are drift_bottom_plate()'s.
     const std::size_t plates_end = std::min(all, (c + 1) * disk_chunk);
     const std::size_t plates_begin = std::clamp(p.top_begin(), c * disk_chunk, plates_end);
@@ -230,16 +238,59 @@ void ShearCell::start_rebuild() {
   NeighborList& list = state_.list;
   const auto& in = scene_.integration;
   const std::int64_t steps = state_.totals.steps - list.built_at_step;
+  const bool per_disk = in.adaptive_skin && in.skin_per_disk;
   if (in.adaptive_skin && list.built_at_step >= 0 && steps > 0) {
-    list.skin = next_skin({list.skin, steps, list.pairs_per_disk_slope()}, list.displacement_rate, in.minimum_skin,
-                          maximum_skin_);
+    if (per_disk) choose_skins(steps);
+    else
+      list.skin = next_skin({list.skin, steps, list.pairs_per_disk_slope()}, list.displacement_rate, in.minimum_skin,
+                            maximum_skin_);
   }
+  if (!per_disk) std::fill(list.extra_skin.begin(), list.extra_skin.end(), 0.0);
   list.built_at_step = state_.totals.steps;
   try {
     list.start_build(state_.particles, cell_);
   } catch (const std::runtime_error& e) {
     throw InstabilityError(std::string("the state became non-finite: ") + e.what() + " at time " +
                            std::to_string(state_.totals.time) + "; reduce 'Time step'.");
+  }
+}
+
+// A skin per disk (docs/performance.md, "A skin per disk"). The 1 in 256 fastest free
+// disks are left out of the rate that sets δ: the bulk's rate is the largest displacement
+// since the build among the others and the plates, per step. δ then follows the cost
+// model of adaptive_skin.hpp with that rate, and the list should last T = δ / (2 u)
+// steps. Each of the fastest disks gets e_i such that at its own rate it would take
+// twice T to move δ_i/2 (e_i = 4 u_i T - δ, within [0, maximum - δ]); the others none.
+void ShearCell::choose_skins(std::int64_t steps) {
+  NeighborList& list = state_.list;
+  const Particles& p = state_.particles;
+  const std::size_t n = p.size(), free = p.free_count;
+  const auto& in = scene_.integration;
+  displacement_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = cell_.minimum_image(p.x[i] - list.x_at_build[i]), dy = p.y[i] - list.y_at_build[i];
+    displacement_[i] = std::sqrt(dx * dx + dy * dy);
+  }
+  const std::size_t own = free > 1 ? std::max<std::size_t>(1, free / 256) : 0;
+  ranked_.assign(displacement_.begin(), displacement_.begin() + static_cast<std::ptrdiff_t>(free));
+  double bulk = 0;  // the largest displacement of the disks without a skin of their own
+  if (own < free) {
+    std::nth_element(ranked_.begin(), ranked_.begin() + static_cast<std::ptrdiff_t>(own), ranked_.end(),
+                     std::greater<>());
+    bulk = ranked_[own];
+  }
+  for (std::size_t i = free; i < n; ++i) bulk = std::max(bulk, displacement_[i]);
+  const double per_step = static_cast<double>(steps);
+  // The steps the bulk would have taken to move δ/2, for the cost model's measurement.
+  const double bulk_steps = bulk > 0 ? std::min(1e15, 0.5 * list.skin * per_step / bulk) : 1e15;
+  list.skin = next_skin({list.skin, static_cast<std::int64_t>(std::max(1.0, bulk_steps)), list.pairs_per_disk_slope()},
+                        list.displacement_rate, in.minimum_skin, maximum_skin_);
+  const double lasts = 0.5 * list.skin / std::max(list.displacement_rate, 1e-300);
+  list.extra_skin.assign(n, 0.0);
+  for (std::size_t i = 0; i < free; ++i) {
+    if (!(displacement_[i] > bulk)) continue;
+    const double extra = 4 * (displacement_[i] / per_step) * lasts - list.skin;
+    list.extra_skin[i] = std::clamp(extra, 0.0, maximum_skin_ - list.skin);
   }
 }
 
@@ -409,12 +460,13 @@ std::size_t ShearCell::memory_bytes() const {
   return capacity_bytes(p.x, p.y, p.vx, p.vy, p.spin, p.fx, p.fy, p.torque, p.radius, p.mass, p.inertia,
                         p.rest_offset, p.image, p.kind) +
          capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
-                        l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build) +
+                        l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build, l.extra_skin) +
          l.scratch_bytes() +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_, plate_fx_,
                         plate_fy_, plate_torque_,
                         first_row_chunk_, bottom_viscous_, opening_sums_[0], opening_sums_[1], closing_sums_[0],
-                        closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_) +
+                        closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_,
+                        displacement_, ranked_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

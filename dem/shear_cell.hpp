@@ -199,6 +199,7 @@ class ShearCell {
   void after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error);
   void finish_drift();   // the top wall and the clock
   void start_rebuild();  // NeighborList::start_build, with the diagnosis of a non-finite state
+  void choose_skins(std::int64_t steps);  // δ and the extra skins, for a list that lasted `steps`
   // The pair pass and the gather (followed by the closing half kick of each chunk when
   // `kick`, and by the next step's opening half kick and drift when `next` too), for
   // force evaluation number `pass`.
@@ -238,6 +239,7 @@ class ShearCell {
   std::vector<double> mean_cosserat_;
   std::vector<double> inv_mass_, inv_inertia_;  // of state_.particles, fixed for a run
   std::vector<std::uint32_t> contact_count_;
+  std::vector<double> displacement_, ranked_;  // choose_skins()'s, per disk
   // The pair forces: on i (fx, fy), and the torques on i and j. Pair k is in slot
   // k & ring_mask_. On one thread the arrays are a ring that holds the pairs a gather can
   // still need, so they stay in the cache; on several they hold every pair.

@@ -87,6 +87,11 @@ void declare(ParameterHandler& handler) {
         "disk moves and how many pairs the list gains per unit of skin (docs/performance.md, "
         "'Adaptive skin'). No trajectory depends on delta (the dissipation sums only to "
         "rounding).");
+  entry("Skin per disk", d.integration.skin_per_disk ? "true" : "false", Bool(),
+        "With 'Adaptive skin': the fastest free disks (1 in 256, such as rattlers in their cages) "
+        "get a larger skin of their own at each rebuild, from how fast each moved, so that the list "
+        "lasts as long as the other disks allow; a pair is listed when its gap is below the mean of "
+        "its two disks' skins. No trajectory depends on it.");
   entry("Minimum Verlet skin", str(d.integration.minimum_skin), Double(0), "Smallest delta of 'Adaptive skin'.");
   entry("Maximum Verlet skin", str(d.integration.maximum_skin), Double(0),
         "Largest delta of 'Adaptive skin' (also bounded by the cell: 3 (2 R_max + delta) <= L).");
@@ -162,6 +167,7 @@ dem::SceneParameters parse(ParameterHandler& prm) {
   s.integration.time_step = prm.get_double("Time step");
   s.integration.verlet_skin = prm.get_double("Verlet skin");
   s.integration.adaptive_skin = prm.get_bool("Adaptive skin");
+  s.integration.skin_per_disk = prm.get_bool("Skin per disk");
   s.integration.minimum_skin = prm.get_double("Minimum Verlet skin");
   s.integration.maximum_skin = prm.get_double("Maximum Verlet skin");
   prm.leave_subsection();

@@ -148,6 +148,81 @@ TEST(NeighborList, RandomMovesAcrossTheSeamKeepTouchingPairsAndHistory) {
   EXPECT_GT(seam_crossings, 20);
 }
 
+// A skin per disk: disk i's own skin is δ + e_i, a pair is listed when its gap is below
+// the mean of its disks' skins, and a rebuild is due when some disk moved beyond its own
+// half skin. A few disks get large extra skins and move fast (up to 40 × as far per step
+// as the rest, across the seam too); every touching pair stays listed, the build equals
+// the brute force of the mean-skin rule, and the fast disks do not ask for every rebuild.
+TEST(NeighborList, ExtraSkinsKeepTouchingPairsOfFastDisks) {
+  std::mt19937_64 rng(5);
+  const double L = 20;
+  const PeriodicCell cell{L};
+  Particles p = random_disks(rng, 150, 12, 12, L, 25);
+  const std::size_t fast = 6;
+  for (std::size_t i = 0; i < fast; ++i) p.x[i] = i % 2 ? 0.01 * i : L - 0.01 * (i + 1);
+  NeighborList list;
+  list.skin = 0.05;
+  list.extra_skin.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < fast; ++i) list.extra_skin[i] = 1.0 + 0.1 * static_cast<double>(i);
+  list.build(p, cell);
+  auto expect_mean_skin_rule = [&] {
+    std::set<Pair> want;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;
+        const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
+        const double reach = p.radius[i] + p.radius[j] + list.skin + 0.5 * (list.extra_skin[i] + list.extra_skin[j]);
+        if (dx * dx + dy * dy < reach * reach) want.insert({i, j});
+      }
+    EXPECT_EQ(listed(list), want);
+  };
+  expect_mean_skin_rule();
+  EXPECT_EQ(list.largest_extra_skin, 1.5);
+
+  std::normal_distribution<double> step(0, 0.004);
+  int rebuilds = 0, fast_beyond_half_skin = 0;
+  for (int s = 0; s < 400; ++s) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] += (i < fast ? 40.0 : 1.0) * step(rng);
+      p.y[i] += (i < fast ? 40.0 : 1.0) * step(rng);
+      p.x[i] = p.x[i] >= L ? p.x[i] - L : (p.x[i] < 0 ? p.x[i] + L : p.x[i]);
+    }
+    for (std::size_t i = 0; i < fast; ++i)
+      fast_beyond_half_skin += list.moved_too_far(cell.minimum_image(p.x[i] - list.x_at_build[i]),
+                                                  p.y[i] - list.y_at_build[i]);
+    if (list.needs_rebuild(p, cell)) {
+      list.build(p, cell);
+      ++rebuilds;
+      expect_mean_skin_rule();
+    }
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;
+        const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
+        const double touch = p.radius[i] + p.radius[j];
+        if (dx * dx + dy * dy >= touch * touch) continue;
+        const auto first = list.partner.begin() + list.offsets[i], last = list.partner.begin() + list.offsets[i + 1];
+        ASSERT_TRUE(std::binary_search(first, last, j))
+            << "step " << s << ": touching pair " << i << "-" << j << " missing from the list";
+      }
+  }
+  EXPECT_GT(rebuilds, 5);
+  EXPECT_GT(fast_beyond_half_skin, 200) << "the fast disks should often be beyond δ/2 without a rebuild";
+  // A disk beyond its own half skin asks for one.
+  NeighborList one;
+  one.skin = 0.4;
+  Particles q;
+  q.add(5, 5, 1, 1, DiskKind::free);
+  q.add(10, 5, 1, 1, DiskKind::free);
+  q.free_count = 2;
+  one.extra_skin = {0.6, 0.0};
+  one.build(q, cell);
+  q.x[0] = 5.45;  // 0.45 < (0.4 + 0.6) / 2
+  EXPECT_FALSE(one.needs_rebuild(q, cell));
+  q.x[0] = 5.55;
+  EXPECT_TRUE(one.needs_rebuild(q, cell));
+}
+
 TEST(NeighborList, NeedsRebuildAtHalfTheSkin) {
   const PeriodicCell cell{20};
   Particles p;

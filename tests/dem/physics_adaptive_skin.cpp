@@ -151,6 +151,52 @@ TEST(AdaptiveSkin, ListHoldsEveryTouchingPairInAGas) {
   EXPECT_GT(cell.state().list.builds, 20u);
 }
 
+// A skin per disk: a slow gas with one disk 20 × as fast in an empty lane (a rattler
+// that never meets another disk). With one skin for all, that disk sets δ; with a skin
+// of its own it takes a large skin, the others a small one, and the list lasts longer
+// with fewer pairs. Every touching pair is listed at every step, and the two runs
+// are the same bit for bit.
+TEST(AdaptiveSkin, ASkinPerDiskOutlastsOneFastDisk) {
+  SceneParameters scene = test_scenes::bare_scene(30);
+  scene.integration.verlet_skin = 0.1;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> jitter(-0.1, 0.1), radius(0.8, 1.0), speed(-1e-4, 1e-4);
+  std::vector<std::array<double, 3>> disks;
+  for (int row = 0; row < 12; ++row)
+    for (int col = 0; col < 13; ++col)
+      if (row != 6) disks.push_back({col * 2.3 + 1 + jitter(rng), row * 2.3 + jitter(rng), radius(rng)});
+  disks.push_back({1.0, 6 * 2.3, 0.8});  // 1.1 clear of the rows beside it
+  CellState state = test_scenes::free_state(disks, 1.0);
+  const std::size_t fast = disks.size() - 1;
+  for (std::size_t i = 0; i < fast; ++i) {
+    state.particles.vx[i] = speed(rng);
+    state.particles.vy[i] = speed(rng);
+  }
+  state.particles.vx[fast] = 2e-3;
+  ShearCell own(scene, state);
+  scene.integration.skin_per_disk = false;
+  ShearCell one(scene, state);
+  long checked = 0;  // a gas this slow and loose has hardly a contact: the other tests
+                     // here check the list in dense packings, with a skin per disk too
+  std::size_t pairs_own = 0, pairs_one = 0;
+  for (int s = 0; s < 12000; ++s) {
+    own.step();
+    one.step();
+    pairs_own += own.state().list.pair_count();
+    pairs_one += one.state().list.pair_count();
+    const auto missing = unlisted_contacts(own, checked);
+    ASSERT_TRUE(missing.empty()) << "pair " << missing[0].first << ", " << missing[0].second << " touches at step "
+                                 << s << " but is not listed";
+  }
+  expect_same_state(own.state(), one.state(), "skin per disk against one skin", false);
+  const auto& a = own.state().list;
+  const auto& b = one.state().list;
+  EXPECT_GT(a.extra_skin[fast], 0.2) << "the fast disk should have a skin of its own";
+  // 6 against 11 when written; the skin starts at 0.1 and halves at most per rebuild.
+  EXPECT_LT(3 * a.builds, 2 * b.builds) << "builds with a skin per disk " << a.builds << ", with one skin " << b.builds;
+  EXPECT_LT(pairs_own, pairs_one) << "listed pairs summed over the steps";
+}
+
 // The skin follows the disks' speed: from the same state and the same first skin 0.1, a
 // fast shear makes it grow and a shear 1000 times slower makes it shrink (δ* grows like
 // the square root of the speed of the fastest disk, which the slow shear leaves to the
