@@ -61,6 +61,22 @@ Particles random_disks(std::mt19937_64& rng, std::size_t n_free, std::size_t n_b
   return p;
 }
 
+// Every touching pair (brute force, minimum image, plate–plate left out) is in the list:
+// a binary search in the pair's sorted CSR row. The first one missing fails.
+testing::AssertionResult touching_pairs_listed(const NeighborList& list, const Particles& p, const PeriodicCell& cell) {
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;
+      const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
+      const double touch = p.radius[i] + p.radius[j];
+      if (dx * dx + dy * dy >= touch * touch) continue;
+      const auto first = list.partner.begin() + list.offsets[i], last = list.partner.begin() + list.offsets[i + 1];
+      if (!std::binary_search(first, last, j))
+        return testing::AssertionFailure() << "touching pair " << i << "-" << j << " missing from the list";
+    }
+  return testing::AssertionSuccess();
+}
+
 void expect_list_equals_brute_force(const NeighborList& list, const Particles& p, const PeriodicCell& cell) {
   const std::set<Pair> got = listed(list), want = brute_force(p, cell, list.skin);
   EXPECT_EQ(got, want);
@@ -131,18 +147,8 @@ TEST(NeighborList, RandomMovesAcrossTheSeamKeepTouchingPairsAndHistory) {
         EXPECT_EQ(h, it == before.end() ? 0.0 : it->second) << pair.first << "-" << pair.second;
       }
     }
-    // Every touching pair (brute force, minimum image) is in the list: binary search
-    // in the pair's sorted CSR row.
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-        if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;
-        const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
-        const double touch = p.radius[i] + p.radius[j];
-        if (dx * dx + dy * dy >= touch * touch) continue;
-        const auto first = list.partner.begin() + list.offsets[i], last = list.partner.begin() + list.offsets[i + 1];
-        ASSERT_TRUE(std::binary_search(first, last, j))
-            << "step " << s << ": touching pair " << i << "-" << j << " missing from the list";
-      }
+    // Every touching pair (brute force, minimum image) is in the list.
+    ASSERT_TRUE(touching_pairs_listed(list, p, cell)) << "step " << s;
   }
   EXPECT_GT(rebuilds, 10);
   EXPECT_GT(seam_crossings, 20);
@@ -195,16 +201,7 @@ TEST(NeighborList, ExtraSkinsKeepTouchingPairsOfFastDisks) {
       ++rebuilds;
       expect_mean_skin_rule();
     }
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-        if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;
-        const double dx = cell.minimum_image(p.x[j] - p.x[i]), dy = p.y[j] - p.y[i];
-        const double touch = p.radius[i] + p.radius[j];
-        if (dx * dx + dy * dy >= touch * touch) continue;
-        const auto first = list.partner.begin() + list.offsets[i], last = list.partner.begin() + list.offsets[i + 1];
-        ASSERT_TRUE(std::binary_search(first, last, j))
-            << "step " << s << ": touching pair " << i << "-" << j << " missing from the list";
-      }
+    ASSERT_TRUE(touching_pairs_listed(list, p, cell)) << "step " << s;
   }
   EXPECT_GT(rebuilds, 5);
   EXPECT_GT(fast_beyond_half_skin, 200) << "the fast disks should often be beyond δ/2 without a rebuild";
