@@ -364,9 +364,7 @@ int scenes(const SceneParameters& base, long steps, int repeats) {
     if (!v.friction) scene.material.contact.friction = 0;
     scene.material.rotation = v.rotation;
     Protocol run(scene);
-    while (run.stage() != Stage::shear) run.advance(10000);
-    for (const std::string& w : run.warnings) std::fprintf(stderr, "warning (%s): %s\n", v.name, w.c_str());
-    std::printf("prepared_at_rest_%s %d\n", v.name, run.warnings.empty() ? 1 : 0);
+    prepare_for_shear(run, std::string("_") + v.name);
     cells.push_back(run.cell());
     names.emplace_back(v.name);
   }
@@ -453,11 +451,7 @@ int main(int argc, char** argv) {
   }
   if (scenes_only) return scenes(scene, steps, repeats);
   Protocol run(scene);
-  while (run.stage() != Stage::shear) run.advance(10000);
-  // A preparation that did not come to rest would time a packing still on the move.
-  for (const std::string& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  std::printf("prepared_at_rest %d\n", run.warnings.empty() ? 1 : 0);
-  run.warnings.clear();
+  prepare_for_shear(run);
   run.set_threads(threads.front());
   if (two) return two_cells(run.cell(), steps, repeats);
   if (variants_only) return variants(run.cell(), steps, repeats);

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   scene.integration.verlet_skin = skin;
   scene.integration.adaptive_skin = false;
   Protocol run(scene);
-  while (run.stage() != Stage::shear) run.advance(10000);
+  prepare_for_shear(run);
   run.advance(4000);  // as the driver's warm-up block
   run.pending_snapshots.clear();
 

@@ -2,6 +2,10 @@
 // The scene of the benchmark drivers: the paper's cell prepared fast (a large
 // preparation viscosity), then a shear stage that never finishes, so that drivers time
 // or replay blocks of steps. The same for every driver, so their figures compare.
+#include <cstdio>
+#include <string>
+
+#include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 
 namespace gouge::dem {
@@ -19,6 +23,16 @@ inline SceneParameters shear_benchmark_scene(double friction, double shear_veloc
   scene.protocol.shear_strain = 1e9;  // never finishes
   scene.output.samples_per_strain = 1000;
   return scene;
+}
+
+// Compression and relaxation of `run` up to the start of the shear (not timed). Prints
+// the protocol's warnings to stderr and `prepared_at_rest<suffix>` (1 or 0): a
+// preparation that did not come to rest would time a packing still on the move.
+inline void prepare_for_shear(Protocol& run, const std::string& suffix = "") {
+  while (run.stage() != Stage::shear) run.advance(10000);
+  for (const std::string& w : run.warnings) std::fprintf(stderr, "warning%s: %s\n", suffix.c_str(), w.c_str());
+  std::printf("prepared_at_rest%s %d\n", suffix.c_str(), run.warnings.empty() ? 1 : 0);
+  run.warnings.clear();
 }
 
 }  // namespace gouge::dem

@@ -280,16 +280,16 @@ void ShearCell::choose_skins(std::int64_t steps) {
     bulk = ranked_[own];
   }
   for (std::size_t i = free; i < n; ++i) bulk = std::max(bulk, displacement_[i]);
-  const double per_step = static_cast<double>(steps);
+  const double lasted = static_cast<double>(steps);
   // The steps the bulk would have taken to move δ/2, for the cost model's measurement.
-  const double bulk_steps = bulk > 0 ? std::min(1e15, 0.5 * list.skin * per_step / bulk) : 1e15;
+  const double bulk_steps = bulk > 0 ? std::min(1e15, 0.5 * list.skin * lasted / bulk) : 1e15;
   list.skin = next_skin({list.skin, static_cast<std::int64_t>(std::max(1.0, bulk_steps)), list.pairs_per_disk_slope()},
                         list.displacement_rate, in.minimum_skin, maximum_skin_);
-  const double lasts = 0.5 * list.skin / std::max(list.displacement_rate, 1e-300);
+  const double expected_steps = 0.5 * list.skin / std::max(list.displacement_rate, 1e-300);
   list.extra_skin.assign(n, 0.0);
   for (std::size_t i = 0; i < free; ++i) {
     if (!(displacement_[i] > bulk)) continue;
-    const double extra = 4 * (displacement_[i] / per_step) * lasts - list.skin;
+    const double extra = 4 * (displacement_[i] / lasted) * expected_steps - list.skin;
     list.extra_skin[i] = std::clamp(extra, 0.0, maximum_skin_ - list.skin);
   }
 }

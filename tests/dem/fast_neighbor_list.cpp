@@ -77,6 +77,15 @@ testing::AssertionResult touching_pairs_listed(const NeighborList& list, const P
   return testing::AssertionSuccess();
 }
 
+// Two free disks of radius 1 at (x0, 5) and (x1, 5).
+Particles two_free_disks(double x0, double x1) {
+  Particles p;
+  p.add(x0, 5, 1, 1, DiskKind::free);
+  p.add(x1, 5, 1, 1, DiskKind::free);
+  p.free_count = 2;
+  return p;
+}
+
 void expect_list_equals_brute_force(const NeighborList& list, const Particles& p, const PeriodicCell& cell) {
   const std::set<Pair> got = listed(list), want = brute_force(p, cell, list.skin);
   EXPECT_EQ(got, want);
@@ -208,10 +217,7 @@ TEST(NeighborList, ExtraSkinsKeepTouchingPairsOfFastDisks) {
   // A disk beyond its own half skin asks for one.
   NeighborList one;
   one.skin = 0.4;
-  Particles q;
-  q.add(5, 5, 1, 1, DiskKind::free);
-  q.add(10, 5, 1, 1, DiskKind::free);
-  q.free_count = 2;
+  Particles q = two_free_disks(5, 10);
   one.extra_skin = {0.6, 0.0};
   one.build(q, cell);
   q.x[0] = 5.45;  // 0.45 < (0.4 + 0.6) / 2
@@ -222,10 +228,7 @@ TEST(NeighborList, ExtraSkinsKeepTouchingPairsOfFastDisks) {
 
 TEST(NeighborList, NeedsRebuildAtHalfTheSkin) {
   const PeriodicCell cell{20};
-  Particles p;
-  p.add(0.05, 5, 1, 1, DiskKind::free);
-  p.add(10, 5, 1, 1, DiskKind::free);
-  p.free_count = 2;
+  Particles p = two_free_disks(0.05, 10);
   NeighborList list;
   list.skin = 0.4;
   list.build(p, cell);

@@ -154,8 +154,9 @@ TEST(AdaptiveSkin, ListHoldsEveryTouchingPairInAGas) {
 // A skin per disk: a slow gas with one disk 20 × as fast in an empty lane (a rattler
 // that never meets another disk). With one skin for all, that disk sets δ; with a skin
 // of its own it takes a large skin, the others a small one, and the list lasts longer
-// with fewer pairs. Every touching pair is listed at every step, and the two runs
-// are the same bit for bit.
+// with fewer pairs. The two runs are the same bit for bit. (The list is checked against
+// the touching pairs at every step, but this gas has hardly a contact: the list tests
+// above, which run with a skin per disk too, check it in dense packings.)
 TEST(AdaptiveSkin, ASkinPerDiskOutlastsOneFastDisk) {
   SceneParameters scene = test_scenes::bare_scene(30);
   scene.integration.verlet_skin = 0.1;
@@ -176,8 +177,7 @@ TEST(AdaptiveSkin, ASkinPerDiskOutlastsOneFastDisk) {
   ShearCell own(scene, state);
   scene.integration.skin_per_disk = false;
   ShearCell one(scene, state);
-  long checked = 0;  // a gas this slow and loose has hardly a contact: the other tests
-                     // here check the list in dense packings, with a skin per disk too
+  long checked = 0;
   std::size_t pairs_own = 0, pairs_one = 0;
   for (int s = 0; s < 12000; ++s) {
     own.step();
