@@ -47,6 +47,7 @@ endif()
 set(HDF5_PREFER_PARALLEL ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS C)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # deal.II's headers and optimised library, without the flags deal_ii_setup_target
 # would force on every dependent target (it adds -std=c++17).
@@ -70,10 +71,13 @@ if(GOUGE_WITH_DEM)
   add_subdirectory(dem)
   add_subdirectory(homogenization)
 endif()
-if(GOUGE_WITH_CONTINUUM)
+# The continuum's deal.II-free core builds with the DEM too (later stages read fe.h5
+# with it); the FE model itself only with GOUGE_WITH_CONTINUUM.
+if(GOUGE_WITH_DEM OR GOUGE_WITH_CONTINUUM)
   add_subdirectory(continuum)
 endif()
-if(GOUGE_WITH_DEALII AND GOUGE_WITH_DEM)
+add_subdirectory(coupling)
+if(GOUGE_WITH_DEM OR GOUGE_WITH_CONTINUUM)
   add_subdirectory(apps)
 endif()
 

@@ -1,15 +1,40 @@
-# The sub-commands as a library, so that tests drive them in-process.
-add_library(gouge_cli dem_command.cpp sweep_command.cpp)
-target_include_directories(gouge_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gouge_cli PUBLIC gouge_dem_io gouge_dem_prm PRIVATE gouge_dealii MPI::MPI_C gouge_warnings)
-target_link_libraries(gouge_cli PUBLIC gouge_homogenization)
+# The `gouge` command line: one small library per command, so that tests drive each
+# in-process, over one argument helper (command_line.hpp). cg needs neither deal.II
+# nor the parameter files; dem and sweep need the parameter files; fe the FE model.
+add_library(gouge_command_line command_line.cpp)
+target_include_directories(gouge_command_line PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gouge_command_line PRIVATE gouge_warnings)
 
-add_executable(gouge gouge.cpp)
-target_link_libraries(gouge PRIVATE gouge_cli gouge_warnings)
-if(GOUGE_WITH_CONTINUUM AND TARGET gouge_continuum)
-  target_link_libraries(gouge PRIVATE gouge_continuum)
-  target_compile_definitions(gouge PRIVATE GOUGE_WITH_CONTINUUM=1)
+set(gouge_commands)
+if(GOUGE_WITH_DEM)
+  add_library(gouge_cli_cg cg_command.cpp)
+  target_link_libraries(gouge_cli_cg PUBLIC gouge_homogenization PRIVATE gouge_command_line gouge_warnings)
+  list(APPEND gouge_commands gouge_cli_cg)
 endif()
-if(GOUGE_WITH_VTK)
-  vtk_module_autoinit(TARGETS gouge_cli gouge MODULES ${VTK_LIBRARIES})
+if(GOUGE_WITH_DEM AND GOUGE_WITH_DEALII)
+  add_library(gouge_cli_dem dem_command.cpp)
+  target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm PRIVATE gouge_command_line gouge_warnings)
+  add_library(gouge_cli_sweep sweep_command.cpp)
+  target_link_libraries(gouge_cli_sweep PUBLIC gouge_dem_io gouge_dem_prm
+    PRIVATE gouge_command_line gouge_dealii MPI::MPI_C gouge_warnings)
+  list(APPEND gouge_commands gouge_cli_dem gouge_cli_sweep)
+endif()
+if(GOUGE_WITH_CONTINUUM)
+  # deal_ii_setup_target takes the plain target_link_libraries signature.
+  add_library(gouge_cli_fe fe_command.cpp)
+  deal_ii_setup_target(gouge_cli_fe)
+  target_link_libraries(gouge_cli_fe gouge_continuum gouge_command_line gouge_prm gouge_warnings)
+endif()
+
+# The executable needs the DEM commands; the FE model joins it when built.
+if(TARGET gouge_cli_dem)
+  add_executable(gouge gouge.cpp)
+  target_link_libraries(gouge PRIVATE ${gouge_commands} gouge_command_line gouge_warnings)
+  if(TARGET gouge_cli_fe)
+    target_link_libraries(gouge PRIVATE gouge_cli_fe)
+    target_compile_definitions(gouge PRIVATE GOUGE_WITH_CONTINUUM=1)
+  endif()
+  if(GOUGE_WITH_VTK)
+    vtk_module_autoinit(TARGETS gouge_cli_dem gouge_cli_cg gouge MODULES ${VTK_LIBRARIES})
+  endif()
 endif()

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "dem/io/run_file.hpp"
 #include "dem/io/scene_prm.hpp"
 #ifdef GOUGE_WITH_VTK
@@ -22,20 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-const char* usage =
-    "usage: gouge dem SCENE.prm [--output DIR] [--resume] [--set 'Section/Entry=value']...\n"
-    "                 [--stop-after-steps N] [--threads T]\n"
-    "       gouge dem --print-parameters\n"
-    "Runs the shear-cell protocol of SCENE.prm (compression, relaxation, shear) and writes\n"
-    "DIR/run.h5 (time series, summary, snapshots), DIR/checkpoint.h5, DIR/used_parameters.prm\n"
-    "and, with VTK output on, DIR/snapshots.pvd over DIR/vtk/*.vtp.\n"
-    "  --output DIR          output folder (default: output)\n"
-    "  --resume              continue the run in DIR from its checkpoint\n"
-    "  --set S/E=V           override entry E of section S of the scene (repeatable)\n"
-    "  --stop-after-steps N  stop after N more steps, writing a checkpoint (for batch queues)\n"
-    "  --threads T           threads that share each step, 1 to 256 (default 1); the run is the\n"
-    "                        same bit for bit for every T, so a run may resume with another T\n";
 
 struct Options {
   fs::path scene, output = "output";
@@ -49,9 +36,12 @@ std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
   std::ostringstream o;
-  if (s >= 3600) o << s / 3600 << "h" << (s % 3600) / 60 << "m";
-  else if (s >= 60) o << s / 60 << "m" << s % 60 << "s";
-  else o << s << "s";
+  if (s >= 3600)
+    o << s / 3600 << "h" << (s % 3600) / 60 << "m";
+  else if (s >= 60)
+    o << s / 60 << "m" << s % 60 << "s";
+  else
+    o << s << "s";
   return o.str();
 }
 
@@ -67,6 +57,18 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
+// The checkpoint's parameter text as today's declarations print it: an entry added
+// since the checkpoint was written takes its default (which keeps the old behaviour,
+// e.g. 'Rolling friction' = 0), and the layout follows today's. A text that no longer
+// reads is compared as it is.
+std::string as_declared_today(const std::string& checkpoint_text) {
+  try {
+    return io::read_scene_text(checkpoint_text, "the checkpoint's parameters").used_text;
+  } catch (const std::exception&) {
+    return checkpoint_text;
+  }
+}
+
 class DemRun {
  public:
   DemRun(const Options& o, io::ParsedScene parsed) : options_(o), parsed_(std::move(parsed)) {}
@@ -78,26 +80,25 @@ class DemRun {
     std::unique_ptr<dem::Protocol> protocol;
     if (options_.resume && fs::exists(checkpoint)) {
       io::Checkpoint c = io::read_checkpoint(checkpoint);
-      const std::string diff = first_difference(c.parameters_text, parsed_.used_text);
+      const std::string diff = first_difference(as_declared_today(c.parameters_text), parsed_.used_text);
       if (!diff.empty()) {
-        std::cerr << "gouge dem: cannot resume: the scene differs from the one the checkpoint was made with ("
-                  << diff << ")\n";
-        return 2;
+        std::cerr << "gouge dem: cannot resume: the scene differs from the one the checkpoint was made with (" << diff
+                  << ")\n";
+        return exit_bad_input;
       }
       const std::int64_t step = c.cell.totals.steps;
-      protocol = std::make_unique<dem::Protocol>(parsed_.scene, std::move(c.cell), std::move(c.protocol),
-                                                 std::move(c.series));
+      protocol =
+          std::make_unique<dem::Protocol>(parsed_.scene, std::move(c.cell), std::move(c.protocol), std::move(c.series));
       if (fs::exists(run_file)) snapshots_ = io::read_snapshots(run_file, step);
-      std::printf("gouge dem: resuming %s at step %lld (%s)\n", options_.output.c_str(),
-                  static_cast<long long>(step), dem::stage_name(protocol->stage()));
+      std::printf("gouge dem: resuming %s at step %lld (%s)\n", options_.output.c_str(), static_cast<long long>(step),
+                  dem::stage_name(protocol->stage()));
     } else {
       if (options_.resume)
-        std::printf("gouge dem: no checkpoint in %s, starting the run from the beginning\n",
-                    options_.output.c_str());
+        std::printf("gouge dem: no checkpoint in %s, starting the run from the beginning\n", options_.output.c_str());
       else if (fs::exists(run_file)) {
         std::cerr << "gouge dem: " << run_file.string()
                   << " already exists; use --resume to continue that run, or choose another --output\n";
-        return 2;
+        return exit_bad_input;
       }
       protocol = std::make_unique<dem::Protocol>(parsed_.scene);
     }
@@ -108,10 +109,9 @@ class DemRun {
     dem::Protocol& run = *protocol;
     run.set_threads(options_.threads);
     const auto& p = run.cell().state().particles;
-    std::printf("gouge dem: %zu free disks + %zu plate disks, L = %g, mu = %g, rotation %s, v0 = %g\n",
-                p.free_count, p.size() - p.free_count, parsed_.scene.cell.length,
-                parsed_.scene.material.contact.friction, parsed_.scene.material.rotation ? "on" : "off",
-                parsed_.scene.loading.shear_velocity);
+    std::printf("gouge dem: %zu free disks + %zu plate disks, L = %g, mu = %g, rotation %s, v0 = %g\n", p.free_count,
+                p.size() - p.free_count, parsed_.scene.cell.length, parsed_.scene.material.contact.friction,
+                parsed_.scene.material.rotation ? "on" : "off", parsed_.scene.loading.shear_velocity);
     write_pending_snapshots(run);
 
     const auto& out = parsed_.scene.output;
@@ -148,17 +148,17 @@ class DemRun {
                 << "gouge dem: " << run_file.string() << " holds the series up to here; the last good "
                 << "checkpoint is " << checkpoint.string() << ", the state at the failure "
                 << (options_.output / "checkpoint_unstable.h5").string() << "\n";
-      return 3;
+      return exit_stopped;
     }
     const bool finished = run.finished();
     save(run, finished ? "finished" : "running");
     if (!finished) {
       std::printf("gouge dem: stopped after %lld steps at step %lld; continue with --resume\n",
                   static_cast<long long>(steps_done), static_cast<long long>(run.cell().state().totals.steps));
-      return 0;
+      return exit_done;
     }
     report(run);
-    return 0;
+    return exit_done;
   }
 
  private:
@@ -200,23 +200,29 @@ class DemRun {
     const auto& s = run.series().back();
     const auto& sc = parsed_.scene;
     const double dt = sc.integration.time_step;
-    const double steps_per_second = particle_steps_per_second / static_cast<double>(run.cell().state().particles.size());
+    const double steps_per_second =
+        particle_steps_per_second / static_cast<double>(run.cell().state().particles.size());
     double remaining_time = 0;  // model time left in the stage
     const double in_stage = run.cell().state().totals.time - run.state().stage_start_time;
     switch (run.stage()) {
-      case dem::Stage::compression: remaining_time = sc.protocol.compression_time - in_stage; break;
-      case dem::Stage::relaxation: remaining_time = sc.protocol.relaxation_max_time - in_stage; break;
+      case dem::Stage::compression:
+        remaining_time = sc.protocol.compression_time - in_stage;
+        break;
+      case dem::Stage::relaxation:
+        remaining_time = sc.protocol.relaxation_max_time - in_stage;
+        break;
       case dem::Stage::shear:
         remaining_time = (sc.protocol.shear_strain - s.shear_strain) * run.cell().state().walls.gap() /
                          (2 * sc.loading.shear_velocity);
         break;
-      case dem::Stage::finished: break;
+      case dem::Stage::finished:
+        break;
     }
     const double eta = remaining_time / dt / steps_per_second;
     std::printf("[%s] t %.4g  strain %.3f/%.3g  mu* %.3f  e %.3f  %.3g particle-steps/s  stage ETA %s%s\n",
-                dem::stage_name(run.stage()), s.time, s.shear_strain, sc.protocol.shear_strain, s.mu_eff,
-                s.void_ratio, particle_steps_per_second,
-                run.stage() == dem::Stage::relaxation ? "<= " : "", format_duration(eta).c_str());
+                dem::stage_name(run.stage()), s.time, s.shear_strain, sc.protocol.shear_strain, s.mu_eff, s.void_ratio,
+                particle_steps_per_second, run.stage() == dem::Stage::relaxation ? "<= " : "",
+                format_duration(eta).c_str());
     std::fflush(stdout);
   }
 
@@ -244,68 +250,46 @@ class DemRun {
   std::vector<dem::Snapshot> snapshots_;
 };
 
+CommandLine command_line(Options& o, std::vector<std::string>& overrides) {
+  CommandLine c;
+  c.name = "dem";
+  c.synopsis = {"SCENE.prm [--output DIR] [--resume] [--set 'Section/Entry=value']...",
+                "           [--stop-after-steps N] [--threads T]", "--print-parameters"};
+  c.description =
+      "Runs the shear-cell protocol of SCENE.prm (compression, relaxation, shear) and writes\n"
+      "DIR/run.h5 (time series, summary, snapshots), DIR/checkpoint.h5, DIR/used_parameters.prm\n"
+      "and, with VTK output on, DIR/snapshots.pvd over DIR/vtk/*.vtp.";
+  c.positional = "scene file";
+  c.options = {
+      {"--output", "DIR", "output folder (default: output)", [&o](const std::string& v) { o.output = v; }},
+      {"--resume", "", "continue the run in DIR from its checkpoint", [&o](const std::string&) { o.resume = true; }},
+      {"--stop-after-steps", "N", "stop after N more steps, writing a checkpoint (for batch queues)",
+       [&o](const std::string& v) { o.stop_after = parse_integer("--stop-after-steps", v, 0, INT64_MAX); }},
+      {"--threads", "T",
+       "threads that share each step, 1 to 256 (default 1); the run is the\n"
+       "same bit for bit for every T, so a run may resume with another T",
+       [&o](const std::string& v) { o.threads = static_cast<int>(parse_integer("--threads", v, 1, 256)); }},
+  };
+  add_set(c, overrides);
+  add_print_parameters(c, o.print_parameters);
+  return c;
+}
+
 }  // namespace
 
 int dem_main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs " + what);
-      return argv[++i];
-    };
-    try {
-      if (a == "--output") o.output = value("a folder");
-      else if (a == "--resume") o.resume = true;
-      else if (a == "--set") o.overrides.push_back(io::parse_override(value("'Section/Entry=value'")));
-      else if (a == "--print-parameters") o.print_parameters = true;
-      else if (a == "--stop-after-steps") {
-        const std::string v = value("a number of steps");
-        std::size_t used = 0;
-        o.stop_after = std::stoll(v, &used);
-        if (used != v.size() || o.stop_after < 0) throw std::invalid_argument("--stop-after-steps needs a number >= 0, not '" + v + "'");
-      } else if (a == "--threads") {
-        const std::string v = value("a number of threads");
-        char* end = nullptr;
-        const long t = std::strtol(v.c_str(), &end, 10);
-        if (v.empty() || *end != '\0' || t < 1 || t > 256)
-          throw std::invalid_argument("--threads needs a number from 1 to 256, not '" + v + "'");
-        o.threads = static_cast<int>(t);
-      } else if (a == "--help" || a == "-h") {
-        std::fputs(usage, stdout);
-        return 0;
-      } else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
-      else if (o.scene.empty()) o.scene = a;
-      else throw std::invalid_argument("more than one scene file given ('" + o.scene.string() + "', '" + a + "')");
-    } catch (const std::exception& e) {
-      std::cerr << "gouge dem: " << e.what() << "\n" << usage;
-      return 2;
-    }
-  }
-  if (o.print_parameters) {
-    std::fputs(io::default_scene_text().c_str(), stdout);
-    return 0;
-  }
-  if (o.scene.empty()) {
-    std::cerr << "gouge dem: no scene file given\n" << usage;
-    return 2;
-  }
-  io::ParsedScene parsed;
-  try {
-    parsed = io::read_scene(o.scene, o.overrides);
-  } catch (const dem::ParameterError& e) {
-    std::cerr << "gouge dem: " << e.what() << "\n";
-    return 2;
-  }
-  try {
-    return DemRun(o, std::move(parsed)).run();
-  } catch (const dem::ParameterError& e) {
-    std::cerr << "gouge dem: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "gouge dem: error: " << e.what() << "\n";
-    return 1;
-  }
+  std::vector<std::string> overrides;
+  CommandLine c = command_line(o, overrides);
+  return run_main(
+      c, argc, argv, o.print_parameters, [] { std::fputs(io::default_scene_text().c_str(), stdout); },
+      [&](const std::string& scene) {
+        o.scene = scene;
+        o.overrides = io::parse_overrides(overrides);
+        io::ParsedScene parsed = io::read_scene(o.scene, o.overrides);
+        return DemRun(o, std::move(parsed)).run();
+      },
+      std::cout, std::cerr);
 }
 
 }  // namespace gouge::apps

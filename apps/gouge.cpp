@@ -1,38 +1,54 @@
-// The gouge command line: one executable, one sub-command per stage of the data flow.
+// The gouge command line: one executable, one sub-command per stage of the data flow,
+// dispatched from one table.
 #include <cstdio>
-#include <cstring>
+#include <string_view>
 
+#include "cg_command.hpp"
+#include "command_line.hpp"
 #include "dem_command.hpp"
 #include "sweep_command.hpp"
-#include "homogenization/cg_command.hpp"
 #ifdef GOUGE_WITH_CONTINUUM
-#include "continuum/fe_command.hpp"
+#include "fe_command.hpp"
 #endif
 
 namespace {
-const char* usage =
-    "usage: gouge <command> [arguments]\n"
-    "commands:\n"
-    "  dem   run the DEM shear cell of a scene file            (gouge dem --help)\n"
-    "  sweep run a parameter study of DEM runs on all cores     (gouge sweep --help)\n"
-    "  cg    coarse-grain a DEM run into continuum fields       (gouge cg --help)\n"
+
+struct Command {
+  std::string_view name, summary;
+  int (*main)(int argc, char** argv);  // argv[0] is the command's name
+};
+
+constexpr Command commands[] = {
+    {"dem", "run the DEM shear cell of a scene file", gouge::apps::dem_main},
+    {"sweep", "run a parameter study of DEM runs on all cores", gouge::apps::sweep_main},
+    {"cg", "coarse-grain a DEM run into continuum fields", gouge::apps::cg_main},
 #ifdef GOUGE_WITH_CONTINUUM
-    "  fe    run the Cosserat finite-element shear layer        (gouge fe --help)\n"
+    {"fe", "run the Cosserat finite-element shear layer", gouge::apps::fe_main},
 #endif
-    ;
+};
+
+void print_usage(std::FILE* out) {
+  std::fputs("usage: gouge <command> [arguments]\ncommands:\n", out);
+  for (const Command& c : commands)
+    std::fprintf(out, "  %-6.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
+                 static_cast<int>(c.summary.size()), c.summary.data(), static_cast<int>(c.name.size()), c.name.data());
+  std::fputs("exit codes: 0 done, 1 failed, 2 bad input, 3 unstable or stopped (last good state kept)\n", out);
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(usage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
+  const std::string_view first = argc < 2 ? "" : argv[1];
+  if (first == "--help" || first == "-h") {
+    print_usage(stdout);
+    return gouge::apps::exit_done;
   }
-  if (std::strcmp(argv[1], "dem") == 0) return gouge::apps::dem_main(argc - 1, argv + 1);
-  if (std::strcmp(argv[1], "sweep") == 0) return gouge::apps::sweep_main(argc - 1, argv + 1);
-  if (std::strcmp(argv[1], "cg") == 0) return gouge::homogenization::cg_main(argc - 1, argv + 1);
-#ifdef GOUGE_WITH_CONTINUUM
-  if (std::strcmp(argv[1], "fe") == 0) return gouge::continuum::fe_main(argc - 1, argv + 1);
-#endif
-  std::fprintf(stderr, "gouge: unknown command '%s'\n%s", argv[1], usage);
-  return 2;
+  for (const Command& c : commands)
+    if (c.name == first) return c.main(argc - 1, argv + 1);
+  if (argc < 2)
+    std::fputs("gouge: no command given\n", stderr);
+  else
+    std::fprintf(stderr, "gouge: unknown command '%s'\n", argv[1]);
+  print_usage(stderr);
+  return gouge::apps::exit_bad_input;
 }

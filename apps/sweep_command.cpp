@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "command_line.hpp"
 #include "io/hdf5_file.hpp"
 #include "dem/io/scene_prm.hpp"
 
@@ -28,15 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr int max_parameters = 6;
-
-const char* usage =
-    "usage: gouge sweep SWEEP.prm [--output DIR] [--jobs N]\n"
-    "       gouge sweep --print-parameters\n"
-    "Runs every combination of the values in SWEEP.prm as an independent `gouge dem` run\n"
-    "in DIR/run_NNNN (default DIR: the sweep file's name without .prm), N at a time\n"
-    "(default: the sweep's Jobs, 0 = all cores). Finished runs are skipped, unfinished\n"
-    "ones resume from their checkpoint. Under `mpirun -np K` run k goes to rank k mod K.\n"
-    "Writes DIR/summary.csv and DIR/summary.h5 (mu_s, mu_h and their errors per run).\n";
 
 void declare(dealii::ParameterHandler& prm) {
   using namespace dealii::Patterns;
@@ -72,7 +66,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 struct Sweep {
   fs::path scene;
   int jobs = 0;
-  std::vector<std::string> common;                       // "Section/Entry=value"
+  std::vector<std::string> common;                                     // "Section/Entry=value"
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;  // entry, values
 };
 
@@ -86,18 +80,18 @@ Sweep read_sweep(const fs::path& path) {
   dealii::ParameterHandler prm;
   declare(prm);
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read the sweep file " + path.string());
+  if (!in) throw io::InputError("cannot read the sweep file " + path.string());
   try {
     prm.parse_input(in, path.string());
   } catch (const std::exception& e) {
     std::string what = e.what();
     const auto at = what.find("Additional information:");
-    throw std::runtime_error(at == std::string::npos ? what : trim(what.substr(at + 23)));
+    throw io::InputError(at == std::string::npos ? what : trim(what.substr(at + 23)));
   }
   Sweep s;
   prm.enter_subsection("Sweep");
   const std::string scene = prm.get("Scene");
-  if (scene.empty()) throw std::runtime_error(path.string() + ": 'Scene' is empty; name the scene file of the runs");
+  if (scene.empty()) throw io::InputError(path.string() + ": 'Scene' is empty; name the scene file of the runs");
   s.scene = path.parent_path() / scene;
   s.jobs = prm.get_integer("Jobs");
   s.common = split(prm.get("Common overrides"), ';');
@@ -106,8 +100,8 @@ Sweep read_sweep(const fs::path& path) {
     const std::vector<std::string> values = split(prm.get("Values " + std::to_string(k)), ',');
     if (entry.empty() && values.empty()) continue;
     if (entry.empty() || values.empty())
-      throw std::runtime_error(path.string() + ": 'Parameter " + std::to_string(k) + "' and 'Values " +
-                               std::to_string(k) + "' must be given together");
+      throw io::InputError(path.string() + ": 'Parameter " + std::to_string(k) + "' and 'Values " + std::to_string(k) +
+                           "' must be given together");
     s.axes.push_back({entry, values});
   }
   prm.leave_subsection();
@@ -218,61 +212,63 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
 int rank_from_environment(const char* a, const char* b) {
   const char* v = std::getenv(a);
   if (!v) v = std::getenv(b);
-  return v ? std::atoi(v) : -1;
+  int rank = -1;
+  if (v) std::from_chars(v, v + std::strlen(v), rank);  // left at -1 unless it is a number
+  return rank;
 }
+
+CommandLine command_line(fs::path& output, int& jobs, bool& print_parameters) {
+  CommandLine c;
+  c.name = "sweep";
+  c.synopsis = {"SWEEP.prm [--output DIR] [--jobs N]", "--print-parameters"};
+  c.description =
+      "Runs every combination of the values in SWEEP.prm as an independent `gouge dem` run\n"
+      "in DIR/run_NNNN (default DIR: the sweep file's name without .prm), N at a time\n"
+      "(default: the sweep's Jobs, 0 = all cores). Finished runs are skipped, unfinished\n"
+      "ones resume from their checkpoint. Under `mpirun -np K` run k goes to rank k mod K.\n"
+      "Writes DIR/summary.csv and DIR/summary.h5 (mu_s, mu_h and their errors per run).";
+  c.positional = "sweep file";
+  c.options = {
+      {"--output", "DIR", "output folder", [&output](const std::string& v) { output = v; }},
+      {"--jobs", "N", "runs at a time on this machine, 1 to 4096",
+       [&jobs](const std::string& v) { jobs = static_cast<int>(parse_integer("--jobs", v, 1, 4096)); }},
+  };
+  add_print_parameters(c, print_parameters);
+  return c;
+}
+
+int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv);
 
 }  // namespace
 
 int sweep_main(int argc, char** argv) {
-  fs::path file, output;
+  fs::path output;
   int jobs = -1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--print-parameters") {
-      dealii::ParameterHandler prm;
-      declare(prm);
-      prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
-      return 0;
-    } else if (a == "--help" || a == "-h") {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (a == "--output" && i + 1 < argc) {
-      output = argv[++i];
-    } else if (a == "--jobs" && i + 1 < argc) {
-      jobs = std::atoi(argv[++i]);
-      if (jobs < 1) {
-        std::cerr << "gouge sweep: --jobs must be at least 1, not '" << argv[i] << "'\n";
-        return 2;
-      }
-    } else if (!a.empty() && a[0] != '-' && file.empty()) {
-      file = a;
-    } else {
-      std::cerr << "gouge sweep: unexpected argument '" << a << "'\n" << usage;
-      return 2;
-    }
-  }
-  if (file.empty()) {
-    std::cerr << "gouge sweep: no sweep file given\n" << usage;
-    return 2;
-  }
+  bool print_parameters = false;
+  CommandLine c = command_line(output, jobs, print_parameters);
+  return run_main(
+      c, argc, argv, print_parameters,
+      [] {
+        dealii::ParameterHandler prm;
+        declare(prm);
+        prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      },
+      [&](const std::string& file) { return sweep(file, output, jobs, argc, argv); }, std::cout, std::cerr);
+}
+
+namespace {
+
+int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv) {
   Sweep sweep;
   std::vector<RunSpec> runs;
-  try {
-    sweep = read_sweep(file);
-    runs = combinations(sweep);
-    // Every combination must make a valid scene before any run starts.
-    for (const RunSpec& r : runs) {
-      std::vector<io::Override> overrides;
-      for (const std::string& o : r.overrides) overrides.push_back(io::parse_override(o));
-      io::read_scene(sweep.scene, overrides);
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "gouge sweep: " << e.what() << "\n";
-    return 2;
-  }
+  sweep = read_sweep(file);
+  runs = combinations(sweep);
+  // Every combination must make a valid scene before any run starts.
+  for (const RunSpec& r : runs) io::read_scene(sweep.scene, io::parse_overrides(r.overrides));
   if (output.empty()) output = file.parent_path() / file.stem();
   fs::create_directories(output);
-  if (jobs < 0) jobs = sweep.jobs > 0 ? sweep.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (jobs < 0)
+    jobs = sweep.jobs > 0 ? sweep.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   // Under mpirun the runs are dealt out over the ranks.
   const int env_size = rank_from_environment("OMPI_COMM_WORLD_SIZE", "PMI_SIZE");
@@ -287,8 +283,8 @@ int sweep_main(int argc, char** argv) {
   std::vector<std::size_t> mine;
   for (std::size_t k = 0; k < runs.size(); ++k)
     if (static_cast<int>(k % static_cast<std::size_t>(size)) == rank) mine.push_back(k);
-  std::printf("gouge sweep: %zu runs in %s, %zu here (rank %d of %d), %d at a time\n", runs.size(),
-              output.c_str(), mine.size(), rank, size, jobs);
+  std::printf("gouge sweep: %zu runs in %s, %zu here (rank %d of %d), %d at a time\n", runs.size(), output.c_str(),
+              mine.size(), rank, size, jobs);
 
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0;
@@ -327,7 +323,8 @@ int sweep_main(int argc, char** argv) {
                 (output / "summary.h5").c_str());
   }
   if (parallel) MPI_Finalize();
-  return failed > 0 ? 1 : 0;
+  return failed > 0 ? exit_failed : exit_done;
 }
 
+}  // namespace
 }  // namespace gouge::apps

@@ -117,8 +117,10 @@ int main(int argc, char** argv) {
   std::string run_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (!a.empty() && a[0] != '-') run_file = a;
+    if (a == "--repeats" && i + 1 < argc)
+      repeats = std::atoi(argv[++i]);
+    else if (!a.empty() && a[0] != '-')
+      run_file = a;
     else {
       std::fprintf(stderr, "usage: gouge_bench_cg [RUN.h5] [--repeats R]\n");
       return 2;

@@ -105,7 +105,7 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
     }
   const auto& st = cell.state();
   std::size_t contacts = 0;
-  for (double h : st.list.tangential_displacement) contacts += h != 0;
+  for (double h : st.list.history) contacts += h != 0;
   std::printf("disks %d\n", disks);
   std::printf("particles %.0f\n", n);
   for (std::size_t t = 0; t < threads.size(); ++t) {
@@ -292,8 +292,7 @@ constexpr Variant scene_variants[] = {{"full", true, true},
 // every one sees the same state of the machine. Prints per cell the median ns per
 // particle-step, its ratio to the first (the median of the rounds' ratios), the listed and
 // the touching pairs per disk, the timed steps per list build and the skin at the end.
-int compare_variants(std::vector<ShearCell>& cells, const std::vector<std::string>& names, long steps,
-                     int repeats) {
+int compare_variants(std::vector<ShearCell>& cells, const std::vector<std::string>& names, long steps, int repeats) {
   for (ShearCell& c : cells) engine_block(c, steps);
   std::vector<std::uint64_t> builds_before;
   for (const ShearCell& c : cells) builds_before.push_back(c.state().list.builds);
@@ -338,7 +337,7 @@ int variants(const ShearCell& prepared, long steps, int repeats) {
     CellState state = prepared.state();
     if (!v.friction) {
       scene.material.contact.friction = 0;
-      std::fill(state.list.tangential_displacement.begin(), state.list.tangential_displacement.end(), 0.0);
+      std::fill(state.list.history.begin(), state.list.history.end(), 0.0);
     }
     if (!v.rotation) {
       scene.material.rotation = false;
@@ -397,16 +396,21 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--disks") disks = std::atoi(next());
+    if (a == "--disks")
+      disks = std::atoi(next());
     else if (a == "--length") {
       length = std::atof(next());
       length_given = true;
-    }
-    else if (a == "--steps") steps = std::atol(next());
-    else if (a == "--repeats") repeats = std::atoi(next());
-    else if (a == "--friction") friction = std::atof(next());
-    else if (a == "--no-rotation") rotation = false;
-    else if (a == "--no-kinematics") kinematics = false;
+    } else if (a == "--steps")
+      steps = std::atol(next());
+    else if (a == "--repeats")
+      repeats = std::atoi(next());
+    else if (a == "--friction")
+      friction = std::atof(next());
+    else if (a == "--no-rotation")
+      rotation = false;
+    else if (a == "--no-kinematics")
+      kinematics = false;
     else if (a == "--threads") {
       threads.clear();
       for (std::string list = next(); !list.empty();) {
@@ -418,17 +422,26 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--threads needs counts >= 1, as T or T1,T2,...\n");
         return 2;
       }
-    }
-    else if (a == "--skin") skin = std::atof(next());
-    else if (a == "--shear-velocity") shear_velocity = std::atof(next());
-    else if (a == "--tile") tile = std::atoi(next());
-    else if (a == "--scaling") scaling_tile = std::atoi(next());
-    else if (a == "--settle-time") settle_time = std::atof(next());
-    else if (a == "--two-cells") two = true;
-    else if (a == "--variants") variants_only = true;
-    else if (a == "--scenes") scenes_only = true;
-    else if (a == "--tall") tall = true;
-    else if (a == "--no-skin-per-disk") skin_per_disk = false;
+    } else if (a == "--skin")
+      skin = std::atof(next());
+    else if (a == "--shear-velocity")
+      shear_velocity = std::atof(next());
+    else if (a == "--tile")
+      tile = std::atoi(next());
+    else if (a == "--scaling")
+      scaling_tile = std::atoi(next());
+    else if (a == "--settle-time")
+      settle_time = std::atof(next());
+    else if (a == "--two-cells")
+      two = true;
+    else if (a == "--variants")
+      variants_only = true;
+    else if (a == "--scenes")
+      scenes_only = true;
+    else if (a == "--tall")
+      tall = true;
+    else if (a == "--no-skin-per-disk")
+      skin_per_disk = false;
     else if (a == "--help") {
       std::fputs(usage, stdout);
       return 0;
@@ -461,5 +474,6 @@ int main(int argc, char** argv) {
     run.advance(count);
     run.pending_snapshots.clear();
   };
-  return time_and_report(advance, [&](int t) { run.set_threads(t); }, run.cell(), disks, threads, steps, repeats);
+  return time_and_report(
+      advance, [&](int t) { run.set_threads(t); }, run.cell(), disks, threads, steps, repeats);
 }

@@ -29,7 +29,7 @@ namespace {
 
 struct Replayed {
   const char* name;
-  std::vector<double> x, y;  // positions at the rule's last build
+  std::vector<double> x, y;                                   // positions at the rule's last build
   std::vector<std::pair<std::uint32_t, std::uint32_t>> near;  // for `ideal`: pairs within reach + 2δ
   long builds = 0;
 };
@@ -51,10 +51,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     const double v = std::atof(argv[i + 1]);
-    if (a == "--friction") friction = v;
-    else if (a == "--steps") steps = static_cast<long>(v);
-    else if (a == "--skin") skin = v;
-    else if (a == "--shear-velocity") shear_velocity = v;
+    if (a == "--friction")
+      friction = v;
+    else if (a == "--steps")
+      steps = static_cast<long>(v);
+    else if (a == "--skin")
+      skin = v;
+    else if (a == "--shear-velocity")
+      shear_velocity = v;
     else {
       std::fprintf(stderr, "unknown argument %s\n%s", a.c_str(), usage);
       return 2;
@@ -111,9 +115,12 @@ int main(int argc, char** argv) {
         first = std::max(first, d);
       }
       bool due = false;
-      if (&r == &rules[0]) due = first > 0.5 * skin;
-      else if (&r == &rules[1]) due = first + second > skin;
-      else if (&r == &rules[3]) due = swept > 0.5 * skin;
+      if (&r == &rules[0])
+        due = first > 0.5 * skin;
+      else if (&r == &rules[1])
+        due = first + second > skin;
+      else if (&r == &rules[3])
+        due = swept > 0.5 * skin;
       else {
         due = first > skin;  // beyond, a pair from outside `near` could meet
         for (const auto& [i, j] : r.near) due = due || std::hypot(dx[i] - dx[j], dy[i] - dy[j]) > skin;

@@ -6,17 +6,15 @@
 
 #include <vector>
 
-namespace gouge::continuum
-{
-struct BandWidth
-{
-  double width = 0.0;     // y_right - y_left
-  double centre = 0.0;    // y of the maximum
+namespace gouge::continuum {
+struct BandWidth {
+  double width = 0.0;   // y_right - y_left
+  double centre = 0.0;  // y of the maximum
   double y_left = 0.0, y_right = 0.0;
   double peak = 0.0, baseline = 0.0;
-  bool   touches_boundary = false; // a crossing was not found before the end of the profile
+  bool touches_boundary = false;  // a crossing was not found before the end of the profile
 };
 
 // y ascending, same size as f, at least 3 samples.
-BandWidth half_maximum_width(const std::vector<double> &y, const std::vector<double> &f);
-} // namespace gouge::continuum
+BandWidth half_maximum_width(const std::vector<double>& y, const std::vector<double>& f);
+}  // namespace gouge::continuum

@@ -17,33 +17,30 @@
 #include <array>
 #include <string>
 
-namespace gouge::continuum
-{
+namespace gouge::continuum {
 inline constexpr unsigned int n_generalised = 7;
 using GeneralisedVector = std::array<double, n_generalised>;
 using GeneralisedMatrix = std::array<GeneralisedVector, n_generalised>;
 
 // Component indices into a GeneralisedVector.
-enum Component : unsigned int
-{
+enum Component : unsigned int {
   xx = 0,
   yy = 1,
   zz = 2,
-  xy = 3, // eps_xy = d_x u_y - omega ; sig_xy: face normal x, force along y
-  yx = 4, // eps_yx = d_y u_x + omega ; sig_yx: face normal y, force along x
-  mx = 5, // l kappa_x, m_x / l
-  my = 6  // l kappa_y, m_y / l
+  xy = 3,  // eps_xy = d_x u_y - omega ; sig_xy: face normal x, force along y
+  yx = 4,  // eps_yx = d_y u_x + omega ; sig_yx: face normal y, force along x
+  mx = 5,  // l kappa_x, m_x / l
+  my = 6   // l kappa_y, m_y / l
 };
 
 // Elastic constants. The bending (couple-stress) modulus follows de Borst
 // (1991, Eng. Comput. 8:317): m_i = B kappa_i with B = 2 G l^2, so that in the
 // scaled variables m_i/l = 2 G (l kappa_i).
-struct CosseratElasticity
-{
-  double shear_modulus    = 1.0; // G
-  double poisson_ratio    = 0.25; // nu, in (-1, 0.5)
-  double coupling_modulus = 0.5; // G_c >= 0 (Cosserat coupling / "rotational" modulus)
-  double internal_length  = 1.0; // l > 0
+struct CosseratElasticity {
+  double shear_modulus = 1.0;     // G
+  double poisson_ratio = 0.25;    // nu, in (-1, 0.5)
+  double coupling_modulus = 0.5;  // G_c >= 0 (Cosserat coupling / "rotational" modulus)
+  double internal_length = 1.0;   // l > 0
 
   double bulk_modulus() const;     // K = 2G(1+nu) / (3(1-2nu))
   double lame_lambda() const;      // lambda = K - 2G/3
@@ -55,29 +52,28 @@ struct CosseratElasticity
   // D such that S = D E (see projectors below):
   //   D = 3K P_vol + 2G P_dev + 2G_c P_skew + 2G P_couple
   GeneralisedMatrix stiffness() const;
-  GeneralisedVector stress(const GeneralisedVector &strain) const;
+  GeneralisedVector stress(const GeneralisedVector& strain) const;
 };
 
-// Throws std::invalid_argument with the parameter name, value and allowed
-// range when a constant is outside its physical range.
-void validate(const CosseratElasticity &elasticity);
+// Throws gouge::io::InputError (kind "parameter", the entry name of the
+// parameter file without its section, the value and the allowed range) when a
+// constant is outside its physical range.
+void validate(const CosseratElasticity& elasticity);
 
 // Orthogonal projectors (Euclidean inner product on the 7-vectors) that
 // diagonalise both D and the yield invariant of cosserat_plasticity.hpp.
-GeneralisedMatrix projector_volumetric();      // (1/3) 1 (x) 1 on xx,yy,zz
-GeneralisedMatrix projector_deviatoric();      // symmetric deviatoric: normal deviator + symmetric shear
-GeneralisedMatrix projector_skew();            // skew-symmetric part of (xy, yx)
-GeneralisedMatrix projector_couple();          // mx, my
+GeneralisedMatrix projector_volumetric();  // (1/3) 1 (x) 1 on xx,yy,zz
+GeneralisedMatrix projector_deviatoric();  // symmetric deviatoric: normal deviator + symmetric shear
+GeneralisedMatrix projector_skew();        // skew-symmetric part of (xy, yx)
+GeneralisedMatrix projector_couple();      // mx, my
 
 // E from the displacement gradient grad_u[i][j] = d_i u_j, omega and grad omega.
-GeneralisedVector generalised_strain(const double grad_u[2][2],
-                                     double       omega,
-                                     const double grad_omega[2],
-                                     double       internal_length);
+GeneralisedVector generalised_strain(const double grad_u[2][2], double omega, const double grad_omega[2],
+                                     double internal_length);
 
 // Small dense helpers on the 7-vectors (kept here so that the kernels have no
 // dependency beyond the standard library).
-GeneralisedVector multiply(const GeneralisedMatrix &a, const GeneralisedVector &x);
-GeneralisedMatrix multiply(const GeneralisedMatrix &a, const GeneralisedMatrix &b);
-double            dot(const GeneralisedVector &a, const GeneralisedVector &b);
-} // namespace gouge::continuum
+GeneralisedVector multiply(const GeneralisedMatrix& a, const GeneralisedVector& x);
+GeneralisedMatrix multiply(const GeneralisedMatrix& a, const GeneralisedMatrix& b);
+double dot(const GeneralisedVector& a, const GeneralisedVector& b);
+}  // namespace gouge::continuum

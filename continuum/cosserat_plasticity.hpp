@@ -1,7 +1,7 @@
 // Cosserat Drucker-Prager elastoplasticity of the Muehlhaus-Vardoulakis /
 // de Borst family, integrated with an implicit (backward Euler) return map and
 // its consistent (algorithmic) tangent. Pure functions on small arrays: no
-// mesh, no I/O; tested alone (tests/continuum/test_cosserat_plasticity.cc).
+// mesh, no I/O; tested alone (tests/continuum/fast_cosserat_plasticity.cpp).
 //
 // Yield and plastic potential (docs/continuum.md, Eqs. (P1)-(P4)):
 //   F = tau - mu(gp) p - c(gp),  Q = tau - beta p,
@@ -17,17 +17,15 @@
 
 #include "continuum/cosserat_elasticity.hpp"
 
-namespace gouge::continuum
-{
-struct DruckerPragerCosserat
-{
-  double friction_coefficient          = 0.5; // mu0 = sin(phi)
-  double dilatancy_coefficient         = 0.0; // beta = sin(psi)
-  double cohesion                      = 0.0; // c0
-  double friction_hardening            = 0.0; // h_mu (< 0: softening)
-  double residual_friction_coefficient = 0.0; // mu_res (floor when softening)
-  double cohesion_hardening            = 0.0; // h_c
-  double residual_cohesion             = 0.0; // c_res
+namespace gouge::continuum {
+struct DruckerPragerCosserat {
+  double friction_coefficient = 0.5;           // mu0 = sin(phi)
+  double dilatancy_coefficient = 0.0;          // beta = sin(psi)
+  double cohesion = 0.0;                       // c0
+  double friction_hardening = 0.0;             // h_mu (< 0: softening)
+  double residual_friction_coefficient = 0.0;  // mu_res (floor when softening)
+  double cohesion_hardening = 0.0;             // h_c
+  double residual_cohesion = 0.0;              // c_res
   // Weights of the generalised second invariant. Defaults: a1 = 3/8,
   // a2 = 1/8, a3 = 1/4, the set attributed to the grain model of Muehlhaus &
   // Vardoulakis (1987, Geotechnique 37:271) -- skew-symmetric stress
@@ -42,36 +40,33 @@ struct DruckerPragerCosserat
   double a3 = 0.25;
 };
 
-void validate(const DruckerPragerCosserat &plasticity);
+// As validate(CosseratElasticity): io::InputError naming the entry.
+void validate(const DruckerPragerCosserat& plasticity);
 
-struct PlasticState
-{
-  GeneralisedVector plastic_strain{};  // E^p (includes eps^p_zz)
-  double            equivalent_plastic_strain = 0.0; // gp
+struct PlasticState {
+  GeneralisedVector plastic_strain{};      // E^p (includes eps^p_zz)
+  double equivalent_plastic_strain = 0.0;  // gp
 };
 
-struct ReturnMappingResult
-{
+struct ReturnMappingResult {
   GeneralisedVector stress{};
-  GeneralisedMatrix tangent{}; // dS/dE, consistent with the discrete update
-  PlasticState      state{};
-  double            plastic_multiplier = 0.0; // Delta gp
-  bool              plastic            = false;
-  bool              apex               = false; // returned to the cone apex (tangent is not exact)
-  double            yield_function     = 0.0;   // F at the returned state (0 if plastic)
+  GeneralisedMatrix tangent{};  // dS/dE, consistent with the discrete update
+  PlasticState state{};
+  double plastic_multiplier = 0.0;  // Delta gp
+  bool plastic = false;
+  bool apex = false;            // returned to the cone apex (tangent is not exact)
+  double yield_function = 0.0;  // F at the returned state (0 if plastic)
 };
 
 // Generalised invariant tau(S) and mean pressure p(S), exposed for tests and output.
-double generalised_shear_stress(const DruckerPragerCosserat &plasticity, const GeneralisedVector &stress);
-double mean_pressure(const GeneralisedVector &stress);
+double generalised_shear_stress(const DruckerPragerCosserat& plasticity, const GeneralisedVector& stress);
+double mean_pressure(const GeneralisedVector& stress);
 
 // Return map from the converged state `old_state` for the total strain
 // `strain`. `strength_factor` scales mu0, mu_res, c0, c_res (imperfection).
-ReturnMappingResult return_mapping(const CosseratElasticity    &elasticity,
-                                   const DruckerPragerCosserat &plasticity,
-                                   const GeneralisedVector     &strain,
-                                   const PlasticState          &old_state,
-                                   double                       strength_factor = 1.0);
+ReturnMappingResult return_mapping(const CosseratElasticity& elasticity, const DruckerPragerCosserat& plasticity,
+                                   const GeneralisedVector& strain, const PlasticState& old_state,
+                                   double strength_factor = 1.0);
 
 // Stiffness of the layer-parallel slip mode of a tangent C = dS/dE: the
 // jump of the generalised strain across a band y = const in which u_x' jumps
@@ -80,10 +75,9 @@ ReturnMappingResult return_mapping(const CosseratElasticity    &elasticity,
 // the traction sigma_yx must stay continuous, so such a discontinuity (a band
 // that collapses onto the mesh, not regularised by the Cosserat rotation) is
 // possible when C_yxyx <= 0 (docs/continuum.md, Eq. (P10)).
-double slip_mode_stiffness(const GeneralisedMatrix &tangent);
+double slip_mode_stiffness(const GeneralisedMatrix& tangent);
 
 // Elastic evaluation with the same interface (plasticity switched off).
-ReturnMappingResult elastic_response(const CosseratElasticity &elasticity,
-                                     const GeneralisedVector  &strain,
-                                     const PlasticState       &old_state);
-} // namespace gouge::continuum
+ReturnMappingResult elastic_response(const CosseratElasticity& elasticity, const GeneralisedVector& strain,
+                                     const PlasticState& old_state);
+}  // namespace gouge::continuum

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "continuum/closed_form_shear_layer.hpp"
+#include "continuum/fe_records.hpp"
 #include "continuum/shear_layer_parameters.hpp"
 
 #include <mpi.h>
@@ -14,78 +15,82 @@
 #include <string>
 #include <vector>
 
-namespace gouge::continuum
-{
-struct LoadStepRecord
-{
-  unsigned int step              = 0;
-  double       time              = 0.0; // top displacement / top velocity
-  double       top_displacement  = 0.0; // imposed u_x on the top plate
-  double       top_displacement_y = 0.0; // mean u_y of the top plate (compaction < 0, dilation > 0)
-  double       force_x           = 0.0; // x force the plate exerts on the layer (per unit thickness)
-  double       force_y           = 0.0; // y force from the internal stresses at the top (= -p0 L in equilibrium)
-  unsigned int newton_iterations = 0;
-  unsigned int cuts              = 0;   // cut level of the step: its size is nominal / 2^cuts
-  double       band_width        = 0.0; // of the plastic strain increment (0 if none)
-};
-
-// x-averaged fields at the y-levels of the Gauss points (docs/data-format-fe.md).
-struct Profiles
-{
-  std::vector<double>                                            y;
-  std::vector<std::pair<std::string, std::vector<double>>>       fields;
-  const std::vector<double> &get(const std::string &name) const;
-};
-
-struct ErrorNorms
-{
-  double l2_displacement = 0.0, h1_displacement = 0.0; // H1: seminorm
+namespace gouge::continuum {
+struct ErrorNorms {
+  double l2_displacement = 0.0, h1_displacement = 0.0;  // H1: seminorm
   double l2_rotation = 0.0, h1_rotation = 0.0;
 };
 
-struct RunSummary
-{
-  bool         completed = false;
-  std::string  message;
+// Wall time spent in one phase of the model since it was constructed
+// (deal.II TimerOutput sections; on several ranks, rank 0's clock after
+// the phase's collective operations).
+struct PhaseTime {
+  std::string phase;
+  double seconds = 0.0;
+  unsigned int calls = 0;
+};
+
+struct RunSummary {
+  bool completed = false;
+  std::string message;
   unsigned int converged_shear_steps = 0;
   unsigned int total_newton_iterations = 0;
   unsigned int total_cuts = 0;
-  double       wall_time = 0.0;
+  double wall_time = 0.0;         // of run()
+  std::vector<PhaseTime> phases;  // setup, assembly, linear solve, ... (see ShearLayer::phase_times)
 };
 
-class ShearLayer
-{
-public:
-  ShearLayer(const ShearLayerParameters &parameters, MPI_Comm communicator);
+struct RunOptions {
+  // fe.h5, VTU/PVD into parameters.output_directory.
+  bool write_output = false;
+  // Rank 0 prints every converged load step and every cut as it happens, the
+  // summary, and the per-phase wall times at the end.
+  bool verbose = false;
+  // Stored in fe.h5 as the parameters used (the text of the parameter file).
+  std::string parameter_text;
+};
+
+class ShearLayer {
+ public:
+  ShearLayer(const ShearLayerParameters& parameters, MPI_Comm communicator);
   ~ShearLayer();
 
   std::uint64_t n_dofs() const;
-  unsigned int  n_ranks() const;
+  unsigned int n_ranks() const;
 
-  // Pressure step then the shear load steps with cutting. With write_output,
-  // fe.h5, VTU/PVD and used parameters go to parameters.output_directory; the
-  // text of the parameter file used is stored in fe.h5 when given.
-  RunSummary run(bool write_output, const std::string &parameter_text = "");
+  // Pressure step then the shear load steps with cutting (docs/continuum.md,
+  // section 5).
+  RunSummary run(const RunOptions& options);
+  // Quiet run: run({write_output, false, parameter_text}).
+  RunSummary run(bool write_output, const std::string& parameter_text = "");
 
   // One load step from the last converged state to the top displacement
   // `top_displacement`; on success the state is committed. Returns false
   // (state unchanged) when KINSOL does not reach the tolerance.
-  bool solve_load_step(double top_displacement, unsigned int &newton_iterations);
+  bool solve_load_step(double top_displacement, unsigned int& newton_iterations);
 
   // Verification hook: relative difference between J v and the central
   // difference of the residual along a random v, at the last converged
   // state with the top plate moved to `top_displacement`.
   double jacobian_check(double top_displacement, double step);
 
-  Profiles       profiles() const; // of the last converged state
-  ErrorNorms     errors(const ClosedFormShearLayer &exact) const;
+  // Of the last converged state; the increments (velocity_x ...
+  // plastic_strain_increment) need two states and are empty here: they are
+  // filled in profile_history().
+  Profiles profiles() const;
+  ErrorNorms errors(const ClosedFormShearLayer& exact) const;
   LoadStepRecord last_record() const;
-  const std::vector<LoadStepRecord> &history() const;
-  const std::vector<Profiles>       &profile_history() const;
+  const std::vector<LoadStepRecord>& history() const;
+  const std::vector<Profiles>& profile_history() const;
+  // Wall time per phase since construction: "setup" (mesh, DoFs, sparsity),
+  // "assembly: residual", "assembly: Jacobian", "linear solve", "state update"
+  // (constitutive update of a converged step), "profiles", "output: VTU",
+  // "output: HDF5". Only phases that ran are listed.
+  std::vector<PhaseTime> phase_times() const;
 
   struct Implementation;
 
-private:
+ private:
   std::unique_ptr<Implementation> impl;
 };
-} // namespace gouge::continuum
+}  // namespace gouge::continuum

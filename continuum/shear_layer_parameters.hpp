@@ -1,8 +1,11 @@
 // Parameters of the Cosserat shear-layer scene (deal.II ParameterHandler:
-// every entry has a default, a Patterns:: range and a doc string; physical
-// ranges that a Pattern cannot express are checked in validate()).
+// every entry has a default, a Patterns:: range and a doc string, each named
+// once in add_parameters(); physical ranges that a Pattern cannot express are
+// checked in validate()). The complete file with its documentation is
+// docs/parameters-fe.prm (kept current by a test).
 #pragma once
 
+#include "continuum/constitutive_law.hpp"
 #include "continuum/cosserat_elasticity.hpp"
 #include "continuum/cosserat_plasticity.hpp"
 
@@ -11,53 +14,65 @@
 #include <string>
 #include <vector>
 
-namespace gouge::continuum
-{
-struct ShearLayerParameters
-{
+namespace gouge::continuum {
+struct ShearLayerParameters {
   // Geometry and mesh
-  double       length = 80.0, height = 80.0;
+  double length = 80.0, height = 80.0;
   unsigned int cells_x = 16, cells_y = 16, refinements = 0;
   unsigned int displacement_degree = 2, rotation_degree = 2;
 
-  // Material
-  CosseratElasticity    elasticity{1.0, 0.25, 0.5, 1.0};
-  bool                  plasticity_enabled = false;
+  // Material. The member initialisers are the defaults of the parameter file
+  // (add_parameter declares each entry with its variable's value).
+  CosseratElasticity elasticity{1.0, 0.25, 0.5, 1.0};
+  bool plasticity_enabled = false;
   DruckerPragerCosserat plasticity{};
 
   // Imperfection: strength factor 1 - amplitude * exp(-((y - y0)/w)^2)
   double imperfection_amplitude = 0.0, imperfection_position = 0.5, imperfection_width = 0.05;
 
   // Boundary conditions and loading
-  double       normal_pressure        = 0.001;
-  bool         rotation_fixed         = true;
-  double       final_top_displacement = 0.01;
-  double       top_velocity           = 1e-6; // converts load steps to (pseudo) time
-  unsigned int load_steps             = 10;
-  unsigned int max_cuts               = 6;
+  double normal_pressure = 0.001;
+  bool rotation_fixed = true;
+  double final_top_displacement = 0.01;
+  double top_velocity = 1e-6;  // converts load steps to (pseudo) time
+  unsigned int load_steps = 10;
+  unsigned int max_cuts = 6;
 
   // Nonlinear and linear solvers
   unsigned int max_newton_iterations = 30;
-  double       relative_tolerance = 1e-9, absolute_tolerance = 1e-14;
+  double relative_tolerance = 1e-9, absolute_tolerance = 1e-14;
   unsigned int maximum_setup_calls = 1;
-  std::string  linear_solver       = "automatic"; // direct | iterative | automatic
+  std::string linear_solver = "automatic";  // direct | iterative | automatic
   unsigned int direct_solver_max_dofs = 200000;
-  double       linear_tolerance      = 1e-12;
+  double linear_tolerance = 1e-12;
 
   // Output
-  std::string  output_directory = "output-fe";
-  unsigned int vtu_interval = 1; // 0: no VTU
-  bool         write_hdf5   = true;
+  std::string output_directory = "output-fe";
+  unsigned int vtu_interval = 1;  // 0: no VTU
+  bool write_hdf5 = true;
 
-  static void declare(dealii::ParameterHandler &prm);
-  void        parse(dealii::ParameterHandler &prm);
+  // Declares every entry on `prm` bound to this object's members (deal.II
+  // step-86, ParameterHandler::add_parameter): prm.parse_input() and
+  // prm.set() then write the members directly. This object must outlive
+  // prm's use.
+  void add_parameters(dealii::ParameterHandler& prm);
 
-  // Throws std::invalid_argument (name, value, range) for unphysical input.
+  // Two-step use, for callers that declare before they hold the object
+  // (printing the file, parsing and overriding entries): declare() declares
+  // the same entries, parse() takes the values of a handler declared by
+  // declare().
+  static void declare(dealii::ParameterHandler& prm);
+  void parse(const dealii::ParameterHandler& prm);
+
+  // Throws gouge::io::InputError (kind "parameter", the entry as
+  // 'Section/Entry', its value and the allowed range) for unphysical input.
   void validate() const;
   // Non-fatal diagnostics (e.g. a mesh too coarse to resolve the internal length).
   std::vector<std::string> warnings() const;
 
   double cell_height() const;
   double imperfection_strength(double y) const;
+  // The material of the layer: elastic, or elastoplastic when 'Plasticity/Enabled'.
+  ConstitutiveLaw material() const;
 };
-} // namespace gouge::continuum
+}  // namespace gouge::continuum

@@ -1,14 +1,15 @@
 # The engine: plain C++, no third-party dependency.
 add_library(gouge_dem
-  contact_forces.cpp
   critical_state.cpp
+  force_evaluation.cpp
   linked_cells.cpp
   neighbor_list.cpp
   packing.cpp
   protocol.cpp
   scene.cpp
   shear_cell.cpp
-  snapshot.cpp)
+  snapshot.cpp
+  thread_schedule.cpp)
 target_include_directories(gouge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gouge_dem PRIVATE gouge_warnings)
 # Threads and vectorised loops through OpenMP (docs/performance.md). Vectorised square
@@ -35,5 +36,5 @@ endif()
 # Scene files through deal.II's ParameterHandler.
 if(GOUGE_WITH_DEALII)
   add_library(gouge_dem_prm io/scene_prm.cpp)
-  target_link_libraries(gouge_dem_prm PUBLIC gouge_dem PRIVATE gouge_dealii gouge_warnings)
+  target_link_libraries(gouge_dem_prm PUBLIC gouge_dem gouge_prm PRIVATE gouge_dealii gouge_warnings)
 endif()

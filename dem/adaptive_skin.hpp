@@ -24,9 +24,9 @@ inline constexpr double rebuild_cost_in_pair_steps = 50;
 
 // What the list being replaced measured.
 struct SkinMeasurement {
-  double skin;                 // δ of that list
-  std::int64_t steps;          // steps it lasted: its fastest disk moved δ/2 in them
-  double pairs_per_disk_slope; // s: pairs per disk with gap in [δ/2, δ), per unit of skin
+  double skin;                  // δ of that list
+  std::int64_t steps;           // steps it lasted: its fastest disk moved δ/2 in them
+  double pairs_per_disk_slope;  // s: pairs per disk with gap in [δ/2, δ), per unit of skin
 };
 
 // The skin of the next list, within [minimum, maximum] and within a factor 2 of the last
@@ -36,9 +36,8 @@ struct SkinMeasurement {
 inline double next_skin(const SkinMeasurement& m, double& rate, double minimum, double maximum) {
   const double u = 0.5 * m.skin / static_cast<double>(std::max<std::int64_t>(1, m.steps));
   rate = rate > 0 ? std::pow(rate, 0.7) * std::pow(u, 0.3) : u;
-  const double best = m.pairs_per_disk_slope > 0
-                          ? std::sqrt(2 * rebuild_cost_in_pair_steps * rate / m.pairs_per_disk_slope)
-                          : maximum;
+  const double best =
+      m.pairs_per_disk_slope > 0 ? std::sqrt(2 * rebuild_cost_in_pair_steps * rate / m.pairs_per_disk_slope) : maximum;
   return std::clamp(std::clamp(best, 0.5 * m.skin, 2 * m.skin), minimum, maximum);
 }
 

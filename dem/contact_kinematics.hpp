@@ -37,9 +37,19 @@ struct ContactKinematics {
   bool antithetic = false;
 };
 
+// The rolling rule (paper, "Measure of rolling"): an antithetic couple (s_ij s_ji > 0)
+// rolls at the smaller of its objective velocities, with the sign of s_ij; a homothetic
+// one does not roll. The one definition, used by the engine and the coarse-graining.
+inline bool is_antithetic(double objective_i, double objective_j) { return objective_i * objective_j > 0; }
+inline double rolling_velocity(double objective_i, double objective_j) {
+  return is_antithetic(objective_i, objective_j)
+             ? std::copysign(std::min(std::abs(objective_i), std::abs(objective_j)), objective_i)
+             : 0.0;
+}
+
 // vt_i = v_i·t, vt_j = v_j·t; slip = Δx_t^p - Δx_t of this step.
-inline ContactKinematics contact_kinematics(double radius_i, double radius_j, double spin_i, double spin_j,
-                                            double vt_i, double vt_j, double slip, double dt) {
+inline ContactKinematics contact_kinematics(double radius_i, double radius_j, double spin_i, double spin_j, double vt_i,
+                                            double vt_j, double slip, double dt) {
   ContactKinematics k;
   const double sum = radius_i + radius_j;
   const double relative = vt_i - vt_j;
@@ -49,9 +59,8 @@ inline ContactKinematics contact_kinematics(double radius_i, double radius_j, do
   k.branch_rotation = -relative / sum;
   k.cosserat_i = spin_i - k.branch_rotation;
   k.cosserat_j = spin_j - k.branch_rotation;
-  k.antithetic = k.objective_i * k.objective_j > 0;
-  k.rolling = k.antithetic ? std::copysign(std::min(std::abs(k.objective_i), std::abs(k.objective_j)), k.objective_i)
-                           : 0.0;
+  k.antithetic = is_antithetic(k.objective_i, k.objective_j);
+  k.rolling = rolling_velocity(k.objective_i, k.objective_j);
   k.dislocation = k.objective_i - k.objective_j;
   k.sliding = slip / dt;
   return k;

@@ -11,40 +11,42 @@
 // and the viscous parts δ0 m (γn v_n, γt v_t) oppose the relative motion.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <span>
+
+#include "contact_pair.hpp"
 
 namespace gouge::dem {
 
 struct ContactParameters {
-  double normal_stiffness = 1.0;         // kn
-  double tangential_stiffness = 0.1;     // kt
-  double normal_damping = 0.001;         // γn
-  double tangential_damping = 0.0001;    // γt
-  double friction = 0.5;                 // μ
-  double mean_radius = 1.0;              // R0, sets δ0 = Δx_n / R0
-};
-
-struct ContactForce {
-  double normal = 0;        // f_n: kn Δx_n + δ0 m γn v_n
-  double tangential = 0;    // f_t: kt Δx_t + δ0 m γt v_t
-  double elastic_tangential = 0;  // kt Δx_t, the part that does frictional work
-  double slip = 0;          // Δx_t^p - Δx_t over the step: sliding displacement (same sign as Δx_t)
-  // kt · slip · ½(Δx_t before + after the step) >= 0: the energy the Coulomb correction
-  // removes, centred in time so that the discrete energy balance of velocity Verlet
-  // telescopes (docs/physics.md, "Energy audit").
-  double frictional_work = 0;
-  double viscous_power = 0; // δ0 m (γn v_n² + γt v_t²) >= 0
-  bool sliding = false;     // the Coulomb correction was active
+  double normal_stiffness = 1.0;       // kn
+  double tangential_stiffness = 0.1;   // kt
+  double normal_damping = 0.001;       // γn
+  double tangential_damping = 0.0001;  // γt
+  double friction = 0.5;               // μ
+  double mean_radius = 1.0;            // R0, sets δ0 = Δx_n / R0
 };
 
 // The law with its coefficients folded once (the step loop multiplies instead of
 // dividing). One contact for one time step: `tangential_displacement` is the contact's
 // history Δx_t, on entry its value after the previous step, on exit the corrected
 // value. `overlap` must be positive (the caller resets the history of open contacts).
+//
+// As a contact law of the engine (contact_pair.hpp, docs/contact-laws.md): a history of
+// one double per pair, Δx_t; no contact moment; the energy bookkeeping of the audit
+// (docs/physics.md, "Energy audit") in elastic_energy() and released_on_opening().
 class ContactLaw {
  public:
+  static constexpr std::size_t history_size = 1;  // Δx_t
+  static constexpr bool has_moment = false;
+  static constexpr const char* name = "Coulomb";
+
   explicit ContactLaw(const ContactParameters& p)
-      : kn_(p.normal_stiffness), kt_(p.tangential_stiffness), gamma_n_(p.normal_damping),
-        gamma_t_(p.tangential_damping), coulomb_(p.friction * p.normal_stiffness / p.tangential_stiffness),
+      : kn_(p.normal_stiffness),
+        kt_(p.tangential_stiffness),
+        gamma_n_(p.normal_damping),
+        gamma_t_(p.tangential_damping),
+        coulomb_(p.friction * p.normal_stiffness / p.tangential_stiffness),
         inv_mean_radius_(1.0 / p.mean_radius) {}
 
   ContactForce evaluate(double overlap, double normal_velocity, double tangential_velocity, double effective_mass,
@@ -68,6 +70,22 @@ class ContactLaw {
     f.tangential = f.elastic_tangential + viscous_t;
     f.viscous_power = viscous_n * normal_velocity + viscous_t * tangential_velocity;
     return f;
+  }
+
+  // The engine's form: the pair's history is {Δx_t}.
+  ContactResponse evaluate(ContactPair c, double dt, std::span<double, history_size> history) const {
+    return response_of(evaluate(c.overlap, c.normal_velocity, c.tangential_velocity, c.effective_mass, dt, history[0]));
+  }
+  // Without friction the history stays 0, and the engine need not keep it.
+  bool has_history() const { return coulomb_ > 0; }
+  // ½ kn Δx_n² + ½ kt Δx_t², the springs of a touching pair with its history.
+  double elastic_energy(ContactPair c, std::span<const double, history_size> history) const {
+    return 0.5 * kn_ * c.overlap * c.overlap + 0.5 * kt_ * history[0] * history[0];
+  }
+  // ½ kt Δx_t²: what the tangential spring of an opening pair still holds (tiny: the
+  // Coulomb bound shrinks with the overlap), counted as frictional dissipation.
+  ReleasedEnergy released_on_opening(ContactPair, std::span<const double, history_size> history) const {
+    return {0.5 * kt_ * history[0] * history[0], 0.0};
   }
 
   double normal_stiffness() const { return kn_; }

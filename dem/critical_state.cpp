@@ -107,7 +107,8 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   const Sample& a = series[first];
   const Sample& b = series.back();
   cs.plate_work = (b.drive_work - a.drive_work) + (b.load_work - a.load_work);
-  const double dissipated = (b.heat - a.heat) + (b.viscous_dissipation - a.viscous_dissipation);
+  const double dissipated = (b.heat - a.heat) + (b.viscous_dissipation - a.viscous_dissipation) +
+                            (b.rolling_dissipation - a.rolling_dissipation);
   const double stored = (b.elastic_energy - a.elastic_energy) + (b.kinetic_energy - a.kinetic_energy);
   cs.energy_residual = cs.plate_work != 0 ? (cs.plate_work - dissipated - stored) / cs.plate_work : 0;
   return cs;

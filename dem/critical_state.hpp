@@ -11,7 +11,7 @@ namespace gouge::dem {
 
 struct MeanWithError {
   double mean = 0;
-  double error = 0;   // standard error of the mean, corrected for correlation
+  double error = 0;        // standard error of the mean, corrected for correlation
   std::size_t blocks = 0;  // number of blocks at the level the error was taken from
 };
 
@@ -27,7 +27,7 @@ MeanWithError block_average(const std::vector<double>& x, std::size_t min_blocks
 std::size_t mser_truncation(const std::vector<double>& x);
 
 struct CriticalState {
-  std::size_t first_sample = 0;   // index into the series
+  std::size_t first_sample = 0;  // index into the series
   std::size_t samples = 0;
   double start_strain = 0;
   MeanWithError mu_s, mu_h;
@@ -35,7 +35,7 @@ struct CriticalState {
   // Contact kinematics over the same samples (zero when not measured).
   MeanWithError mean_abs_rolling, mean_abs_dislocation, mean_abs_sliding, mean_abs_rigid_body;
   MeanWithError antithetic_fraction;
-  double energy_residual = 0;     // (W_plates - D - ΔE) / W_plates over the shear stage
+  double energy_residual = 0;  // (W_plates - D - ΔE) / W_plates over the shear stage
   double plate_work = 0;
 };
 

@@ -5,9 +5,8 @@
 
 namespace gouge::dem {
 
-void LinkedCells::build(const std::vector<double>& x, const std::vector<double>& y,
-                        std::size_t count, double length, double y_min, double y_max,
-                        double min_cell_size) {
+void LinkedCells::build(const std::vector<double>& x, const std::vector<double>& y, std::size_t count, double length,
+                        double y_min, double y_max, double min_cell_size) {
   nx_ = std::max(1, static_cast<int>(std::floor(length / min_cell_size)));
   ny_ = std::max(1, static_cast<int>(std::floor((y_max - y_min) / min_cell_size)));
   cell_width_ = length / nx_;
@@ -31,9 +30,7 @@ void LinkedCells::build(const std::vector<double>& x, const std::vector<double>&
   for (std::size_t i = 0; i < count; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-int LinkedCells::cell_x(double x) const {
-  return std::clamp(static_cast<int>(x / cell_width_), 0, nx_ - 1);
-}
+int LinkedCells::cell_x(double x) const { return std::clamp(static_cast<int>(x / cell_width_), 0, nx_ - 1); }
 
 int LinkedCells::cell_y(double y) const {
   return std::clamp(static_cast<int>((y - y_min_) / cell_height_), 0, ny_ - 1);

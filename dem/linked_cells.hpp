@@ -13,8 +13,8 @@ class LinkedCells {
  public:
   // Bins points with x in [0, length) and y in [y_min, y_max]; cells are at least
   // `min_cell_size` wide in both directions.
-  void build(const std::vector<double>& x, const std::vector<double>& y, std::size_t count,
-             double length, double y_min, double y_max, double min_cell_size);
+  void build(const std::vector<double>& x, const std::vector<double>& y, std::size_t count, double length, double y_min,
+             double y_max, double min_cell_size);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }

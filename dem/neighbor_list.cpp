@@ -50,7 +50,7 @@ void NeighborList::build_rows(const Particles& p, const PeriodicCell& cell) {
 // branches, which vectorises; the row is then compacted from the flags.
 void NeighborList::build_block(std::size_t block, const Particles& p, const PeriodicCell& cell) {
   const std::size_t n = p.size();
-  const bool have_old = offsets.size() == n + 1;
+  const bool have_old = offsets.size() == n + 1 && history.size() == partner.size() * history_size;
   RowBlock& out = blocks_[block];
   out.row_end.clear();
   out.partner.clear();
@@ -101,15 +101,15 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
 
     std::uint32_t k_old = have_old ? offsets[i] : 0;
     const std::uint32_t k_old_end = have_old ? offsets[i + 1] : 0;
-    const std::size_t row_begin = out.partner.size();
+    const std::size_t row_begin = out.partner.size(), h = history_size;
     out.partner.resize(row_begin + count);
-    out.history.resize(row_begin + count);
+    out.history.resize((row_begin + count) * h);
     for (std::size_t q = 0; q < count; ++q) {
       const std::uint32_t j = near[q];
       while (k_old < k_old_end && partner[k_old] < j) ++k_old;
       const bool kept = k_old < k_old_end && partner[k_old] == j;
       out.partner[row_begin + q] = j;
-      out.history[row_begin + q] = kept ? tangential_displacement[k_old] : 0.0;
+      for (std::size_t c = 0; c < h; ++c) out.history[(row_begin + q) * h + c] = kept ? history[k_old * h + c] : 0.0;
     }
     out.row_end.push_back(static_cast<std::uint32_t>(out.partner.size()));
   }
@@ -126,13 +126,13 @@ void NeighborList::finish_build(const Particles& p) {
   }
   offsets.resize(n + 1);
   partner.resize(pairs);
-  tangential_displacement.resize(pairs);
+  history.resize(pairs * history_size);
   offsets[0] = 0;
   std::size_t i = 0, k = 0;
   for (const RowBlock& b : blocks_) {
     for (const std::uint32_t end : b.row_end) offsets[++i] = static_cast<std::uint32_t>(k + end);
     std::copy(b.partner.begin(), b.partner.end(), partner.begin() + static_cast<std::ptrdiff_t>(k));
-    std::copy(b.history.begin(), b.history.end(), tangential_displacement.begin() + static_cast<std::ptrdiff_t>(k));
+    std::copy(b.history.begin(), b.history.end(), history.begin() + static_cast<std::ptrdiff_t>(k * history_size));
     k += b.partner.size();
   }
   x_at_build = p.x;
@@ -144,9 +144,9 @@ void NeighborList::finish_build(const Particles& p) {
 std::size_t NeighborList::scratch_bytes() const {
   std::size_t bytes = blocks_.capacity() * sizeof(RowBlock);
   for (const RowBlock& b : blocks_)
-    bytes += (b.row_end.capacity() + b.partner.capacity() + b.near.capacity() + b.keep.capacity()) *
-                 sizeof(std::uint32_t) +
-             b.history.capacity() * sizeof(double);
+    bytes +=
+        (b.row_end.capacity() + b.partner.capacity() + b.near.capacity() + b.keep.capacity()) * sizeof(std::uint32_t) +
+        b.history.capacity() * sizeof(double);
   return bytes + grid_.bytes();
 }
 

@@ -3,8 +3,9 @@
 // with r_ij < R_i + R_j + δ, built with linked cells, rebuilt when the largest
 // displacement since the last build exceeds δ/2. It is a half list in CSR form
 // (pair k of disk i has partner[k] > i, rows sorted by partner), and it stores each
-// pair's tangential history Δx_t beside it so that a rebuild carries the history of
-// every surviving pair over by a merge of the sorted rows.
+// pair's contact history beside it (history_size doubles, set by the scene's contact
+// law: Δx_t, and the rolling rotation with rolling resistance) so that a rebuild carries
+// the history of every surviving pair over by a merge of the sorted rows.
 #include <cstdint>
 #include <vector>
 
@@ -17,8 +18,11 @@ namespace gouge::dem {
 struct NeighborList {
   std::vector<std::uint32_t> offsets;  // row i is [offsets[i], offsets[i+1])
   std::vector<std::uint32_t> partner;
-  std::vector<double> tangential_displacement;  // Δx_t of the pair, 0 while open
-  std::vector<double> effective_mass;           // m_i m_j / (m_i + m_j), fixed for the pair
+  // Pair k's history is [k H, (k + 1) H) with H = history_size (the contact law's
+  // Law::history_size; history[k H] is Δx_t); 0 while the pair is open.
+  std::vector<double> history;
+  std::size_t history_size = 1;
+  std::vector<double> effective_mass;  // m_i m_j / (m_i + m_j), fixed for the pair
   // Derived from offsets and partner by index_pairs(): the row of each pair, for loops
   // over pairs, and per disk j the pairs (i, j) in which it is the partner, ascending,
   // so that forces can be gathered per disk in the order of the pairs.

@@ -7,10 +7,10 @@
 #include <string>
 #include <utility>
 
+#include "disk.hpp"
+
 namespace gouge::dem {
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 class Uniform {
  public:
@@ -36,8 +36,8 @@ std::vector<double> plate_row(Uniform& draw, double length, double r_min, double
   return radii;
 }
 
-void add_plate(Particles& p, Uniform& draw, double length, double r_min, double r_max, double density,
-               double wall_y, bool top) {
+void add_plate(Particles& p, Uniform& draw, double length, double r_min, double r_max, double density, double wall_y,
+               bool top) {
   const std::vector<double> radii = plate_row(draw, length, r_min, r_max);
   double used = 0;
   for (double r : radii) used += 2 * r;
@@ -70,8 +70,7 @@ std::vector<std::uint32_t> strip_order(const std::vector<double>& x, const std::
 CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int along, int across) {
   for (const auto& [name, copies] : {std::pair{"along", along}, std::pair{"across", across}})
     if (copies < 1)
-      throw ParameterError(std::string("tile_cell: copies ") + name + " = " + std::to_string(copies) +
-                           " must be >= 1");
+      throw ParameterError(std::string("tile_cell: copies ") + name + " = " + std::to_string(copies) + " must be >= 1");
   const Particles& b = base.particles;
   const double L = base_scene.cell.length;
   const double r_max = base_scene.cell.max_radius_factor * base_scene.material.contact.mean_radius;
@@ -128,7 +127,7 @@ CellState make_loose_packing(const SceneParameters& scene) {
   double area = 0;
   for (double& r : radii) {
     r = draw(r_min, r_max);
-    area += pi * r * r;
+    area += disk_area(r);
   }
   std::sort(radii.begin(), radii.end(), std::greater<>());
 
@@ -177,8 +176,8 @@ CellState make_loose_packing(const SceneParameters& scene) {
     if (!placed) {
       std::ostringstream msg;
       msg << "the " << radii.size() << " disks cannot be placed at random without overlap at "
-          << "'Initial solid fraction' = " << c.initial_solid_fraction << " (disk " << i + 1
-          << " found no room after " << max_attempts
+          << "'Initial solid fraction' = " << c.initial_solid_fraction << " (disk " << i + 1 << " found no room after "
+          << max_attempts
           << " attempts); lower it (random placement jams near 0.55 for equal disks, somewhat higher for mixed sizes)";
       throw ParameterError(msg.str());
     }

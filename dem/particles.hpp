@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "disk.hpp"
+
 namespace gouge::dem {
 
 enum class DiskKind : std::uint8_t { free = 0, bottom_plate = 1, top_plate = 2 };
@@ -15,8 +17,8 @@ struct Particles {
   std::vector<double> vx, vy, spin;  // velocity and angular velocity ω (counter-clockwise > 0)
   std::vector<double> fx, fy, torque;
   std::vector<double> radius, mass, inertia;
-  std::vector<double> rest_offset;   // plate disks: rest distance of the centre from the wall
-  std::vector<std::int32_t> image;   // number of times x wrapped across the seam (+1 to the right)
+  std::vector<double> rest_offset;  // plate disks: rest distance of the centre from the wall
+  std::vector<std::int32_t> image;  // number of times x wrapped across the seam (+1 to the right)
   std::vector<DiskKind> kind;
 
   std::size_t free_count = 0;    // [0, free_count) free disks
@@ -36,9 +38,9 @@ struct Particles {
     fy.push_back(0);
     torque.push_back(0);
     radius.push_back(r);
-    const double m = density * 3.14159265358979323846 * r * r;  // unit thickness
+    const double m = disk_mass(density, r);
     mass.push_back(m);
-    inertia.push_back(0.5 * m * r * r);
+    inertia.push_back(disk_inertia(m, r));
     rest_offset.push_back(r);
     image.push_back(0);
     kind.push_back(k);

@@ -4,16 +4,21 @@
 #include <cmath>
 #include <sstream>
 
+#include "disk.hpp"
 #include "packing.hpp"
 
 namespace gouge::dem {
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::compression: return "compression";
-    case Stage::relaxation: return "relaxation";
-    case Stage::shear: return "shear";
-    case Stage::finished: return "finished";
+    case Stage::compression:
+      return "compression";
+    case Stage::relaxation:
+      return "relaxation";
+    case Stage::shear:
+      return "shear";
+    case Stage::finished:
+      return "finished";
   }
   return "?";
 }
@@ -25,8 +30,7 @@ SceneParameters validated(const SceneParameters& scene) {
 }
 }  // namespace
 
-Protocol::Protocol(const SceneParameters& scene)
-    : scene_(validated(scene)), cell_(scene_, make_loose_packing(scene_)) {
+Protocol::Protocol(const SceneParameters& scene) : scene_(validated(scene)), cell_(scene_, make_loose_packing(scene_)) {
   solid_area_ = cell_.solid_area();
   state_.initial_top_y = cell_.state().walls.top_y;
   cell_.compute_forces(Recording::contacts);
@@ -35,7 +39,9 @@ Protocol::Protocol(const SceneParameters& scene)
 }
 
 Protocol::Protocol(const SceneParameters& scene, CellState cell, ProtocolState protocol, TimeSeries series)
-    : scene_(validated(scene)), cell_(scene_, std::move(cell)), state_(std::move(protocol)),
+    : scene_(validated(scene)),
+      cell_(scene_, std::move(cell)),
+      state_(std::move(protocol)),
       series_(std::move(series)) {
   solid_area_ = cell_.solid_area();
 }
@@ -52,18 +58,17 @@ void Protocol::begin_stage(Stage s) {
     cell_.set_body_viscosity(scene_.material.body_viscosity);
     cell_.state().totals.shear_strain = 0;
     const double strain_per_step = 2 * v0 * dt / cell_.state().walls.gap();
-    state_.sample_interval = std::max<std::int64_t>(
-        1, std::llround(1.0 / (scene_.output.samples_per_strain * strain_per_step)));
-    state_.samples_per_snapshot = std::max<std::int64_t>(
-        1, std::llround(scene_.output.samples_per_strain / scene_.output.snapshots_per_strain));
+    state_.sample_interval =
+        std::max<std::int64_t>(1, std::llround(1.0 / (scene_.output.samples_per_strain * strain_per_step)));
+    state_.samples_per_snapshot =
+        std::max<std::int64_t>(1, std::llround(scene_.output.samples_per_strain / scene_.output.snapshots_per_strain));
     const Particles& p = cell_.state().particles;
     state_.reference_x = unwrapped_x(p, cell_.cell().length);
     state_.reference_y = p.y;
   } else if (s != Stage::finished) {
     cell_.set_drive_velocity(0);
     cell_.set_body_viscosity(scene_.protocol.preparation_viscosity);
-    state_.sample_interval =
-        std::max<std::int64_t>(1, std::llround(scene_.output.preparation_sample_interval / dt));
+    state_.sample_interval = std::max<std::int64_t>(1, std::llround(scene_.output.preparation_sample_interval / dt));
   }
   state_.next_sample_step = cell_.state().totals.steps + state_.sample_interval;
   state_.record_contacts_next = s != Stage::shear || state_.samples_per_snapshot == 1;
@@ -81,7 +86,7 @@ std::int64_t Protocol::advance(std::int64_t max_steps) {
       continue;
     }
     const bool sample = cell_.state().totals.steps + 1 == state_.next_sample_step;
-    const Recording rec = !sample ? Recording::none
+    const Recording rec = !sample                       ? Recording::none
                           : state_.record_contacts_next ? Recording::contacts
                                                         : Recording::statistics;
     cell_.step(rec);
@@ -134,6 +139,7 @@ Sample Protocol::measure() const {
   s.kinetic_energy = cell_.kinetic_energy();
   s.elastic_energy = c.elastic_energy;
   s.viscous_dissipation = st.totals.viscous_dissipation;
+  s.rolling_dissipation = st.totals.rolling_dissipation;
   s.drive_work = st.totals.drive_work;
   s.load_work = cell_.load_work(state_.initial_top_y);
   const std::uint32_t k = state_.tracer;
@@ -158,7 +164,7 @@ Sample Protocol::measure() const {
 void Protocol::check_sound(const Sample& s) const {
   const Particles& p = cell_.state().particles;
   const auto& law = scene_.material.contact;
-  const double m0 = scene_.material.density * 3.14159265358979323846 * law.mean_radius * law.mean_radius;
+  const double m0 = disk_mass(scene_.material.density, law.mean_radius);
   const double wave_speed = law.mean_radius * std::sqrt(law.normal_stiffness / m0);
   const double limit = scene_.stability.max_speed * wave_speed;
   std::ostringstream msg;
@@ -170,8 +176,9 @@ void Protocol::check_sound(const Sample& s) const {
   for (std::size_t i = 0; i < p.free_count; ++i) {
     const double v = std::hypot(p.vx[i], p.vy[i]);
     if (v > limit) {
-      msg << "disk " << i << " moves at " << v << " at time " << s.time << ", beyond 'Maximum speed' = "
-          << scene_.stability.max_speed << " × the wave speed R0 sqrt(kn/m0) = " << limit
+      msg << "disk " << i << " moves at " << v << " at time " << s.time
+          << ", beyond 'Maximum speed' = " << scene_.stability.max_speed
+          << " × the wave speed R0 sqrt(kn/m0) = " << limit
           << ": the kinetic energy is blowing up. Reduce 'Time step' or 'Shear velocity'.";
       throw InstabilityError(msg.str());
     }
@@ -200,8 +207,9 @@ void Protocol::on_sample() {
         state_.relaxed = false;
         std::ostringstream msg;
         msg << "relaxation reached 'Relaxation maximum time' = " << scene_.protocol.relaxation_max_time
-            << " with kinetic energy " << per_disk << " per disk, above 'Relaxation kinetic energy' = "
-            << scene_.protocol.relaxation_kinetic_energy << "; shearing a packing that is not at rest";
+            << " with kinetic energy " << per_disk
+            << " per disk, above 'Relaxation kinetic energy' = " << scene_.protocol.relaxation_kinetic_energy
+            << "; shearing a packing that is not at rest";
         warnings.push_back(msg.str());
       }
       stage_snapshot = true;
@@ -221,9 +229,9 @@ void Protocol::on_sample() {
 
   const bool regular = before == Stage::shear && state_.samples_in_stage % state_.samples_per_snapshot == 0;
   if ((stage_snapshot || regular) && contacts_recorded)
-    pending_snapshots.push_back(
-        take_snapshot(cell_, scene_.output.contact_kinematics, static_cast<int>(std::min(before, Stage::shear)), s.shear_strain,
-                      state_.reference_x, state_.reference_y));
+    pending_snapshots.push_back(take_snapshot(cell_, scene_.output.contact_kinematics,
+                                              static_cast<int>(std::min(before, Stage::shear)), s.shear_strain,
+                                              state_.reference_x, state_.reference_y));
 
   if (state_.stage == Stage::shear && before == Stage::shear) {
     state_.next_sample_step += state_.sample_interval;
@@ -239,10 +247,14 @@ void Protocol::on_sample() {
 double Protocol::stage_progress() const {
   const double t = cell_.state().totals.time - state_.stage_start_time;
   switch (state_.stage) {
-    case Stage::compression: return std::min(1.0, t / scene_.protocol.compression_time);
-    case Stage::relaxation: return std::min(1.0, t / scene_.protocol.relaxation_max_time);
-    case Stage::shear: return std::min(1.0, cell_.state().totals.shear_strain / scene_.protocol.shear_strain);
-    case Stage::finished: return 1.0;
+    case Stage::compression:
+      return std::min(1.0, t / scene_.protocol.compression_time);
+    case Stage::relaxation:
+      return std::min(1.0, t / scene_.protocol.relaxation_max_time);
+    case Stage::shear:
+      return std::min(1.0, cell_.state().totals.shear_strain / scene_.protocol.shear_strain);
+    case Stage::finished:
+      return 1.0;
   }
   return 1.0;
 }

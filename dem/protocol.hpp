@@ -28,8 +28,8 @@ struct ProtocolState {
   std::int64_t samples_per_snapshot = 1;
   bool record_contacts_next = true;
   double initial_top_y = 0;
-  std::uint32_t tracer = 0;          // disk whose acceleration is the acoustic emission
-  bool relaxed = true;               // false: relaxation ran out of time
+  std::uint32_t tracer = 0;                      // disk whose acceleration is the acoustic emission
+  bool relaxed = true;                           // false: relaxation ran out of time
   std::vector<double> reference_x, reference_y;  // unwrapped positions at shear start
 };
 

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "disk.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -7,9 +9,9 @@ namespace gouge::dem {
 namespace {
 
 [[noreturn]] void fail(const std::string& name, double value, const std::string& allowed) {
-  std::ostringstream msg;
-  msg << "parameter '" << name << "' = " << value << ": " << allowed;
-  throw ParameterError(msg.str());
+  std::ostringstream text;
+  text << value;
+  throw ParameterError("parameter", name, text.str(), allowed);
 }
 
 }  // namespace
@@ -29,8 +31,9 @@ void SceneParameters::validate() const {
     std::ostringstream allowed;
     allowed << "the disks cannot fit the cell: it must be at least 3 × (largest diameter + "
                "'Verlet skin') = "
-            << 3 * reach << " long, so that the plates hold several disks and the periodic "
-                            "neighbour search sees each pair once";
+            << 3 * reach
+            << " long, so that the plates hold several disks and the periodic "
+               "neighbour search sees each pair once";
     fail("Cell length", c.length, allowed.str());
   }
   if (!(c.initial_solid_fraction > 0 && c.initial_solid_fraction <= 0.6))
@@ -38,11 +41,21 @@ void SceneParameters::validate() const {
   if (!(law.normal_stiffness > 0)) fail("Normal stiffness", law.normal_stiffness, "must be > 0");
   if (!(law.tangential_stiffness > 0)) fail("Tangential stiffness", law.tangential_stiffness, "must be > 0");
   if (!(material.density > 0)) fail("Density", material.density, "must be > 0");
+  const auto& rolling = material.rolling;
+  if (!(rolling.friction >= 0)) fail("Rolling friction", rolling.friction, "must be >= 0");
+  // A rolling moment needs disks that turn: without rotation it would never act, and a
+  // scene that asks for it is more likely a mistake than a choice.
+  if (rolling.friction > 0 && !material.rotation)
+    fail("Rolling friction", rolling.friction,
+         "must be 0 with 'Rotation' = false: the rolling moment acts on the disks' rotation only");
+  if (rolling.friction > 0 && !(rolling.stiffness_factor > 0))
+    fail("Rolling stiffness", rolling.stiffness_factor, "must be > 0 with 'Rolling friction' > 0");
+  if (!(rolling.damping_ratio >= 0)) fail("Rolling damping ratio", rolling.damping_ratio, "must be >= 0");
 
   // Velocity Verlet is unstable for dt >= 2/ω; the stiffest oscillator is a pair of
   // the smallest disks, ω² = kn / m_eff with m_eff = m_min / 2.
   const double r_min = c.min_radius_factor * law.mean_radius;
-  const double m_min = material.density * 3.14159265358979323846 * r_min * r_min;
+  const double m_min = material.density * pi * r_min * r_min;
   const double dt_limit = 2.0 / std::sqrt(law.normal_stiffness / (0.5 * m_min));
   if (!(integration.time_step > 0 && integration.time_step < dt_limit)) {
     std::ostringstream allowed;
@@ -50,6 +63,18 @@ void SceneParameters::validate() const {
             << "): beyond, velocity Verlet is unstable for a contact between two of the smallest "
                "disks (accurate runs use about 1/40 of a contact duration)";
     fail("Time step", integration.time_step, allowed.str());
+  }
+  // The rolling spring of two of the smallest disks is an oscillator of k_r = β kt (r/2)²
+  // against I_r = ¾ m r² (rolling_resistance_law.hpp): ω² = β kt / (3 m_min).
+  if (rolling.friction > 0) {
+    const double dt = integration.time_step;
+    const double beta_limit = 12 * m_min / (law.tangential_stiffness * dt * dt);  // dt < 2/ω
+    if (!(rolling.stiffness_factor < beta_limit)) {
+      std::ostringstream allowed;
+      allowed << "must be below " << beta_limit << " for 'Time step' = " << integration.time_step
+              << ": beyond, velocity Verlet is unstable for the rolling spring of two of the smallest disks";
+      fail("Rolling stiffness", rolling.stiffness_factor, allowed.str());
+    }
   }
   const auto& in = integration;
   if (!(in.verlet_skin > 0)) fail("Verlet skin", in.verlet_skin, "must be > 0");

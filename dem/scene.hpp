@@ -7,41 +7,41 @@
 #include <string>
 
 #include "contact_law.hpp"
+#include "rolling_resistance_law.hpp"
+#include "io/input_error.hpp"
 
 namespace gouge::dem {
 
-// A parameter (or a combination) the scene cannot run with. The message names the
-// parameter, its value and what is allowed.
-class ParameterError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// A parameter (or a combination) the scene cannot run with: the project's one input
+// error (io/input_error.hpp), naming the parameter, its value and what is allowed.
+using ParameterError = io::InputError;
 
 struct CellParameters {
-  int disk_count = 1600;            // free disks (the plates' disks come on top)
-  double length = 80;               // L in units of R0
-  double min_radius_factor = 0.5;   // radii uniform in [min, max] × R0
+  int disk_count = 1600;           // free disks (the plates' disks come on top)
+  double length = 80;              // L in units of R0
+  double min_radius_factor = 0.5;  // radii uniform in [min, max] × R0
   double max_radius_factor = 1.5;
   double initial_solid_fraction = 0.4;  // of the loose random packing
   std::uint64_t seed = 1;
 };
 
 struct MaterialParameters {
-  ContactParameters contact;        // kn, kt, γn, γt, μ, R0
-  double body_viscosity = 1e-4;     // γ: force -γ m v, torque -γ m R² ω on free disks
+  ContactParameters contact;            // kn, kt, γn, γt, μ, R0
+  RollingResistanceParameters rolling;  // μ_r, β, η_r (rolling_resistance_law.hpp); μ_r = 0: none
+  double body_viscosity = 1e-4;         // γ: force -γ m v, torque -γ m R² ω on free disks
   double density = 1.0;
-  bool rotation = true;             // free disks may rotate
+  bool rotation = true;  // free disks may rotate
 };
 
 struct LoadingParameters {
-  double pressure = 1e-3;           // p0; the top plate carries p0 L
-  double shear_velocity = 1e-6;     // v0: top plate +v0, bottom plate -v0
-  double plate_mass = 0;            // top plate's own mass; 0: the mass of its disks
+  double pressure = 1e-3;        // p0; the top plate carries p0 L
+  double shear_velocity = 1e-6;  // v0: top plate +v0, bottom plate -v0
+  double plate_mass = 0;         // top plate's own mass; 0: the mass of its disks
 };
 
 struct IntegrationParameters {
   double time_step = 0.05;
-  double verlet_skin = 0.1;         // δ, in units of R0 (docs/performance.md, "Verlet skin")
+  double verlet_skin = 0.1;  // δ, in units of R0 (docs/performance.md, "Verlet skin")
   // δ chosen at every rebuild for the least cost, within [minimum, maximum] (and within
   // what the cell's length allows); verlet_skin is then the first value. No trajectory
   // depends on δ (docs/physics.md, "Neighbour search").
@@ -55,26 +55,26 @@ struct IntegrationParameters {
 };
 
 struct ProtocolParameters {
-  double compression_time = 2000;         // time under p0 before relaxation is tested
-  double preparation_viscosity = 1e-4;    // body viscosity during compression and relaxation
+  double compression_time = 2000;            // time under p0 before relaxation is tested
+  double preparation_viscosity = 1e-4;       // body viscosity during compression and relaxation
   double relaxation_kinetic_energy = 1e-10;  // per free disk, ends the relaxation
   double relaxation_max_time = 1e5;
-  double shear_strain = 2.0;              // total shear strain of the shear stage
+  double shear_strain = 2.0;  // total shear strain of the shear stage
 };
 
 struct OutputParameters {
-  double samples_per_strain = 2000;       // time-series samples per unit shear strain
+  double samples_per_strain = 2000;         // time-series samples per unit shear strain
   double preparation_sample_interval = 50;  // model time between samples before shear
   double snapshots_per_strain = 10;
   bool vtk = true;
-  bool contact_kinematics = true;         // rolling / dislocation / sliding decomposition
+  bool contact_kinematics = true;            // rolling / dislocation / sliding decomposition
   double checkpoint_interval_seconds = 300;  // wall clock
   double progress_interval_seconds = 10;
 };
 
 struct StabilityParameters {
-  double max_overlap_fraction = 0.3;      // overlap / smaller radius that counts as unstable
-  double max_speed = 0.5;                 // any disk faster than this × R0 sqrt(kn/m0) is unstable
+  double max_overlap_fraction = 0.3;  // overlap / smaller radius that counts as unstable
+  double max_speed = 0.5;             // any disk faster than this × R0 sqrt(kn/m0) is unstable
 };
 
 // The largest skin a cell of this length holds: 3 × (2 r_max + δ) <= L, so that the

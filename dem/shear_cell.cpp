@@ -1,16 +1,18 @@
 #include "shear_cell.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include <omp.h>
 
 #include "adaptive_skin.hpp"
-#include "contact_law.hpp"
+#include "contact_laws.hpp"
+#include "disk.hpp"
 
 namespace gouge::dem {
 
@@ -27,9 +29,25 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
   }
   const auto& in = scene_.integration;
   maximum_skin_ = std::max(in.minimum_skin, std::min(in.maximum_skin, largest_skin(cell_.length, r_max)));
+  // The list keeps the history the scene's law needs; a state kept with another law's
+  // history (a checkpoint of another scene) cannot go on with this one.
+  NeighborList& list = state_.list;
+  const std::size_t history_size = contact_history_size(scene_.material);
+  if (!list.partner.empty() && list.history_size != history_size) {
+    std::ostringstream msg;
+    msg << "the state's contact history has " << list.history_size
+        << " value(s) per pair, but the scene's contact law (" << contact_law_name(scene_.material)
+        << ", 'Material/Rolling friction' = " << scene_.material.rolling.friction << ") keeps " << history_size
+        << ": the state was made with another contact law; continue it with the scene it was made with";
+    throw ParameterError(msg.str());
+  }
+  if (list.history.size() != list.partner.size() * list.history_size)
+    throw std::logic_error("the neighbour list holds " + std::to_string(list.history.size()) + " history values for " +
+                           std::to_string(list.partner.size()) + " pairs of " + std::to_string(list.history_size) +
+                           " each");
+  list.history_size = history_size;
   // The drift compares with the positions at the last build, so a list is always there,
   // built with the skin the drift tests against. A run that goes on keeps its adapted skin.
-  NeighborList& list = state_.list;
   const bool listed = list.offsets.size() == p.size() + 1 && list.x_at_build.size() == p.size();
   const double skin =
       in.adaptive_skin && listed ? std::clamp(list.skin, in.minimum_skin, maximum_skin_) : in.verlet_skin;
@@ -205,19 +223,6 @@ bool ShearCell::kick_and_drift_plates(std::size_t begin, std::size_t end) {
   return rebuild;
 }
 
-bool ShearCell::bottom_owner() const {
-  const ChunkRange run = thread_chunks();
-  return run.begin == 0 && run.end > 0;
-}
-
-ShearCell::ChunkRange ShearCell::thread_chunks(int ahead) const {
-  const std::size_t n = chunk_count();
-  const auto t = static_cast<std::size_t>(omp_get_thread_num() + ahead);
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  if (t >= threads) return {n, n};
-  return {n * t / threads, n * (t + 1) / threads};
-}
-
 // Serial, between the drift and the forces: the wall and the clock.
 void ShearCell::finish_drift() {
   auto& w = state_.walls;
@@ -240,7 +245,8 @@ void ShearCell::start_rebuild() {
   const std::int64_t steps = state_.totals.steps - list.built_at_step;
   const bool per_disk = in.adaptive_skin && in.skin_per_disk;
   if (in.adaptive_skin && list.built_at_step >= 0 && steps > 0) {
-    if (per_disk) choose_skins(steps);
+    if (per_disk)
+      choose_skins(steps);
     else
       list.skin = next_skin({list.skin, steps, list.pairs_per_disk_slope()}, list.displacement_rate, in.minimum_skin,
                             maximum_skin_);
@@ -300,49 +306,6 @@ void ShearCell::kick_plates(std::size_t begin, std::size_t end) {
   for (std::size_t k = begin; k < end; ++k) p.vy[k] += h * p.fy[k] * inv_mass_[k];
 }
 
-void ShearCell::prepare_pair_arrays() {
-  const NeighborList& list = state_.list;
-  const std::size_t pairs = list.pair_count();
-  if (list.builds == prepared_for_build_ && prepared_pairs_ == pairs && prepared_threads_ == threads_) return;
-  const std::size_t n = state_.particles.size(), free = state_.particles.free_count;
-  first_row_chunk_.resize(chunk_count());
-  bottom_rows_end_ = 0;  // past the last chunk of rows with a pair of a bottom plate disk
-  for (std::size_t d = free; d < state_.particles.top_begin(); ++d)
-    for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q)
-      bottom_rows_end_ = std::max<std::size_t>(bottom_rows_end_, list.first[list.incoming[q]] / disk_chunk + 1);
-  // On one thread chunk c is gathered right after the pairs of its rows (the plates'
-  // chunks after every pair): the ring must hold the pairs from the first row its free
-  // disks need up to the end of its own rows. Plate disks read the plate arrays.
-  std::size_t window = 1;
-  for (std::size_t c = 0; c < chunk_count(); ++c) {
-    std::size_t lowest = c, lowest_free = c;
-    for (std::size_t d = c * disk_chunk; d < std::min(n, (c + 1) * disk_chunk); ++d)
-      for (std::uint32_t q = list.incoming_offsets[d]; q < list.incoming_offsets[d + 1]; ++q) {
-        const std::size_t row_chunk = list.first[list.incoming[q]] / disk_chunk;
-        lowest = std::min(lowest, row_chunk);
-        if (d < free) lowest_free = std::min(lowest_free, row_chunk);
-      }
-    first_row_chunk_[c] = lowest;
-    window = std::max<std::size_t>(
-        window, list.offsets[std::min(n, (c + 1) * disk_chunk)] - list.offsets[lowest_free * disk_chunk]);
-  }
-  ring_size_ = std::bit_ceil(window);
-  ring_mask_ = threads_ > 1 ? ~std::size_t{0} : ring_size_ - 1;
-  const std::size_t ring = threads_ > 1 ? pairs : ring_size_;
-  pair_fx_.resize(ring);
-  pair_fy_.resize(ring);
-  plate_fx_.resize(pairs);
-  plate_fy_.resize(pairs);
-  if (scene_.material.rotation) {
-    pair_torque_i_.resize(ring);
-    pair_torque_j_.resize(ring);
-    plate_torque_.resize(pairs);
-  }
-  prepared_for_build_ = list.builds;
-  prepared_pairs_ = pairs;
-  prepared_threads_ = threads_;
-}
-
 void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error) {
   const bool record = recording != Recording::none;
   const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
@@ -360,7 +323,7 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
         error = std::current_exception();
       }
     }
-    if (error) return;  // set before the single's barrier
+    if (error) return;                                             // set before the single's barrier
     if (rebuild) state_.list.build_rows(state_.particles, cell_);  // shared rows, then a barrier
 #pragma omp single
     {
@@ -443,7 +406,7 @@ double ShearCell::free_kinetic_energy() const { return disk_kinetic_energy(state
 double ShearCell::solid_area() const {
   const auto& p = state_.particles;
   double a = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) a += 3.14159265358979323846 * p.radius[i] * p.radius[i];
+  for (std::size_t i = 0; i < p.size(); ++i) a += disk_area(p.radius[i]);
   return a;
 }
 
@@ -457,16 +420,15 @@ std::size_t capacity_bytes(const V&... v) {
 std::size_t ShearCell::memory_bytes() const {
   const Particles& p = state_.particles;
   const NeighborList& l = state_.list;
-  return capacity_bytes(p.x, p.y, p.vx, p.vy, p.spin, p.fx, p.fy, p.torque, p.radius, p.mass, p.inertia,
-                        p.rest_offset, p.image, p.kind) +
-         capacity_bytes(l.offsets, l.partner, l.tangential_displacement, l.effective_mass, l.first,
-                        l.incoming_offsets, l.incoming, l.x_at_build, l.y_at_build, l.extra_skin) +
+  return capacity_bytes(p.x, p.y, p.vx, p.vy, p.spin, p.fx, p.fy, p.torque, p.radius, p.mass, p.inertia, p.rest_offset,
+                        p.image, p.kind) +
+         capacity_bytes(l.offsets, l.partner, l.history, l.effective_mass, l.first, l.incoming_offsets, l.incoming,
+                        l.x_at_build, l.y_at_build, l.extra_skin) +
          l.scratch_bytes() +
          capacity_bytes(inv_mass_, inv_inertia_, pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_, plate_fx_,
-                        plate_fy_, plate_torque_,
-                        first_row_chunk_, bottom_viscous_, opening_sums_[0], opening_sums_[1], closing_sums_[0],
-                        closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_, mean_cosserat_,
-                        displacement_, ranked_) +
+                        plate_fy_, plate_torque_, first_row_chunk_, bottom_viscous_, opening_sums_[0], opening_sums_[1],
+                        closing_sums_[0], closing_sums_[1], pair_sums_, moved_[0], moved_[1], contact_count_,
+                        mean_cosserat_, displacement_, ranked_) +
          contacts_.capacity() * sizeof(ContactRecord);
 }
 

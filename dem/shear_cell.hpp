@@ -1,8 +1,8 @@
 #pragma once
 // The shear-cell engine: disks between two rough plates, periodic in x, advanced by
 // velocity Verlet (docs/physics.md, "Time integration"). It owns the state and the
-// one loop over contacts; the contact law is evaluate_contact(), the neighbour
-// search NeighborList. No I/O here: the protocol and the writers read `state`.
+// one loop over contacts; the contact law is the scene's (contact_laws.hpp), the
+// neighbour search NeighborList. No I/O here: the protocol and the writers read `state`.
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
@@ -25,13 +25,13 @@ class InstabilityError : public std::runtime_error {
 // The plates' walls. Plate disks are held to their wall by f_b = kn δ + γn m v_n
 // (paper, section "Particle-Based Model"), bilaterally, so they stay attached.
 struct Walls {
-  double bottom_y = 0;       // fixed
+  double bottom_y = 0;  // fixed
   double top_y = 0;
-  double top_velocity = 0;   // vertical
-  double top_force = 0;      // Σ f_b of the top plate's disks on the wall (upward > 0)
+  double top_velocity = 0;  // vertical
+  double top_force = 0;     // Σ f_b of the top plate's disks on the wall (upward > 0)
   double top_mass = 1;
-  double load = 0;           // p0 L, pushing the top wall down
-  double drive_velocity = 0; // the plates move at -drive (bottom) and +drive (top)
+  double load = 0;            // p0 L, pushing the top wall down
+  double drive_velocity = 0;  // the plates move at -drive (bottom) and +drive (top)
 
   double gap() const { return top_y - bottom_y; }
 };
@@ -45,6 +45,8 @@ struct Totals {
   double plate_offset = 0;            // ∫ 2 v_drive dt: top plate relative to the bottom one
   double time = 0;
   std::int64_t steps = 0;
+  // Last, so that the fields above keep their places (and the compiler its arithmetic).
+  double rolling_dissipation = 0;  // Σ_steps Σ_c plastic work of the rolling limit (rolling_resistance_law.hpp)
 };
 
 // Forces of the gouge on the top plate's disks, summed over the steps since the
@@ -64,10 +66,10 @@ struct ContactRecord {
 
 // What a recorded step measured in its contact loop.
 struct ContactStatistics {
-  double elastic_energy = 0;       // contacts and plate couplings
-  std::size_t contacts = 0;        // all touching pairs
-  std::size_t free_free = 0;       // between two free disks
-  std::size_t free_plate = 0;      // between a free and a plate disk
+  double elastic_energy = 0;   // contacts (the law's springs) and plate couplings
+  std::size_t contacts = 0;    // all touching pairs
+  std::size_t free_free = 0;   // between two free disks
+  std::size_t free_plate = 0;  // between a free and a plate disk
   std::size_t sliding = 0;
   // Contact kinematics (when on): sums over contacts of |V_roll|, |V_dis|, |V_slid|,
   // |V_rb|, and the number of antithetic couples.
@@ -103,7 +105,7 @@ class ShearCell {
   void advance(std::int64_t steps, Recording last_recording = Recording::none);
 
   // The force half of a step: forces for the current positions and (half-step)
-  // velocities. It advances each contact's tangential history by v_t dt and adds the
+  // velocities. It advances each contact's history (the law's; Δx_t by v_t dt) and adds the
   // step's dissipation and drive work to the totals, so it is called once per step;
   // before the first step it gives the initial forces. A change of the plates' drive
   // or of the body viscosity acts from the next force evaluation on.
@@ -154,9 +156,9 @@ class ShearCell {
   // recorded steps. Sums over pairs are taken per fixed chunk and added in chunk order,
   // so no total depends on how the work is shared.
   struct PairSums {
-    double friction = 0, viscous_power = 0;
+    double friction = 0, rolling = 0, viscous_power = 0;
     int overlap_exceeded = 0;
-    double worst_overlap = 0;            // when exceeded: the worst pair of the chunk's rows
+    double worst_overlap = 0;  // when exceeded: the worst pair of the chunk's rows
     std::uint32_t worst_i = 0, worst_j = 0;
   };
   // Where a gather puts the forces of a run of disks and the kicks read them, at index
@@ -173,12 +175,18 @@ class ShearCell {
     auto& p = state_.particles;
     return {p.fx.data() + first, p.fy.data() + first, p.torque.data() + first, first};
   }
-  template <bool Rotation, bool Friction>
+  // The pair pass of the scene's law (contact_laws.hpp) over pairs [begin, end): with
+  // History the law's history is read and written (a law without friction has none).
+  template <class Law, bool Rotation, bool History>
   PairSums pair_pass(std::size_t begin, std::size_t end);
+  template <class Law>
+  PairSums pairs_with(std::size_t begin, std::size_t end, bool history);
   template <bool Rotation, bool Plates>
   void gather_pass(std::size_t begin, std::size_t end, double body_viscosity, ForceSpan out);
   // Called before the pair pass, so that the lists' history is still that before the step.
   void observe_contacts(bool list_contacts);
+  template <class Law>
+  void observe_contacts_with(bool list_contacts);
   void find_worst_overlap(std::size_t chunk);  // into pair_sums_[chunk]
   [[noreturn]] void report_overlap() const;
   // The parts of a step (shear_cell.cpp): shared loops, then their serial rest.
@@ -197,8 +205,8 @@ class ShearCell {
   // else by the last thread alone. A rebuild's rows are shared by every thread. Errors
   // go to `error`; `closing_too` first adds the previous step's closing kick (advance()).
   void after_drift(Recording recording, std::uint64_t pass, bool closing_too, std::exception_ptr& error);
-  void finish_drift();   // the top wall and the clock
-  void start_rebuild();  // NeighborList::start_build, with the diagnosis of a non-finite state
+  void finish_drift();                    // the top wall and the clock
+  void start_rebuild();                   // NeighborList::start_build, with the diagnosis of a non-finite state
   void choose_skins(std::int64_t steps);  // δ and the extra skins, for a list that lasted `steps`
   // The pair pass and the gather (followed by the closing half kick of each chunk when
   // `kick`, and by the next step's opening half kick and drift when `next` too), for
@@ -217,7 +225,7 @@ class ShearCell {
   void drift_bottom_plate(std::uint64_t pass);  // the opening half kick and drift of evaluation `pass`
   // The opening half kick and drift of plate disks [begin, end); true when one moved too far.
   bool kick_and_drift_plates(std::size_t begin, std::size_t end);
-  bool bottom_owner() const;  // within the enclosing parallel region
+  bool bottom_owner() const;                             // within the enclosing parallel region
   void kick_plates(std::size_t begin, std::size_t end);  // vertical half kick of plate disks [begin, end)
   // After a build or a change of the thread count: the per-pair arrays (the ring's size
   // from the rows each chunk's gather reads) and first_row_chunk_.
@@ -249,14 +257,14 @@ class ShearCell {
   // The pairs with a plate disk, which is gathered after every pair, at slot k (the
   // other slots are not written).
   std::vector<double> plate_fx_, plate_fy_, plate_torque_;
-  double plate_elastic_ = 0;              // of the last force evaluation
-  double maximum_skin_ = 0;  // of the adaptive skin: the scene's, or largest_skin() of the cell
+  double plate_elastic_ = 0;  // of the last force evaluation
+  double maximum_skin_ = 0;   // of the adaptive skin: the scene's, or largest_skin() of the cell
   int threads_ = 1;
   // Per chunk of disks: the body-viscosity work of the opening and the closing kick,
   // twice, by the parity of the force evaluation: in advance() the serial part reads
   // one step's sums while the force pass writes the next one's.
   std::vector<double> opening_sums_[2], closing_sums_[2];
-  std::vector<PairSums> pair_sums_;       // per chunk of pairs
+  std::vector<PairSums> pair_sums_;  // per chunk of pairs
   // Per chunk of disks, and last for the bottom plate: some disk moved too far; by parity
   // of the evaluation, like the sums.
   std::vector<char> moved_[2];

@@ -9,26 +9,27 @@
 namespace gouge::dem {
 
 struct Sample {
-  double time = 0;               // model time since the start of the run
-  double stage = 0;              // 0 compression, 1 relaxation, 2 shear
-  double shear_strain = 0;       // ∫ 2 v0 / gap dt since the start of the shear stage
-  double mu_eff = 0;             // μ* = F_t / F_n
-  double force_tangential = 0;   // F_t on the top plate, mean over the sample interval
-  double force_normal = 0;       // F_n on the top plate, mean over the sample interval
-  double void_ratio = 0;         // e = (A - A_d) / A_d, A = L × gap
-  double power = 0;              // frictional power P (paper Eq. power), mean over the interval
-  double heat = 0;               // h = ∫ P dt since the start of the run
+  double time = 0;              // model time since the start of the run
+  double stage = 0;             // 0 compression, 1 relaxation, 2 shear
+  double shear_strain = 0;      // ∫ 2 v0 / gap dt since the start of the shear stage
+  double mu_eff = 0;            // μ* = F_t / F_n
+  double force_tangential = 0;  // F_t on the top plate, mean over the sample interval
+  double force_normal = 0;      // F_n on the top plate, mean over the sample interval
+  double void_ratio = 0;        // e = (A - A_d) / A_d, A = L × gap
+  double power = 0;             // frictional power P (paper Eq. power), mean over the interval
+  double heat = 0;              // h = ∫ P dt since the start of the run
   double kinetic_energy = 0;
-  double elastic_energy = 0;     // contact springs and plate couplings
+  double elastic_energy = 0;       // contact springs and plate couplings
   double viscous_dissipation = 0;  // since the start of the run
-  double drive_work = 0;         // work of the plates' horizontal drive since the start
-  double load_work = 0;          // work of the normal load p0 L since the start
-  double acoustic_emission = 0;  // |acceleration| of the disk nearest the centre
-  double coordination = 0;       // contacts per free disk
-  double sliding_fraction = 0;   // contacts at the Coulomb limit / contacts
+  double rolling_dissipation = 0;  // plastic work of the rolling limit since the start (rolling resistance on)
+  double drive_work = 0;           // work of the plates' horizontal drive since the start
+  double load_work = 0;            // work of the normal load p0 L since the start
+  double acoustic_emission = 0;    // |acceleration| of the disk nearest the centre
+  double coordination = 0;         // contacts per free disk
+  double sliding_fraction = 0;     // contacts at the Coulomb limit / contacts
   double plate_top_y = 0;
   double plate_bottom_y = 0;
-  double plate_offset_x = 0;     // displacement of the top plate relative to the bottom one
+  double plate_offset_x = 0;  // displacement of the top plate relative to the bottom one
   // Contact kinematics (paper Figs. "modes_mu", "quake" (e)), when switched on.
   double mean_abs_rolling = 0;
   double mean_abs_dislocation = 0;
@@ -43,21 +44,25 @@ struct SeriesField {
   double Sample::*member;
   std::string_view meaning;
   bool kinematics = false;  // only measured with Output/Contact kinematics on
+  bool rolling = false;     // only with rolling resistance on (Material/Rolling friction > 0)
 };
 
-inline constexpr std::array<SeriesField, 26> series_fields{{
+inline constexpr std::array<SeriesField, 27> series_fields{{
     {"time", &Sample::time, "model time since the start of the run"},
     {"stage", &Sample::stage, "0 compression, 1 relaxation, 2 shear"},
     {"shear_strain", &Sample::shear_strain, "integral of 2 v0 / gap dt over the shear stage"},
     {"mu_eff", &Sample::mu_eff, "mu* = F_t / F_n on the top plate"},
-    {"force_tangential", &Sample::force_tangential, "F_t: -sum f_x of the gouge on the top plate's disks, interval mean"},
+    {"force_tangential", &Sample::force_tangential,
+     "F_t: -sum f_x of the gouge on the top plate's disks, interval mean"},
     {"force_normal", &Sample::force_normal, "F_n: sum f_y of the gouge on the top plate's disks, interval mean"},
     {"void_ratio", &Sample::void_ratio, "e = (A - A_d)/A_d with A = L x gap, A_d all disks"},
     {"power", &Sample::power, "frictional power P = sum_c f_t (v_t - dDx_t/dt), interval mean"},
     {"heat", &Sample::heat, "h = integral of P dt since the start of the run"},
     {"kinetic_energy", &Sample::kinetic_energy, "translational + rotational, disks and top wall"},
-    {"elastic_energy", &Sample::elastic_energy, "contact springs kn, kt and the plate couplings"},
+    {"elastic_energy", &Sample::elastic_energy, "contact springs kn, kt (and k_r) and the plate couplings"},
     {"viscous_dissipation", &Sample::viscous_dissipation, "energy lost to all viscous terms since the start"},
+    {"rolling_dissipation", &Sample::rolling_dissipation,
+     "energy removed by the rolling-resistance limit since the start", false, true},
     {"drive_work", &Sample::drive_work, "work of the horizontal plate drive since the start"},
     {"load_work", &Sample::load_work, "work of the normal load p0 L since the start"},
     {"acoustic_emission", &Sample::acoustic_emission, "|acceleration| of the disk nearest the cell centre"},

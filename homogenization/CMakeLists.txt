@@ -8,9 +8,9 @@ add_library(gouge_homogenization
   time_window.cpp
   run_input.cpp
   coarse_grain.cpp
+  profile_noise.cpp
   fields_hdf5.cpp
-  profile_csv.cpp
-  cg_command.cpp)
+  profile_csv.cpp)
 target_include_directories(gouge_homogenization PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gouge_homogenization PUBLIC gouge_dem_io HDF5::HDF5 PRIVATE gouge_warnings)
 if(GOUGE_WITH_VTK)

@@ -19,11 +19,12 @@ std::string str(T v) {
 
 void check_snapshot(const dem::Snapshot& s, std::size_t index) {
   const std::size_t n = s.x.size(), c = s.contact_i.size();
-  const bool disks_ok = s.y.size() == n && s.radius.size() == n && s.vx.size() == n && s.vy.size() == n &&
-                        s.spin.size() == n;
+  const bool disks_ok =
+      s.y.size() == n && s.radius.size() == n && s.vx.size() == n && s.vy.size() == n && s.spin.size() == n;
   const bool contacts_ok = s.contact_j.size() == c && s.normal_force.size() == c && s.tangential_force.size() == c;
   if (!disks_ok || !contacts_ok || n == 0)
-    throw std::runtime_error("snapshot " + str(index) + " is incomplete (disk or contact arrays missing or of unequal "
+    throw std::runtime_error("snapshot " + str(index) +
+                             " is incomplete (disk or contact arrays missing or of unequal "
                              "length, or no disks)");
 }
 
@@ -56,20 +57,22 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
   }
 
   if (!(o.gaussian_cutoff >= 2 && o.gaussian_cutoff <= 6))
-    throw OptionError("--cutoff " + str(o.gaussian_cutoff) + " is out of range: the Gaussian cutoff multiple must be "
-                      "in [2, 6]");
+    throw io::InputError("option", "gaussian_cutoff", str(o.gaussian_cutoff),
+                         "out of range: the Gaussian cutoff multiple must be in [2, 6]");
   const double width = o.width > 0 ? o.width : r.mean_radius;
   if (!(o.width >= 0) || !std::isfinite(o.width))
-    throw OptionError("--width " + str(o.width) + " is out of range: it must be positive (or 0 for the default)");
+    throw io::InputError("option", "width", str(o.width), "out of range: it must be > 0 (or 0 for the default)");
   if (width < 0.1 * r.mean_radius)
-    throw OptionError("--width " + str(width) + " is smaller than allows a meaningful field: the allowed range is [" +
-                      str(0.1 * r.mean_radius) + ", ...] (0.1 × the mean disk radius " + str(r.mean_radius) + ")");
+    throw io::InputError("option", "width", str(width),
+                         "smaller than allows a meaningful field: the allowed range is [" + str(0.1 * r.mean_radius) +
+                             ", ...] (0.1 × the mean disk radius " + str(r.mean_radius) + ")");
   r.kernel = Kernel(o.kernel, width, o.gaussian_cutoff);
   const double support = std::max(r.kernel.support_2d(), r.kernel.support_1d());
   if (r.kernel.support_2d() >= 0.5 * cell_length)
-    throw OptionError("--width " + str(width) + " is too large: the kernel's support " + str(r.kernel.support_2d()) +
-                      " must stay below half the cell length " + str(0.5 * cell_length) + " (allowed width < " +
-                      str(width * 0.5 * cell_length / r.kernel.support_2d()) + ")");
+    throw io::InputError("option", "width", str(width),
+                         "too large: the kernel's support " + str(r.kernel.support_2d()) +
+                             " must stay below half the cell length " + str(0.5 * cell_length) + " (allowed width < " +
+                             str(width * 0.5 * cell_length / r.kernel.support_2d()) + ")");
 
   // Layer extent over the window.
   double y_lo = o.y_lo, y_hi = o.y_hi;
@@ -86,13 +89,12 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
     y_lo -= support;
     y_hi += support;
   } else if (!(y_hi > y_lo)) {
-    throw OptionError("--y-range " + str(y_lo) + ":" + str(y_hi) + " is empty: LO must be below HI");
+    throw io::InputError("option", "y_range", str(y_lo) + ":" + str(y_hi), "empty: LO must be below HI");
   }
 
-  auto check_count = [](const char* option, long value, long lo, long hi) {
+  auto check_count = [](const char* field, long value, long lo, long hi) {
     if (value < lo || value > hi)
-      throw OptionError(std::string(option) + " " + str(value) + " is out of range: allowed [" + str(lo) + ", " +
-                        str(hi) + "]");
+      throw io::InputError("option", field, str(value), "out of range: allowed [" + str(lo) + ", " + str(hi) + "]");
   };
   const int auto_nx = static_cast<int>(std::ceil(cell_length / (0.5 * width)));
   const int auto_ny = static_cast<int>(std::ceil((y_hi - y_lo) / (0.5 * width)));
@@ -100,19 +102,23 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
   r.grid = Grid2D{cell_length, y_lo, y_hi, o.nx > 0 ? o.nx : std::min(auto_nx, 4096),
                   o.ny > 0 ? o.ny : std::min(auto_ny, 4096)};
   r.profile = Profile{cell_length, y_lo, y_hi, o.profile_bins > 0 ? o.profile_bins : std::min(auto_bins, 100000)};
-  check_count("--grid NX", r.grid.nx, 1, 4096);
-  check_count("--grid NY", r.grid.ny, 1, 4096);
-  check_count("--profile-bins", r.profile.n, 1, 100000);
+  check_count("nx", r.grid.nx, 1, 4096);
+  check_count("ny", r.grid.ny, 1, 4096);
+  check_count("profile_bins", r.profile.n, 1, 100000);
   const double spacing = std::max(r.grid.dx(), r.grid.dy());
   if (width < 0.5 * spacing)
-    throw OptionError("--width " + str(width) + " is smaller than allows a meaningful field on this grid: the kernel "
-                      "would fall between nodes of spacing " + str(spacing) + "; allowed width >= " +
-                      str(0.5 * spacing) + " (or refine --grid)");
+    throw io::InputError("option", "width", str(width),
+                         "smaller than allows a meaningful field on this grid: the kernel would fall between nodes "
+                         "of spacing " +
+                             str(spacing) + "; allowed width >= " + str(0.5 * spacing) + " (or refine the grid)");
   if (width < 0.5 * r.profile.dy())
-    throw OptionError("--width " + str(width) + " is smaller than half the profile bin " + str(r.profile.dy()) +
-                      "; allowed width >= " + str(0.5 * r.profile.dy()) + " (or raise --profile-bins)");
+    throw io::InputError("option", "width", str(width),
+                         "smaller than half the profile bin " + str(r.profile.dy()) +
+                             "; allowed width >= " + str(0.5 * r.profile.dy()) + " (or raise the profile bins)");
 
   FieldSums grid_total(r.grid.size()), profile_total(r.profile.size());
+  const bool noise = o.bootstrap_replicates > 0 && indices.size() >= 2;
+  std::vector<FieldSums> profile_sums;
   std::size_t done = 0;
   for (std::size_t k : indices) {
     const dem::Snapshot& s = snapshots[k];
@@ -122,6 +128,7 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
     const FieldSums p = accumulate(r.profile, r.kernel, s, disks, contacts);
     grid_total.add(g);
     profile_total.add(p);
+    if (noise) profile_sums.push_back(p);
     if (o.per_snapshot) {
       r.grid_snapshots.push_back(derive_fields(g, false));
       r.profile_snapshots.push_back(derive_fields(p, true));
@@ -135,6 +142,10 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
   profile_total.scale(inv);
   r.grid_mean = derive_fields(grid_total, false);
   r.profile_mean = derive_fields(profile_total, true);
+  if (noise) {
+    r.profile_noise = homogenization::profile_noise(profile_sums, o.bootstrap_replicates);
+    r.has_profile_noise = true;
+  }
   return r;
 }
 

@@ -8,29 +8,33 @@
 #include <vector>
 
 #include "coordinates.hpp"
+#include "io/input_error.hpp"
 #include "fields.hpp"
 #include "kernel.hpp"
+#include "profile_noise.hpp"
 #include "run_input.hpp"
 #include "time_window.hpp"
 
 namespace gouge::homogenization {
 
-// A bad option value: the message names the option, its value and the allowed range.
-class OptionError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+// A bad option value is an io::InputError of kind "option" named after the field of
+// CoarseGrainOptions (or TimeWindow) it comes from: "width", "gaussian_cutoff", "nx",
+// "ny", "profile_bins", "y_range", "window", "strain_window". The command line maps
+// those names to its flags.
 
 struct CoarseGrainOptions {
   KernelType kernel = KernelType::gaussian;
-  double width = 0;              // w; 0: the mean radius of the free disks
-  double gaussian_cutoff = 3;    // Gaussian cut off at k w, k in [2, 6]
-  int nx = 0, ny = 0;            // grid; 0: spacing at most w/2 (each in [1, 4096])
-  int profile_bins = 0;          // 0: bin at most w/4 ([1, 100000])
-  bool y_range_given = false;    // default: the disks' extent over the window ± the kernel support
+  double width = 0;            // w; 0: the mean radius of the free disks
+  double gaussian_cutoff = 3;  // Gaussian cut off at k w, k in [2, 6]
+  int nx = 0, ny = 0;          // grid; 0: spacing at most w/2 (each in [1, 4096])
+  int profile_bins = 0;        // 0: bin at most w/4 ([1, 100000])
+  bool y_range_given = false;  // default: the disks' extent over the window ± the kernel support
   double y_lo = 0, y_hi = 0;
   TimeWindow window;
-  bool per_snapshot = true;      // also the fields of each snapshot of the window
+  bool per_snapshot = true;  // also the fields of each snapshot of the window
+  // Moving-block bootstrap replicates for the error of the time-averaged profile
+  // (profile_noise.hpp); 0: none. Needs at least 2 snapshots in the window.
+  std::size_t bootstrap_replicates = 200;
   std::function<void(std::size_t done, std::size_t total)> progress;  // after each snapshot
 };
 
@@ -46,18 +50,20 @@ struct CoarseGrainResult {
   Grid2D grid;
   Profile profile;
   std::vector<SnapshotInfo> window;
-  Fields grid_mean, profile_mean;                       // time averages (ratios of mean sums)
+  Fields grid_mean, profile_mean;                         // time averages (ratios of mean sums)
   std::vector<Fields> grid_snapshots, profile_snapshots;  // per snapshot (if asked)
   double density = 1;
   double mean_radius = 0;
+  bool has_profile_noise = false;  // with bootstrap replicates and 2 or more snapshots
+  ProfileNoise profile_noise;
 };
 
 // Snapshots given directly (tests, in-process users): `indices` selects which ones.
 CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, const std::vector<std::size_t>& indices,
                                double cell_length, double density, const CoarseGrainOptions& options);
 
-// A run file's snapshots, window from options.window. Throws OptionError or
-// std::runtime_error with a clear message.
+// A run file's snapshots, window from options.window. Throws io::InputError for an
+// option the data cannot be coarse-grained with, std::runtime_error for broken data.
 CoarseGrainResult coarse_grain(const RunInput& run, const CoarseGrainOptions& options);
 
 }  // namespace gouge::homogenization

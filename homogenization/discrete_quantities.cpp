@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "dem/contact_kinematics.hpp"
+#include "dem/disk.hpp"
 
 namespace gouge::homogenization {
 
@@ -18,16 +18,16 @@ DiskQuantities disk_quantities(const dem::Snapshot& s, double density) {
   d.area.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
     const double r = s.radius[p];
-    d.area[p] = std::numbers::pi * r * r;
-    d.mass[p] = density * d.area[p];
-    d.inertia[p] = 0.5 * d.mass[p] * r * r;
+    d.area[p] = dem::disk_area(r);
+    d.mass[p] = dem::disk_mass(density, r);
+    d.inertia[p] = dem::disk_inertia(d.mass[p], r);
   }
   return d;
 }
 
 CoupleSplit split_couple(double radius_i, double radius_j, double cosserat_i, double cosserat_j) {
   const double s_ij = radius_i * cosserat_i, s_ji = -radius_j * cosserat_j;
-  const double rolling = s_ij * s_ji > 0 ? std::copysign(std::min(std::abs(s_ij), std::abs(s_ji)), s_ij) : 0.0;
+  const double rolling = dem::rolling_velocity(s_ij, s_ji);
   CoupleSplit c;
   c.rolling = rolling;
   c.antithetic_i = rolling / radius_i;
@@ -70,8 +70,8 @@ std::vector<ContactQuantities> contact_quantities(const dem::Snapshot& s, double
       q.cosserat_i = s.cosserat_i[c];
       q.cosserat_j = s.cosserat_j[c];
       q.dislocation = s.dislocation[c];
-      q.sliding_velocity = s.sliding_velocity.size() == nc ? s.sliding_velocity[c]
-                                                           : std::numeric_limits<double>::quiet_NaN();
+      q.sliding_velocity =
+          s.sliding_velocity.size() == nc ? s.sliding_velocity[c] : std::numeric_limits<double>::quiet_NaN();
     } else {
       const double vti = s.vx[q.i] * tx + s.vy[q.i] * ty, vtj = s.vx[q.j] * tx + s.vy[q.j] * ty;
       const dem::ContactKinematics k = dem::contact_kinematics(ri, rj, s.spin[q.i], s.spin[q.j], vti, vtj, 0, 1);

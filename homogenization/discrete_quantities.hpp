@@ -17,11 +17,11 @@ struct DiskQuantities {
 // One contact between disks i < j (n from i to j, t = z × n, as in docs/physics.md).
 struct ContactQuantities {
   std::uint32_t i = 0, j = 0;
-  double bx = 0, by = 0;            // branch vector x_j - x_i (minimum image along x)
-  double fx = 0, fy = 0;            // F = f_n n + f_t t: the force of i on j (= -force on i)
-  double tangential_force = 0;      // f_t (torques τ_i = -R_i f_t, τ_j = -R_j f_t)
+  double bx = 0, by = 0;        // branch vector x_j - x_i (minimum image along x)
+  double fx = 0, fy = 0;        // F = f_n n + f_t t: the force of i on j (= -force on i)
+  double tangential_force = 0;  // f_t (torques τ_i = -R_i f_t, τ_j = -R_j f_t)
   double radius_i = 0, radius_j = 0;
-  double cosserat_i = 0, cosserat_j = 0;  // W_ij, W_ji (paper Eq. cosserat)
+  double cosserat_i = 0, cosserat_j = 0;      // W_ij, W_ji (paper Eq. cosserat)
   double homothetic_i = 0, homothetic_j = 0;  // W^h: the homothetic part of the couple
   double antithetic_i = 0, antithetic_j = 0;  // W^a = W - W^h: the pure-rolling part
   double rolling = 0, dislocation = 0, sliding_velocity = 0;

@@ -128,8 +128,8 @@ FieldSums accumulate(const Grid2D& grid, const Kernel& kernel, const dem::Snapsh
   return sums;
 }
 
-FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s,
-                     const DiskQuantities& disks, const std::vector<ContactQuantities>& contacts) {
+FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
+                     const std::vector<ContactQuantities>& contacts) {
   FieldSums sums(profile.size());
   sums.sliding_velocity_known = sliding_known(contacts);
   const double c = kernel.support_1d();

@@ -15,15 +15,46 @@ namespace gouge::homogenization {
 // One slot per sum, stored node-major (node * sum_count + slot).
 enum Sum : std::size_t {
   // disks, weight φ
-  s_area, s_mass, s_px, s_py, s_mvxx, s_mvxy, s_mvyy,  // πR², m, m v, m v v
-  s_inertia, s_iw, s_iww, s_ivx, s_ivy, s_iwvx, s_iwvy,  // I, I ω, I ω², I v, I ω v
-  s_mdx, s_mdy, s_mdxx, s_mdxy, s_mdyy,                  // m Δ, m Δ Δ  (Δ = x_p - r)
-  s_mdxvx, s_mdxvy, s_mdyvx, s_mdyvy,                    // m Δ_i v_j
+  s_area,
+  s_mass,
+  s_px,
+  s_py,
+  s_mvxx,
+  s_mvxy,
+  s_mvyy,  // πR², m, m v, m v v
+  s_inertia,
+  s_iw,
+  s_iww,
+  s_ivx,
+  s_ivy,
+  s_iwvx,
+  s_iwvy,  // I, I ω, I ω², I v, I ω v
+  s_mdx,
+  s_mdy,
+  s_mdxx,
+  s_mdxy,
+  s_mdyy,  // m Δ, m Δ Δ  (Δ = x_p - r)
+  s_mdxvx,
+  s_mdxvy,
+  s_mdyvx,
+  s_mdyvy,  // m Δ_i v_j
   // contact ends, weight φ at the disk's centre
-  s_ends, s_wc, s_wh, s_wa,                              // 1, W, W^h, W^a
+  s_ends,
+  s_wc,
+  s_wh,
+  s_wa,  // 1, W, W^h, W^a
   // contacts, weight Λ along the branch
-  s_contacts, s_sxx, s_sxy, s_syx, s_syy, s_mx, s_my,    // 1, b_i F_j, b_i μ
-  s_roll, s_dis, s_slid, s_sliding,                      // |V_roll|, |V_dis|, |V_slid|, sliding flag
+  s_contacts,
+  s_sxx,
+  s_sxy,
+  s_syx,
+  s_syy,
+  s_mx,
+  s_my,  // 1, b_i F_j, b_i μ
+  s_roll,
+  s_dis,
+  s_slid,
+  s_sliding,  // |V_roll|, |V_dis|, |V_slid|, sliding flag
   sum_count
 };
 
@@ -44,7 +75,7 @@ struct FieldSums {
 // discrete_quantities.hpp for the same snapshot.
 FieldSums accumulate(const Grid2D& grid, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
                      const std::vector<ContactQuantities>& contacts);
-FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s,
-                     const DiskQuantities& disks, const std::vector<ContactQuantities>& contacts);
+FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
+                     const std::vector<ContactQuantities>& contacts);
 
 }  // namespace gouge::homogenization

@@ -12,12 +12,22 @@ std::size_t field_index(std::string_view name) {
   return field_count;
 }
 
+std::string field_table_markdown() {
+  std::string out = "| field | unit | definition |\n|---|---|---|\n";
+  for (const FieldInfo& f : field_table) {
+    std::string formula;
+    for (const char c : f.formula) formula += c == '|' ? std::string("\\|") : std::string(1, c);
+    out += "| `" + std::string(f.name) + "` | " + std::string(f.unit) + " | " + formula + " |\n";
+  }
+  return out;
+}
+
 Fields derive_fields(const FieldSums& sums, bool one_dimensional) {
   const std::size_t n = sums.nodes;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Fields out;
   for (auto& f : out) f.assign(n, nan);
-  auto set = [&](std::string_view name, std::size_t node, double value) { out[field_index(name)][node] = value; };
+  auto set = [&](Field f, std::size_t node, double value) { out[f][node] = value; };
 
   // Thresholds below which a ratio is undefined: a tiny fraction of the largest sum.
   double max_mass = 0, max_contacts = 0, max_ends = 0, max_inertia = 0;
@@ -31,12 +41,12 @@ Fields derive_fields(const FieldSums& sums, bool one_dimensional) {
 
   for (std::size_t k = 0; k < n; ++k) {
     const double rho = sums(k, s_mass);
-    set("solid_fraction", k, sums(k, s_area));
-    set("density", k, rho);
+    set(Field::solid_fraction, k, sums(k, s_area));
+    set(Field::density, k, rho);
     if (rho > tiny * max_mass && rho > 0) {
       const double ux = sums(k, s_px) / rho, uy = sums(k, s_py) / rho;
-      set("velocity_x", k, ux);
-      set("velocity_y", k, uy);
+      set(Field::velocity_x, k, ux);
+      set(Field::velocity_y, k, uy);
 
       // Least-squares gradient: minimise Σ m φ |v - u - Gᵀ(Δ - Δ̄)|², G_kj = ∂_k u_j.
       const double mx = sums(k, s_mdx) / rho, my = sums(k, s_mdy) / rho;
@@ -62,61 +72,61 @@ Fields derive_fields(const FieldSums& sums, bool one_dimensional) {
           lyy = (-axy * bxy + axx * byy) / det;
         }
       }
-      set("velocity_gradient_xx", k, lxx);
-      set("velocity_gradient_xy", k, lxy);
-      set("velocity_gradient_yx", k, lyx);
-      set("velocity_gradient_yy", k, lyy);
-      set("strain_rate_xx", k, lxx);
-      set("strain_rate_xy", k, 0.5 * (lxy + lyx));
-      set("strain_rate_yy", k, lyy);
+      set(Field::velocity_gradient_xx, k, lxx);
+      set(Field::velocity_gradient_xy, k, lxy);
+      set(Field::velocity_gradient_yx, k, lyx);
+      set(Field::velocity_gradient_yy, k, lyy);
+      set(Field::strain_rate_xx, k, lxx);
+      set(Field::strain_rate_xy, k, 0.5 * (lxy + lyx));
+      set(Field::strain_rate_yy, k, lyy);
       const double rotation = 0.5 * (lxy - lyx);
-      set("continuum_rotation", k, rotation);
+      set(Field::continuum_rotation, k, rotation);
 
       const double inertia = sums(k, s_inertia);
       double spin = nan;
       if (inertia > tiny * max_inertia && inertia > 0) {
         spin = sums(k, s_iw) / inertia;
-        set("spin", k, spin);
-        set("cosserat_rotation", k, spin - rotation);
-        set("temperature_rotational", k, std::max(0.0, sums(k, s_iww) - inertia * spin * spin) / rho);
+        set(Field::spin, k, spin);
+        set(Field::cosserat_rotation, k, spin - rotation);
+        set(Field::temperature_rotational, k, std::max(0.0, sums(k, s_iww) - inertia * spin * spin) / rho);
       }
 
       // Kinetic stress: Σ m (v - u)(v - u) φ = Σ m v v φ - ρ u u.
       const double kxx = sums(k, s_mvxx) - rho * ux * ux, kxy = sums(k, s_mvxy) - rho * ux * uy,
                    kyy = sums(k, s_mvyy) - rho * uy * uy;
-      set("kinetic_stress_xx", k, kxx);
-      set("kinetic_stress_xy", k, kxy);
-      set("kinetic_stress_yy", k, kyy);
+      set(Field::kinetic_stress_xx, k, kxx);
+      set(Field::kinetic_stress_xy, k, kxy);
+      set(Field::kinetic_stress_yy, k, kyy);
       const double sxx = sums(k, s_sxx) + kxx, sxy = sums(k, s_sxy) + kxy, syx = sums(k, s_syx) + kxy,
                    syy = sums(k, s_syy) + kyy;
-      set("stress_xx", k, sxx);
-      set("stress_xy", k, sxy);
-      set("stress_yx", k, syx);
-      set("stress_yy", k, syy);
-      set("stress_antisymmetric", k, 0.5 * (sxy - syx));
-      set("friction_ratio", k, syy != 0 ? -syx / syy : nan);
-      set("temperature_translational", k, std::max(0.0, kxx + kyy) / (2 * rho));
+      set(Field::stress_xx, k, sxx);
+      set(Field::stress_xy, k, sxy);
+      set(Field::stress_yx, k, syx);
+      set(Field::stress_yy, k, syy);
+      set(Field::stress_antisymmetric, k, 0.5 * (sxy - syx));
+      set(Field::friction_ratio, k, syy != 0 ? -syx / syy : nan);
+      set(Field::temperature_translational, k, std::max(0.0, kxx + kyy) / (2 * rho));
       if (!std::isnan(spin)) {
         // Σ I (ω - ω̄)(v - u) φ = Σ I ω v φ - ω̄ Σ I v φ - u Σ I ω φ + ω̄ u Σ I φ.
         const double kx = sums(k, s_iwvx) - spin * sums(k, s_ivx) - ux * sums(k, s_iw) + spin * ux * inertia;
         const double ky = sums(k, s_iwvy) - spin * sums(k, s_ivy) - uy * sums(k, s_iw) + spin * uy * inertia;
-        set("couple_stress_x", k, sums(k, s_mx) + kx);
-        set("couple_stress_y", k, sums(k, s_my) + ky);
+        set(Field::couple_stress_x, k, sums(k, s_mx) + kx);
+        set(Field::couple_stress_y, k, sums(k, s_my) + ky);
       }
     }
     const double ends = sums(k, s_ends);
     if (ends > tiny * max_ends && ends > 0) {
-      set("cosserat_rotation_contacts", k, sums(k, s_wc) / ends);
-      set("cosserat_rotation_homothetic", k, sums(k, s_wh) / ends);
-      set("cosserat_rotation_antithetic", k, sums(k, s_wa) / ends);
+      set(Field::cosserat_rotation_contacts, k, sums(k, s_wc) / ends);
+      set(Field::cosserat_rotation_homothetic, k, sums(k, s_wh) / ends);
+      set(Field::cosserat_rotation_antithetic, k, sums(k, s_wa) / ends);
     }
     const double contacts = sums(k, s_contacts);
-    set("contact_density", k, contacts);
+    set(Field::contact_density, k, contacts);
     if (contacts > tiny * max_contacts && contacts > 0) {
-      set("rolling_intensity", k, sums(k, s_roll) / contacts);
-      set("dislocation_intensity", k, sums(k, s_dis) / contacts);
-      if (sums.sliding_velocity_known) set("sliding_intensity", k, sums(k, s_slid) / contacts);
-      set("sliding_fraction", k, sums(k, s_sliding) / contacts);
+      set(Field::rolling_intensity, k, sums(k, s_roll) / contacts);
+      set(Field::dislocation_intensity, k, sums(k, s_dis) / contacts);
+      if (sums.sliding_velocity_known) set(Field::sliding_intensity, k, sums(k, s_slid) / contacts);
+      set(Field::sliding_fraction, k, sums(k, s_sliding) / contacts);
     }
   }
   return out;

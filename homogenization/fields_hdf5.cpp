@@ -3,12 +3,28 @@
 #include <cstdio>
 
 #include "io/hdf5_file.hpp"
+#include "io/input_error.hpp"
 
 namespace gouge::homogenization {
 namespace {
 
 void write_fields(const io::Hdf5Object& group, const Fields& fields, std::size_t columns) {
   for (std::size_t f = 0; f < field_count; ++f) group.write(std::string(field_table[f].name), fields[f], columns);
+}
+
+Fields read_fields(const io::Hdf5Object& group, std::size_t size, const std::string& file) {
+  Fields out;
+  for (std::size_t f = 0; f < field_count; ++f) {
+    const std::string name(field_table[f].name);
+    if (!group.exists(name))
+      throw io::InputError(file + " has no field '" + name + "' in " + group.where() +
+                           ": it was written by another version of gouge cg, or is not a fields file");
+    out[f] = group.read<double>(name);
+    if (out[f].size() != size)
+      throw io::InputError(file + ": field '" + name + "' in " + group.where() + " has " +
+                           std::to_string(out[f].size()) + " values, the grid " + std::to_string(size));
+  }
+  return out;
 }
 
 }  // namespace
@@ -64,6 +80,19 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
     for (int k = 0; k < r.profile.n; ++k) py[static_cast<std::size_t>(k)] = r.profile.y(k);
     profile.write("y", py);
     write_fields(profile, r.profile_mean, 1);
+    if (r.has_profile_noise) {
+      const ProfileNoise& noise = r.profile_noise;
+      const io::Hdf5Object error = file.create_group("profile_error");
+      write_fields(error, noise.standard_error, 1);
+      error.write("correlation_time",
+                  std::vector<double>(noise.correlation_time.begin(), noise.correlation_time.end()));
+      error.set_attribute("method", std::string("moving-block bootstrap over the window's snapshots"));
+      error.set_attribute("snapshots", static_cast<std::int64_t>(noise.snapshots));
+      std::vector<std::int64_t> blocks(noise.block_length.begin(), noise.block_length.end());
+      error.write("block_length", blocks);
+      error.set_attribute("replicates", static_cast<std::int64_t>(noise.replicates));
+      error.set_attribute("seed", static_cast<std::int64_t>(noise.seed));
+    }
 
     for (std::size_t k = 0; k < r.grid_snapshots.size(); ++k) {
       char name[32];
@@ -78,6 +107,68 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
       write_fields(g.create_group("profile"), r.profile_snapshots[k], 1);
     }
   });
+}
+
+FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapshots) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw io::InputError("no such file: " + name);
+  const io::Hdf5Object file = io::open_file_read(path);
+  if (!file.has_attribute("format") || file.attribute_string("format").rfind("gouge-cg-fields", 0) != 0)
+    throw io::InputError(name + " is not a Gouge fields file (no root attribute format = 'gouge-cg-fields 1')");
+  FieldsFile f;
+  f.source = file.attribute_string("source");
+  f.options = file.attribute_string("options");
+  f.kernel = file.attribute_string("kernel");
+  f.width = file.attribute_double("width");
+  f.gaussian_cutoff = file.attribute_double("gaussian_cutoff");
+  f.support_2d = file.attribute_double("support_2d");
+  f.support_1d = file.attribute_double("support_1d");
+  f.density = file.attribute_double("density");
+  f.mean_radius = file.attribute_double("mean_radius");
+  const double length = file.attribute_double("cell_length");
+  const double y_lo = file.attribute_double("y_lo"), y_hi = file.attribute_double("y_hi");
+  f.grid = Grid2D{length, y_lo, y_hi, static_cast<int>(file.attribute_int("nx")),
+                  static_cast<int>(file.attribute_int("ny"))};
+  f.profile = Profile{length, y_lo, y_hi, static_cast<int>(file.attribute_int("profile_bins"))};
+  const io::Hdf5Object grid = file.open_group("grid");
+  f.x = grid.read<double>("x");
+  f.y = grid.read<double>("y");
+  const io::Hdf5Object window = file.open_group("window");
+  const auto index = window.read<std::int64_t>("source_index"), step = window.read<std::int64_t>("step");
+  const auto time = window.read<double>("time"), strain = window.read<double>("shear_strain");
+  for (std::size_t k = 0; k < index.size(); ++k)
+    f.window.push_back(
+        SnapshotInfo{static_cast<std::size_t>(index[k]), static_cast<long long>(step[k]), time[k], strain[k], 0});
+  f.grid_mean = read_fields(file.open_group("mean"), f.grid.size(), name);
+  const io::Hdf5Object profile = file.open_group("profile");
+  f.profile_y = profile.read<double>("y");
+  f.profile_mean = read_fields(profile, f.profile.size(), name);
+  if (file.exists("profile_error")) {
+    const io::Hdf5Object error = file.open_group("profile_error");
+    ProfileNoise& noise = f.profile_noise;
+    noise.standard_error = read_fields(error, f.profile.size(), name);
+    const std::vector<double> tau = error.read<double>("correlation_time");
+    if (tau.size() != field_count)
+      throw io::InputError(name + ": /profile_error/correlation_time has " + std::to_string(tau.size()) +
+                           " values, one per field (" + std::to_string(field_count) + ") expected");
+    std::copy(tau.begin(), tau.end(), noise.correlation_time.begin());
+    noise.snapshots = static_cast<std::size_t>(error.attribute_int("snapshots"));
+    const std::vector<std::int64_t> blocks = error.read<std::int64_t>("block_length");
+    if (blocks.size() != field_count) throw io::InputError(name + ": /profile_error/block_length has the wrong size");
+    for (std::size_t f = 0; f < field_count; ++f) noise.block_length[f] = static_cast<std::size_t>(blocks[f]);
+    noise.replicates = static_cast<std::size_t>(error.attribute_int("replicates"));
+    noise.seed = static_cast<std::uint64_t>(error.attribute_int("seed"));
+    f.has_profile_noise = true;
+  }
+  if (with_snapshots && file.exists("snapshots")) {
+    const io::Hdf5Object snapshots = file.open_group("snapshots");
+    for (const std::string& child : snapshots.children()) {
+      const io::Hdf5Object g = snapshots.open_group(child);
+      f.grid_snapshots.push_back(read_fields(g, f.grid.size(), name));
+      f.profile_snapshots.push_back(read_fields(g.open_group("profile"), f.profile.size(), name));
+    }
+  }
+  return f;
 }
 
 }  // namespace gouge::homogenization

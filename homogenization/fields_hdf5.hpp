@@ -1,7 +1,9 @@
 #pragma once
-// fields.h5: the coarse-grained fields of a run (layout: docs/data-format-cg.md).
+// fields.h5: the coarse-grained fields of a run (layout: docs/data-format-cg.md),
+// written by `gouge cg` and read back by later stages (coupling/) and tests.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "coarse_grain.hpp"
 
@@ -10,5 +12,26 @@ namespace gouge::homogenization {
 // Written atomically. `source` and `options_text` are stored as root attributes.
 void write_fields_file(const std::filesystem::path& path, const CoarseGrainResult& result, const std::string& source,
                        const std::string& options_text);
+
+// Everything fields.h5 holds, in the shapes of CoarseGrainResult: 2D fields are
+// ny × nx, row-major, as `grid`; profiles have `profile.n` bins.
+struct FieldsFile {
+  std::string source, options;  // the run file and the command line that made it
+  std::string kernel;           // "gaussian", "lucy", "heaviside"
+  double width = 0, gaussian_cutoff = 0, support_2d = 0, support_1d = 0;
+  double density = 0, mean_radius = 0;
+  Grid2D grid;
+  Profile profile;
+  std::vector<double> x, y, profile_y;  // node and bin coordinates as written
+  std::vector<SnapshotInfo> window;     // the snapshots averaged (stage is not stored: 0)
+  Fields grid_mean, profile_mean;
+  bool has_profile_noise = false;  // /profile_error present
+  ProfileNoise profile_noise;
+  std::vector<Fields> grid_snapshots, profile_snapshots;  // empty unless asked for and present
+};
+
+// Throws io::InputError naming the file and what is missing or inconsistent (not a
+// fields file, a field absent, a dataset of the wrong size).
+FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapshots = false);
 
 }  // namespace gouge::homogenization

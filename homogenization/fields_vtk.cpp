@@ -30,8 +30,8 @@ void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fiel
   v->SetName("velocity");
   v->SetNumberOfComponents(3);
   v->SetNumberOfTuples(n);
-  const auto& vx = fields[field_index("velocity_x")];
-  const auto& vy = fields[field_index("velocity_y")];
+  const auto& vx = fields[Field::velocity_x];
+  const auto& vy = fields[Field::velocity_y];
   for (vtkIdType k = 0; k < n; ++k) {
     const double t[3] = {vx[static_cast<std::size_t>(k)], vy[static_cast<std::size_t>(k)], 0};
     v->SetTuple(k, t);
@@ -56,7 +56,8 @@ void write_vtk_series(const std::filesystem::path& dir, const CoarseGrainResult&
     std::snprintf(name, sizeof name, "vtk/fields_%06zu.vti", k);
     write_vti(dir / name, r.grid, r.grid_snapshots[k]);
     char line[160];
-    std::snprintf(line, sizeof line, "    <DataSet timestep=\"%.12g\" part=\"0\" file=\"%s\"/>\n", r.window[k].time, name);
+    std::snprintf(line, sizeof line, "    <DataSet timestep=\"%.12g\" part=\"0\" file=\"%s\"/>\n", r.window[k].time,
+                  name);
     pvd << line;
   }
   pvd << "  </Collection>\n</VTKFile>\n";

@@ -39,9 +39,12 @@ KernelType parse_kernel_type(const std::string& name) {
 
 const char* kernel_name(KernelType type) {
   switch (type) {
-    case KernelType::gaussian: return "gaussian";
-    case KernelType::lucy: return "lucy";
-    case KernelType::heaviside: return "heaviside";
+    case KernelType::gaussian:
+      return "gaussian";
+    case KernelType::lucy:
+      return "lucy";
+    case KernelType::heaviside:
+      return "heaviside";
   }
   return "?";
 }
@@ -77,12 +80,14 @@ Kernel::Kernel(KernelType type, double width, double gaussian_cutoff)
 double Kernel::shape_2d(double r2) const {
   if (r2 >= c2_ * c2_) return 0;
   switch (type_) {
-    case KernelType::gaussian: return std::exp(-0.5 * r2 / (width_ * width_));
+    case KernelType::gaussian:
+      return std::exp(-0.5 * r2 / (width_ * width_));
     case KernelType::lucy: {
       const double q = std::sqrt(r2) / c2_, m = 1 - q;
       return (1 + 3 * q) * m * m * m;
     }
-    case KernelType::heaviside: return 1;
+    case KernelType::heaviside:
+      return 1;
   }
   return 0;
 }
@@ -162,12 +167,14 @@ double Kernel::value_1d(double y) const {
   const double a = std::abs(y);
   if (a >= c1_) return 0;
   switch (type_) {
-    case KernelType::gaussian: return norm1_ * std::exp(-0.5 * y * y / (width_ * width_));
+    case KernelType::gaussian:
+      return norm1_ * std::exp(-0.5 * y * y / (width_ * width_));
     case KernelType::lucy: {
       const double q = a / c1_, m = 1 - q;
       return norm1_ * (1 + 3 * q) * m * m * m;
     }
-    case KernelType::heaviside: return norm1_;
+    case KernelType::heaviside:
+      return norm1_;
   }
   return 0;
 }
@@ -184,7 +191,8 @@ double Kernel::primitive_1d(double y) const {
       const double half = 1.25 * q * (1 - 2 * q2 + 2 * q2 * q - 0.6 * q2 * q2);
       return y >= 0 ? 0.5 + half : 0.5 - half;
     }
-    case KernelType::heaviside: return (y + c1_) / (2 * c1_);
+    case KernelType::heaviside:
+      return (y + c1_) / (2 * c1_);
   }
   return 0;
 }

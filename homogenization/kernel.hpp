@@ -61,7 +61,7 @@ class Kernel {
   double segment(double ax, double ay, double bx, double by, double c, double norm, double* moment) const;
   KernelType type_;
   double width_, cutoff_multiple_;
-  double c2_ = 0, c1_ = 0;      // support radii
+  double c2_ = 0, c1_ = 0;        // support radii
   double norm2_ = 0, norm1_ = 0;  // normalisations
 };
 

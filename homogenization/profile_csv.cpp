@@ -19,7 +19,8 @@ void write_profile_csv(const std::filesystem::path& path, const Profile& profile
     out << buffer;
     for (std::size_t f = 0; f < field_count; ++f) {
       const double v = fields[f][static_cast<std::size_t>(k)];
-      if (std::isnan(v)) out << ",nan";
+      if (std::isnan(v))
+        out << ",nan";
       else {
         std::snprintf(buffer, sizeof buffer, ",%.10g", v);
         out << buffer;

@@ -3,14 +3,22 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/input_error.hpp"
+
 namespace gouge::homogenization {
 
 std::string TimeWindow::describe() const {
   std::ostringstream o;
   switch (kind) {
-    case Kind::critical_state: o << "critical state (shear-stage snapshots after the critical-state start)"; break;
-    case Kind::indices: o << "snapshots " << first << ":" << last; break;
-    case Kind::strain: o << "shear strain " << strain_lo << ":" << strain_hi; break;
+    case Kind::critical_state:
+      o << "critical state (shear-stage snapshots after the critical-state start)";
+      break;
+    case Kind::indices:
+      o << "snapshots " << first << ":" << last;
+      break;
+    case Kind::strain:
+      o << "shear strain " << strain_lo << ":" << strain_hi;
+      break;
   }
   return o.str();
 }
@@ -24,11 +32,11 @@ std::vector<std::size_t> select_snapshots(const std::vector<dem::Snapshot>& snap
     case TimeWindow::Kind::indices: {
       const long last = window.last < 0 ? n - 1 : window.last;
       if (window.first < 0 || window.first >= n || last >= n)
-        throw std::runtime_error("--window " + std::to_string(window.first) + ":" + std::to_string(window.last) +
-                                 " is outside the run's snapshots 0:" + std::to_string(n - 1));
+        throw io::InputError("option", "window", std::to_string(window.first) + ":" + std::to_string(window.last),
+                             "outside the run's snapshots 0:" + std::to_string(n - 1));
       if (last < window.first)
-        throw std::runtime_error("--window " + std::to_string(window.first) + ":" + std::to_string(window.last) +
-                                 " is empty (FIRST must not exceed LAST)");
+        throw io::InputError("option", "window", std::to_string(window.first) + ":" + std::to_string(window.last),
+                             "empty (FIRST must not exceed LAST)");
       for (long k = window.first; k <= last; ++k) out.push_back(static_cast<std::size_t>(k));
       break;
     }
@@ -39,18 +47,20 @@ std::vector<std::size_t> select_snapshots(const std::vector<dem::Snapshot>& snap
           out.push_back(static_cast<std::size_t>(k));
       }
       if (out.empty()) {
-        std::ostringstream o;
-        o << "--strain-window " << window.strain_lo << ":" << window.strain_hi
-          << " holds no shear-stage snapshot (the run's shear snapshots span strain ";
+        std::ostringstream value, o;
+        value << window.strain_lo << ":" << window.strain_hi;
+        o << "holds no shear-stage snapshot (the run's shear snapshots span strain ";
         double lo = 1e300, hi = -1e300;
         for (const auto& s : snapshots)
           if (s.stage == shear_stage) {
             lo = std::min(lo, s.shear_strain);
             hi = std::max(hi, s.shear_strain);
           }
-        if (hi >= lo) o << lo << ":" << hi << ")";
-        else o << "nothing: there are none)";
-        throw std::runtime_error(o.str());
+        if (hi >= lo)
+          o << lo << ":" << hi << ")";
+        else
+          o << "nothing: there are none)";
+        throw io::InputError("option", "strain_window", value.str(), o.str());
       }
       break;
     }
@@ -61,9 +71,10 @@ std::vector<std::size_t> select_snapshots(const std::vector<dem::Snapshot>& snap
         if (s.stage == shear_stage && s.shear_strain >= start) out.push_back(static_cast<std::size_t>(k));
       }
       if (out.empty())
-        throw std::runtime_error("the run has no shear-stage snapshots" +
+        throw io::InputError("option", "window", "(default: the critical state)",
+                             "the run has no shear-stage snapshots" +
                                  std::string(critical_state_start_strain >= 0 ? " in its critical state" : "") +
-                                 " for the default window: choose snapshots with --window FIRST:LAST");
+                                 " for the default window: choose snapshots by index");
       break;
     }
   }

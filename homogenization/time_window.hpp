@@ -13,14 +13,14 @@ namespace gouge::homogenization {
 
 struct TimeWindow {
   enum class Kind { critical_state, indices, strain } kind = Kind::critical_state;
-  long first = 0, last = -1;          // indices, inclusive (kind indices); last < 0: to the end
+  long first = 0, last = -1;            // indices, inclusive (kind indices); last < 0: to the end
   double strain_lo = 0, strain_hi = 0;  // inclusive (kind strain)
 
   std::string describe() const;
 };
 
-// The indices of the selected snapshots, in time order. Throws std::runtime_error with
-// a clear message when the selection is empty or out of range.
+// The indices of the selected snapshots, in time order. Throws io::InputError (fields
+// "window", "strain_window") when the selection is empty or out of range.
 std::vector<std::size_t> select_snapshots(const std::vector<dem::Snapshot>& snapshots, const TimeWindow& window,
                                           double critical_state_start_strain);
 

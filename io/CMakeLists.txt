@@ -3,3 +3,11 @@
 add_library(gouge_hdf5 hdf5_file.cpp)
 target_include_directories(gouge_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gouge_hdf5 PUBLIC HDF5::HDF5 MPI::MPI_C PRIVATE gouge_warnings)
+
+# Parameter files through deal.II's ParameterHandler: --set overrides and deal.II's
+# messages made readable, for every command that reads a parameter file.
+if(GOUGE_WITH_DEALII)
+  add_library(gouge_prm parameter_override.cpp parameter_binding.cpp)
+  target_include_directories(gouge_prm PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(gouge_prm PUBLIC gouge_dealii PRIVATE gouge_warnings)
+endif()

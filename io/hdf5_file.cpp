@@ -11,11 +11,26 @@ namespace {
 
 template <class T>
 hid_t native_type();
-template <> hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t native_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
-template <> hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <>
+hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t native_type<std::uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
+template <>
+hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t native_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
 
 [[noreturn]] void fail(const std::string& what, const std::string& where) {
   throw std::runtime_error("HDF5: cannot " + what + " (" + where + ")");
@@ -60,8 +75,7 @@ Hdf5Object Hdf5Object::create_group(const std::string& name) const {
   const std::string w = where_ + ":" + name;
   Hdf5Object plist(H5Pcreate(H5P_LINK_CREATE), H5Pclose, w);
   H5Pset_create_intermediate_group(plist.id(), 1);
-  return {check(H5Gcreate2(id_, name.c_str(), plist.id(), H5P_DEFAULT, H5P_DEFAULT), "create group", w),
-          H5Gclose, w};
+  return {check(H5Gcreate2(id_, name.c_str(), plist.id(), H5P_DEFAULT, H5P_DEFAULT), "create group", w), H5Gclose, w};
 }
 
 Hdf5Object Hdf5Object::open_group(const std::string& name) const {
@@ -103,12 +117,11 @@ void Hdf5Object::write(const std::string& name, const std::vector<T>& data, std:
   const std::string w = where_ + ":" + name;
   const hsize_t dims[2] = {static_cast<hsize_t>(columns > 0 ? data.size() / columns : 0),
                            static_cast<hsize_t>(columns)};
-  Hdf5Object space(check(H5Screate_simple(columns > 1 ? 2 : 1, dims, nullptr), "create dataspace", w),
-                   H5Sclose, w);
-  Hdf5Object set(check(H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                       "create dataset", w),
-                 H5Dclose, w);
+  Hdf5Object space(check(H5Screate_simple(columns > 1 ? 2 : 1, dims, nullptr), "create dataspace", w), H5Sclose, w);
+  Hdf5Object set(
+      check(H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+            "create dataset", w),
+      H5Dclose, w);
   if (!data.empty() && H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail("write dataset", w);
 }
@@ -171,7 +184,7 @@ std::string Hdf5Object::read_string(const std::string& name) const {
   return trimmed(std::move(value));
 }
 
-#define GOUGE_HDF5_INSTANTIATE(T)                                                                  \
+#define GOUGE_HDF5_INSTANTIATE(T)                                                                   \
   template void Hdf5Object::write<T>(const std::string&, const std::vector<T>&, std::size_t) const; \
   template std::vector<T> Hdf5Object::read<T>(const std::string&) const;
 GOUGE_HDF5_INSTANTIATE(double)
@@ -214,9 +227,9 @@ void Hdf5Object::set_attribute(const std::string& name, const std::string& value
   if (H5Aexists(id_, name.c_str()) > 0) H5Adelete(id_, name.c_str());
   const Hdf5Object type = string_type(value, w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
-  Hdf5Object attr(check(H5Acreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
-                        "create attribute", w),
-                  H5Aclose, w);
+  Hdf5Object attr(
+      check(H5Acreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), "create attribute", w),
+      H5Aclose, w);
   if (H5Awrite(attr.id(), type.id(), value.c_str()) < 0) fail("write attribute", w);
 }
 

@@ -5,7 +5,8 @@ usage: /usr/bin/python3 scripts/plot_profiles.py FIELDS.h5 [--output PNG]
 
 Six panels against height y: velocity u_x, spin and continuum rotation, Cosserat rotation
 W = omega - Omega (with its homothetic and antithetic contact parts), shear stress
--sigma_yx, normal stress sigma_yy (compression positive), and solid fraction.
+-sigma_yx, normal stress sigma_yy (compression positive), and solid fraction; each
+curve with a band of one standard error where the file has /profile_error.
 Default output: profiles.png beside FIELDS.h5.
 """
 import argparse
@@ -40,6 +41,7 @@ def main():
         fields = {n: get(n) for n in ("velocity_x", "spin", "continuum_rotation", "cosserat_rotation",
                                        "cosserat_rotation_homothetic", "cosserat_rotation_antithetic",
                                        "stress_yx", "stress_yy", "solid_fraction", "density")}
+        errors = {n: f["profile_error"][n][:] for n in fields} if "profile_error" in f else {}
 
     # Only where there is material (the layer between the plates' disks, padded).
     inside = np.isfinite(fields["velocity_x"]) & (fields["solid_fraction"] > 0.05)
@@ -57,7 +59,10 @@ def main():
     for ax, (title, curves) in zip(axes, panels):
         for name, label in curves:
             values = -fields[name] if name == "stress_yx" else fields[name]
-            ax.plot(np.where(inside, values, np.nan), y, label=label)
+            line, = ax.plot(np.where(inside, values, np.nan), y, label=label)
+            if name in errors:  # one standard error of the time average (block bootstrap)
+                e = np.where(inside, errors[name], np.nan)
+                ax.fill_betweenx(y, values - e, values + e, color=line.get_color(), alpha=0.25, linewidth=0)
         ax.set_title(title)
         ax.grid(True, alpha=0.3)
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
@@ -65,7 +70,7 @@ def main():
             ax.legend(fontsize=8)
     axes[0].set_ylabel("height y")
     fig.suptitle(f"{os.path.basename(os.path.abspath(args.fields))}: kernel {kernel}, w = {width:.3g}, "
-                 f"{snapshots} snapshots (time average)")
+                 f"{snapshots} snapshots (time average" + (", bands: one standard error)" if errors else ")"))
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     print(output)

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "io/hdf5_file.hpp"
 
@@ -11,16 +12,19 @@ namespace {
 using dem::Sample;
 using dem::series_fields;
 
-void write_series(const Hdf5Object& group, const dem::TimeSeries& series, bool kinematics) {
+// The kinematics columns only when measured, the rolling dissipation only with rolling
+// resistance on (so that a scene without it writes the file it always wrote).
+void write_series(const Hdf5Object& group, const dem::TimeSeries& series, bool kinematics, bool rolling) {
   for (const auto& f : series_fields)
-    if (kinematics || !f.kinematics) group.write(std::string(f.name), dem::column(series, f.member));
+    if ((kinematics || !f.kinematics) && (rolling || !f.rolling))
+      group.write(std::string(f.name), dem::column(series, f.member));
   group.set_attribute("contact_kinematics", static_cast<std::int64_t>(kinematics));
 }
 
 dem::TimeSeries read_series(const Hdf5Object& group) {
   dem::TimeSeries series;
   for (const auto& f : series_fields) {
-    if (f.kinematics && !group.exists(std::string(f.name))) continue;
+    if ((f.kinematics || f.rolling) && !group.exists(std::string(f.name))) continue;
     const std::vector<double> c = group.read<double>(std::string(f.name));
     if (series.empty()) series.resize(c.size());
     if (c.size() != series.size()) throw std::runtime_error("time series columns differ in length in " + group.where());
@@ -134,9 +138,8 @@ RunSummary summarize(const dem::Protocol& run, std::string status) {
   return s;
 }
 
-void write_run_file(const std::filesystem::path& path, const std::string& parameters_text,
-                    const dem::Protocol& run, const RunSummary& summary,
-                    const std::vector<dem::Snapshot>& snapshots) {
+void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     const Hdf5Object file = create_file(tmp);
     file.set_attribute("format", std::string("gouge-dem-run 1"));
@@ -146,13 +149,18 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
     const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
     const double t_c = L / v0;
     const Hdf5Object ts = file.create_group("timeseries");
-    write_series(ts, run.series(), sc.output.contact_kinematics);
+    write_series(ts, run.series(), sc.output.contact_kinematics, sc.material.rolling.friction > 0);
     ts.set_attribute("t_c", t_c);
     ts.set_attribute("h0", L * p0 * v0 * t_c);
     ts.set_attribute("a0", L / (t_c * t_c));
     ts.set_attribute("cell_length", L);
     ts.set_attribute("pressure", p0);
     ts.set_attribute("shear_velocity", v0);
+    // The material constants a reader needs without parsing the parameter text
+    // (the coarse-graining's masses and moments of inertia).
+    ts.set_attribute("density", sc.material.density);
+    ts.set_attribute("mean_radius", sc.material.contact.mean_radius);
+    ts.set_attribute("rotation", static_cast<std::int64_t>(sc.material.rotation));
 
     const Hdf5Object sum = file.create_group("summary");
     const auto& cs = summary.critical;
@@ -167,8 +175,10 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
     sum.set_attribute("mean_force_normal", cs.mean_force_normal);
     if (sc.output.contact_kinematics) {
       const std::pair<const char*, const dem::MeanWithError*> kin[] = {
-          {"mean_abs_rolling", &cs.mean_abs_rolling}, {"mean_abs_dislocation", &cs.mean_abs_dislocation},
-          {"mean_abs_sliding", &cs.mean_abs_sliding}, {"mean_abs_rigid_body", &cs.mean_abs_rigid_body},
+          {"mean_abs_rolling", &cs.mean_abs_rolling},
+          {"mean_abs_dislocation", &cs.mean_abs_dislocation},
+          {"mean_abs_sliding", &cs.mean_abs_sliding},
+          {"mean_abs_rigid_body", &cs.mean_abs_rigid_body},
           {"antithetic_fraction", &cs.antithetic_fraction}};
       for (const auto& [name, value] : kin) {
         sum.set_attribute(name, value->mean);
@@ -183,7 +193,8 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
                                                                run.cell().state().particles.free_count));
 
     const Hdf5Object snaps = file.create_group("snapshots");
-    for (std::size_t k = 0; k < snapshots.size(); ++k) write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
+    for (std::size_t k = 0; k < snapshots.size(); ++k)
+      write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
   });
 }
 
@@ -204,8 +215,7 @@ dem::TimeSeries read_time_series(const std::filesystem::path& run_file) {
   return read_series(file.open_group("timeseries"));
 }
 
-void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text,
-                      const dem::Protocol& run) {
+void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     const Hdf5Object file = create_file(tmp);
     file.set_attribute("format", std::string("gouge-dem-checkpoint 1"));
@@ -245,7 +255,9 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
     const Hdf5Object l = file.create_group("cell/list");
     l.write("offsets", st.list.offsets);
     l.write("partner", st.list.partner);
-    l.write("tangential_displacement", st.list.tangential_displacement);
+    // The contact law's history, H values per pair (H = history_size; H = 1 is Δx_t alone).
+    l.write("history", st.list.history);
+    l.set_attribute("history_size", static_cast<std::int64_t>(st.list.history_size));
     l.write("x_at_build", st.list.x_at_build);
     l.write("y_at_build", st.list.y_at_build);
     l.set_attribute("skin", st.list.skin);
@@ -256,6 +268,7 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
 
     const Hdf5Object t = file.create_group("cell/totals");
     t.set_attribute("frictional_dissipation", st.totals.frictional_dissipation);
+    t.set_attribute("rolling_dissipation", st.totals.rolling_dissipation);
     t.set_attribute("viscous_dissipation", st.totals.viscous_dissipation);
     t.set_attribute("drive_work", st.totals.drive_work);
     t.set_attribute("shear_strain", st.totals.shear_strain);
@@ -282,7 +295,7 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
     g.write("reference_x", ps.reference_x);
     g.write("reference_y", ps.reference_y);
 
-    write_series(file.create_group("timeseries"), run.series(), true);
+    write_series(file.create_group("timeseries"), run.series(), true, true);
   });
 }
 
@@ -325,7 +338,17 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   const Hdf5Object l = file.open_group("cell/list");
   st.list.offsets = l.read<std::uint32_t>("offsets");
   st.list.partner = l.read<std::uint32_t>("partner");
-  st.list.tangential_displacement = l.read<double>("tangential_displacement");
+  if (l.exists("history")) {
+    st.list.history = l.read<double>("history");
+    st.list.history_size = static_cast<std::size_t>(l.attribute_int("history_size"));
+  } else {  // files before the contact-law seam: Δx_t alone
+    st.list.history = l.read<double>("tangential_displacement");
+    st.list.history_size = 1;
+  }
+  if (st.list.history_size < 1 || st.list.history.size() != st.list.partner.size() * st.list.history_size)
+    throw std::runtime_error(path.string() + ": the contact history holds " + std::to_string(st.list.history.size()) +
+                             " values for " + std::to_string(st.list.partner.size()) + " pairs of " +
+                             std::to_string(st.list.history_size) + " each");
   st.list.x_at_build = l.read<double>("x_at_build");
   st.list.y_at_build = l.read<double>("y_at_build");
   st.list.skin = l.attribute_double("skin");
@@ -338,6 +361,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
 
   const Hdf5Object t = file.open_group("cell/totals");
   st.totals.frictional_dissipation = t.attribute_double("frictional_dissipation");
+  if (t.has_attribute("rolling_dissipation")) st.totals.rolling_dissipation = t.attribute_double("rolling_dissipation");
   st.totals.viscous_dissipation = t.attribute_double("viscous_dissipation");
   st.totals.drive_work = t.attribute_double("drive_work");
   st.totals.shear_strain = t.attribute_double("shear_strain");

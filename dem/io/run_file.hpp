@@ -27,16 +27,14 @@ RunSummary summarize(const dem::Protocol& run, std::string status);
 std::string snapshot_name(std::size_t index);
 void write_snapshot(const Hdf5Object& group, const dem::Snapshot& s);
 
-void write_run_file(const std::filesystem::path& path, const std::string& parameters_text,
-                    const dem::Protocol& run, const RunSummary& summary,
-                    const std::vector<dem::Snapshot>& snapshots);
+void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots);
 
 std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step);
 dem::TimeSeries read_time_series(const std::filesystem::path& run_file);
 
 // The full state of a run, enough to continue it bit for bit.
-void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text,
-                      const dem::Protocol& run);
+void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run);
 
 struct Checkpoint {
   std::string parameters_text;

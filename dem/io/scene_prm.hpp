@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dem/scene.hpp"
+#include "io/parameter_override.hpp"  // Override, parse_override
 
 namespace gouge::io {
 
@@ -16,13 +17,6 @@ struct ParsedScene {
   dem::SceneParameters scene;
   std::string used_text;  // every parameter with the value used, as a .prm file
 };
-
-// An override of one entry, "Section/Entry name=value" (as given to --set).
-struct Override {
-  std::string path;   // "Protocol/Shear strain"
-  std::string value;
-};
-Override parse_override(const std::string& text);
 
 // Reads a scene, applies the overrides and validates it; throws dem::ParameterError
 // with a message for the user.

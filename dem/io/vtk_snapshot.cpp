@@ -77,8 +77,10 @@ void write_vtp(const std::filesystem::path& path, const dem::Snapshot& s, double
     const std::size_t i = s.contact_i[c], j = s.contact_j[c];
     vtkIdType ends[2] = {static_cast<vtkIdType>(i), static_cast<vtkIdType>(j)};
     const double dx = s.x[j] - s.x[i];
-    if (dx > 0.5 * cell_length) ends[1] = add_point(j, s.x[j] - cell_length, true);
-    else if (dx < -0.5 * cell_length) ends[1] = add_point(j, s.x[j] + cell_length, true);
+    if (dx > 0.5 * cell_length)
+      ends[1] = add_point(j, s.x[j] - cell_length, true);
+    else if (dx < -0.5 * cell_length)
+      ends[1] = add_point(j, s.x[j] + cell_length, true);
     lines->InsertNextCell(2, ends);
     normal_force->InsertNextValue(s.normal_force[c]);
     tangential_force->InsertNextValue(s.tangential_force[c]);
@@ -96,9 +98,9 @@ void write_vtp(const std::filesystem::path& path, const dem::Snapshot& s, double
   poly->SetPoints(points);
   poly->SetVerts(vertices);
   poly->SetLines(lines);
-  for (vtkDataArray* a : {static_cast<vtkDataArray*>(radius), static_cast<vtkDataArray*>(spin),
-                          static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(displacement),
-                          static_cast<vtkDataArray*>(kind), static_cast<vtkDataArray*>(ghost)})
+  for (vtkDataArray* a :
+       {static_cast<vtkDataArray*>(radius), static_cast<vtkDataArray*>(spin), static_cast<vtkDataArray*>(velocity),
+        static_cast<vtkDataArray*>(displacement), static_cast<vtkDataArray*>(kind), static_cast<vtkDataArray*>(ghost)})
     poly->GetPointData()->AddArray(a);
   if (kinematics) poly->GetPointData()->AddArray(cosserat);
   poly->GetPointData()->SetActiveScalars("radius");

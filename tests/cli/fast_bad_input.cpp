@@ -61,9 +61,10 @@ TEST(BadInput, RadiusFactorsInconsistent) {
 
 TEST(BadInput, PackingTooDenseToPlace) {
   // Equal disks placed at random jam near a solid fraction of 0.547.
-  const auto scene = scene_with("dense", "subsection Cell\n  set Number of disks = 400\n  set Cell length = 40\n"
-                                         "  set Minimum radius factor = 1\n  set Maximum radius factor = 1\n"
-                                         "  set Initial solid fraction = 0.6\nend\n");
+  const auto scene = scene_with("dense",
+                                "subsection Cell\n  set Number of disks = 400\n  set Cell length = 40\n"
+                                "  set Minimum radius factor = 1\n  set Maximum radius factor = 1\n"
+                                "  set Initial solid fraction = 0.6\nend\n");
   const auto r = run_dem({scene.string(), "--output", (scene.parent_path() / "out").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("'Initial solid fraction' = 0.6"), std::string::npos) << r.err;
@@ -88,8 +89,10 @@ TEST(BadInput, ThreadCountOutOfRange) {
   for (const char* bad : {"0", "257", "two", ""}) {
     const auto r = run_dem({"scene.prm", "--threads", bad});
     EXPECT_EQ(r.code, 2) << bad;
-    EXPECT_NE(r.err.find("--threads needs a number from 1 to 256, not '" + std::string(bad) + "'"), std::string::npos)
-        << r.err;
+    // The one message shape of every command's numbers (apps/command_line.hpp).
+    EXPECT_NE(r.err.find("--threads "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string(bad)), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("[1, 256]"), std::string::npos) << r.err;
   }
 }
 

@@ -76,7 +76,7 @@ TEST(AtomicWrite, InterruptedWriteLeavesThePreviousFileValid) {
 TEST(Checkpoint, RoundTripRestoresEveryArray) {
   const auto dir = fresh_directory("checkpoint_roundtrip");
   const auto parsed = io::read_scene(write_scene(dir, ""), {io::parse_override("Cell/Number of disks=120"),
-                                                             io::parse_override("Cell/Cell length=20")});
+                                                            io::parse_override("Cell/Cell length=20")});
   dem::Protocol run(parsed.scene);
   run.advance(3000);
   io::write_checkpoint(dir / "c.h5", parsed.used_text, run);
@@ -89,7 +89,7 @@ TEST(Checkpoint, RoundTripRestoresEveryArray) {
   EXPECT_EQ(c.cell.particles.image, a.particles.image);
   EXPECT_EQ(c.cell.particles.free_count, a.particles.free_count);
   EXPECT_EQ(c.cell.list.partner, a.list.partner);
-  EXPECT_EQ(c.cell.list.tangential_displacement, a.list.tangential_displacement);
+  EXPECT_EQ(c.cell.list.history, a.list.history);
   EXPECT_EQ(c.cell.list.skin, a.list.skin);  // the adaptive skin's state
   EXPECT_EQ(c.cell.list.builds, a.list.builds);
   EXPECT_EQ(c.cell.list.pairs_within_half_skin, a.list.pairs_within_half_skin);

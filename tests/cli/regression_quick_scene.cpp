@@ -26,9 +26,9 @@ class QuickScene : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fresh_directory("quick_scene");
     const auto scene = source_dir() / "examples" / "shear_cell_quick.prm";
-    result_ = run_dem({scene.string(), "--output", (dir_ / "out").string(), "--set", "Cell/Number of disks=400",
-                       "--set", "Cell/Cell length=40", "--set", "Protocol/Shear strain=0.4", "--set",
-                       "Output/Progress interval=0"});
+    result_ =
+        run_dem({scene.string(), "--output", (dir_ / "out").string(), "--set", "Cell/Number of disks=400", "--set",
+                 "Cell/Cell length=40", "--set", "Protocol/Shear strain=0.4", "--set", "Output/Progress interval=0"});
   }
   static std::filesystem::path out() { return dir_ / "out"; }
   static inline std::filesystem::path dir_;

@@ -1,6 +1,9 @@
 // Checkpoint/restart and the unstable-run path of `gouge dem`.
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <hdf5.h>
+
 #include "cli_helpers.hpp"
 #include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
@@ -8,11 +11,14 @@
 namespace gouge::testing {
 namespace {
 
-const std::vector<std::string> small_cell = {
-    "--set", "Cell/Number of disks=150",   "--set", "Cell/Cell length=24",
-    "--set", "Protocol/Compression time=300", "--set", "Protocol/Relaxation maximum time=1500",
-    "--set", "Protocol/Shear strain=0.05",  "--set", "Output/Samples per unit strain=2000",
-    "--set", "Output/Snapshots per unit strain=40", "--set", "Output/Progress interval=0"};
+const std::vector<std::string> small_cell = {"--set", "Cell/Number of disks=150",
+                                             "--set", "Cell/Cell length=24",
+                                             "--set", "Protocol/Compression time=300",
+                                             "--set", "Protocol/Relaxation maximum time=1500",
+                                             "--set", "Protocol/Shear strain=0.05",
+                                             "--set", "Output/Samples per unit strain=2000",
+                                             "--set", "Output/Snapshots per unit strain=40",
+                                             "--set", "Output/Progress interval=0"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -30,12 +36,13 @@ TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
 
   // Interrupt in the preparation and again in the shear stage.
   const std::int64_t total = end_a.cell.totals.steps;
-  const auto b1 = run_dem(with({scene.string(), "--output", split.string(), "--stop-after-steps",
-                                std::to_string(total / 3)}, small_cell));
+  const auto b1 = run_dem(
+      with({scene.string(), "--output", split.string(), "--stop-after-steps", std::to_string(total / 3)}, small_cell));
   ASSERT_EQ(b1.code, 0) << b1.err;
   // The middle part on two threads: the result does not depend on the count.
   const auto b2 = run_dem(with({scene.string(), "--output", split.string(), "--resume", "--threads", "2",
-                                "--stop-after-steps", std::to_string(total / 2)}, small_cell));
+                                "--stop-after-steps", std::to_string(total / 2)},
+                               small_cell));
   ASSERT_EQ(b2.code, 0) << b2.err;
   EXPECT_NE(b2.out.find("resuming"), std::string::npos);
   const auto b3 = run_dem(with({scene.string(), "--output", split.string(), "--resume"}, small_cell));
@@ -47,7 +54,7 @@ TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   EXPECT_EQ(end_b.cell.particles.y, end_a.cell.particles.y);
   EXPECT_EQ(end_b.cell.particles.vx, end_a.cell.particles.vx);
   EXPECT_EQ(end_b.cell.particles.spin, end_a.cell.particles.spin);
-  EXPECT_EQ(end_b.cell.list.tangential_displacement, end_a.cell.list.tangential_displacement);
+  EXPECT_EQ(end_b.cell.list.history, end_a.cell.list.history);
   EXPECT_EQ(end_b.cell.list.skin, end_a.cell.list.skin);  // the adaptive skin goes on as it was
   EXPECT_EQ(end_b.cell.list.builds, end_a.cell.list.builds);
   EXPECT_EQ(end_b.cell.totals.frictional_dissipation, end_a.cell.totals.frictional_dissipation);
@@ -63,17 +70,51 @@ TEST(Resume, RefusesAChangedScene) {
   const auto scene = write_scene(dir, "");
   const auto out = dir / "out";
   ASSERT_EQ(run_dem(with({scene.string(), "--output", out.string(), "--stop-after-steps", "100"}, small_cell)).code, 0);
-  const auto r = run_dem(with({scene.string(), "--output", out.string(), "--resume", "--set",
-                               "Material/Friction coefficient=0.3"}, small_cell));
+  const auto r =
+      run_dem(with({scene.string(), "--output", out.string(), "--resume", "--set", "Material/Friction coefficient=0.3"},
+                   small_cell));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("Friction coefficient"), std::string::npos) << r.err;
+}
+
+// A checkpoint written before an entry existed (here the rolling-resistance entries:
+// its parameter text lacks them, and its history is the old 'tangential_displacement'
+// dataset) resumes: the missing entries take their defaults, which are the old
+// behaviour. A changed value is still refused.
+TEST(Resume, ResumesACheckpointFromBeforeNewParametersExisted) {
+  const auto dir = fresh_directory("resume_old");
+  const auto scene = write_scene(dir, "");
+  const auto out = dir / "out";
+  ASSERT_EQ(run_dem(with({scene.string(), "--output", out.string(), "--stop-after-steps", "300"}, small_cell)).code, 0);
+  {
+    const hid_t id = H5Fopen((out / "checkpoint.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(id, 0);
+    const io::Hdf5Object file(id, H5Fclose, "checkpoint.h5");
+    std::istringstream in(file.attribute_string("parameters"));
+    std::string line, old_text;
+    while (std::getline(in, line))
+      if (line.find("Rolling") == std::string::npos) old_text += line + "\n";
+    ASSERT_NE(old_text, file.attribute_string("parameters")) << "the test must remove entries";
+    file.set_attribute("parameters", old_text);
+    ASSERT_GE(H5Lmove(id, "cell/list/history", id, "cell/list/tangential_displacement", H5P_DEFAULT, H5P_DEFAULT), 0);
+    H5Adelete_by_name(id, "cell/list", "history_size", H5P_DEFAULT);
+  }
+  const auto r =
+      run_dem(with({scene.string(), "--output", out.string(), "--resume", "--stop-after-steps", "100"}, small_cell));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("resuming"), std::string::npos) << r.out;
+  const auto changed = run_dem(with(
+      {scene.string(), "--output", out.string(), "--resume", "--set", "Material/Rolling friction=0.1"}, small_cell));
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_NE(changed.err.find("Rolling friction"), std::string::npos) << changed.err;
 }
 
 TEST(Resume, InterruptedCheckpointWriteLeavesThePreviousOneUsable) {
   const auto dir = fresh_directory("resume_interrupted");
   const auto scene = write_scene(dir, "");
   const auto out = dir / "out";
-  ASSERT_EQ(run_dem(with({scene.string(), "--output", out.string(), "--stop-after-steps", "2000"}, small_cell)).code, 0);
+  ASSERT_EQ(run_dem(with({scene.string(), "--output", out.string(), "--stop-after-steps", "2000"}, small_cell)).code,
+            0);
   const std::int64_t step = io::read_checkpoint(out / "checkpoint.h5").cell.totals.steps;
   // A later checkpoint dies half way through its write.
   EXPECT_THROW(io::write_atomically(out / "checkpoint.h5",
@@ -83,7 +124,8 @@ TEST(Resume, InterruptedCheckpointWriteLeavesThePreviousOneUsable) {
                                     }),
                std::runtime_error);
   EXPECT_EQ(io::read_checkpoint(out / "checkpoint.h5").cell.totals.steps, step);
-  const auto r = run_dem(with({scene.string(), "--output", out.string(), "--resume", "--stop-after-steps", "10"}, small_cell));
+  const auto r =
+      run_dem(with({scene.string(), "--output", out.string(), "--resume", "--stop-after-steps", "10"}, small_cell));
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(io::read_checkpoint(out / "checkpoint.h5").cell.totals.steps, step + 10);
 }

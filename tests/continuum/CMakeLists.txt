@@ -7,23 +7,46 @@ set(GOUGE_MPIEXEC_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 find_program(GOUGE_MPIEXEC NAMES mpirun mpiexec REQUIRED)
 
 function(gouge_continuum_test name label)
-  add_executable(${name} test_main.cc ${ARGN})
+  add_executable(${name} main.cpp ${ARGN})
   deal_ii_setup_target(${name})
   target_link_libraries(${name} gouge_continuum GTest::gtest gouge_warnings)
+  # Only the first variable of ENVIRONMENT reaches the tests: CMake 3.25's
+  # gtest_discover_tests splits list values (cmake_parse_arguments drops the
+  # escapes). Harmless here: main.cpp caps the threads at 1 itself and the
+  # tests that read files get GOUGE_SOURCE_DIR as a compile definition.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${label}" ENVIRONMENT "${GOUGE_MPIEXEC_ENV};DEAL_II_NUM_THREADS=1;GOUGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-gouge_continuum_test(continuum_unit_tests fast
-  test_cosserat_elasticity.cc test_cosserat_plasticity.cc test_closed_form.cc
-  test_band_width.cc test_parameters.cc)
+# The deal.II-free part alone (gouge_continuum_core): built without deal.II's
+# include path or libraries and without MPI_InitFinalize, which proves the
+# split; fast_core_headers.cpp also fails to compile if a core header pulls
+# deal.II in.
+gouge_add_test(NAME continuum_core_tests LABELS fast
+  SOURCES fast_core_headers.cpp fast_cosserat_elasticity.cpp fast_cosserat_plasticity.cpp
+          fast_constitutive_law.cpp fast_closed_form.cpp fast_band_width.cpp fast_fe_hdf5.cpp
+          fast_profile_fields.cpp
+  LIBS gouge_continuum_core)
+# Prints the profiles table of docs/data-format-fe.md (fast_profile_fields.cpp
+# checks that the doc holds it).
+add_executable(print_fe_profile_table print_fe_profile_table.cpp)
+target_link_libraries(print_fe_profile_table PRIVATE gouge_continuum_core gouge_warnings)
+
+# The rest needs the deal.II model.
+if(NOT GOUGE_WITH_CONTINUUM)
+  return()
+endif()
+
+gouge_continuum_test(continuum_unit_tests fast fast_parameters.cpp)
+target_compile_definitions(continuum_unit_tests PRIVATE GOUGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gouge_continuum_test(continuum_physics_tests physics
-  test_elastic_shear_layer.cc test_softening_band.cc test_load_step_failure.cc)
-gouge_continuum_test(continuum_regression_tests regression test_regression.cc)
+  physics_elastic_shear_layer.cpp physics_softening_band.cpp physics_load_step_failure.cpp physics_column.cpp)
+target_compile_definitions(continuum_physics_tests PRIVATE GOUGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gouge_continuum_test(continuum_regression_tests regression regression_scenes.cpp)
 target_compile_definitions(continuum_regression_tests PRIVATE GOUGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Serial and two-rank runs of the same problem in one executable (test_parallel.cc).
-add_executable(continuum_mpi_tests test_main.cc test_parallel.cc)
+# Serial and two-rank runs of the same problem in one executable (mpi_serial_equals_two_ranks.cpp).
+add_executable(continuum_mpi_tests main.cpp mpi_serial_equals_two_ranks.cpp)
 deal_ii_setup_target(continuum_mpi_tests)
 target_link_libraries(continuum_mpi_tests gouge_continuum GTest::gtest gouge_warnings)
 add_test(NAME continuum.mpi.serial_equals_two_ranks
@@ -32,9 +55,9 @@ set_tests_properties(continuum.mpi.serial_equals_two_ranks PROPERTIES LABELS "mp
   ENVIRONMENT "${GOUGE_MPIEXEC_ENV};DEAL_II_NUM_THREADS=1" TIMEOUT 300)
 
 # Command line: `gouge fe` through the same fe_main.
-add_executable(gouge_fe_driver fe_driver.cc)
+add_executable(gouge_fe_driver fe_driver.cpp)
 deal_ii_setup_target(gouge_fe_driver)
-target_link_libraries(gouge_fe_driver gouge_continuum gouge_warnings)
+target_link_libraries(gouge_fe_driver gouge_cli_fe gouge_warnings)
 
 set(INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.sh)
@@ -44,11 +67,16 @@ function(gouge_fe_cli_test name rc regex)
   set_tests_properties(continuum.cli.${name} PROPERTIES LABELS "fast"
     ENVIRONMENT "${GOUGE_MPIEXEC_ENV};DEAL_II_NUM_THREADS=1" TIMEOUT 120)
 endfunction()
-gouge_fe_cli_test(poisson_half 1 "Poisson ratio.*0.5.*\\(-1, 0.5\\)" ${INPUTS}/poisson_half.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
-gouge_fe_cli_test(negative_shear_modulus 1 "Shear modulus.*-1.*\\(0, inf\\)" ${INPUTS}/negative_shear_modulus.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
-gouge_fe_cli_test(zero_internal_length 1 "Internal length.*0.*\\(0, inf\\)" ${INPUTS}/zero_internal_length.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
-gouge_fe_cli_test(pattern_violation 1 "Line <3>.*95.*Friction angle.*Double 0...89" ${INPUTS}/friction_angle_out_of_range.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+gouge_fe_cli_test(poisson_half 2 "Poisson ratio.*0.5.*\\(-1, 0.5\\)" ${INPUTS}/poisson_half.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+gouge_fe_cli_test(negative_shear_modulus 2 "Shear modulus.*-1.*\\(0, inf\\)" ${INPUTS}/negative_shear_modulus.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+gouge_fe_cli_test(zero_internal_length 2 "Internal length.*0.*\\(0, inf\\)" ${INPUTS}/zero_internal_length.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+gouge_fe_cli_test(pattern_violation 2 "Line <3>.*95.*Friction angle.*Double 0...89" ${INPUTS}/friction_angle_out_of_range.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 gouge_fe_cli_test(coarse_mesh_warns 0 "warning: mesh too coarse to resolve the internal length" ${INPUTS}/coarse_mesh.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_coarse)
 gouge_fe_cli_test(print_parameters 0 "subsection Plasticity.*Invariant weight a1" --print-parameters)
 gouge_fe_cli_test(no_scene 2 "no scene file given")
 gouge_fe_cli_test(step_cuts_exhausted 3 "did not converge after 2 step cuts.*last converged state" ${INPUTS}/cannot_converge.prm --output ${CMAKE_CURRENT_BINARY_DIR}/cli_fail)
+# --set overrides entries of the scene file, checked like a line of it.
+gouge_fe_cli_test(set_applies_and_is_validated 2 "Poisson ratio.*0.5.*\\(-1, 0.5\\)" ${INPUTS}/coarse_mesh.prm --set "Material/Poisson ratio=0.5" --output ${CMAKE_CURRENT_BINARY_DIR}/cli_set)
+gouge_fe_cli_test(set_pattern_violation 2 "Friction angle.*95" ${INPUTS}/coarse_mesh.prm --set "Plasticity/Friction angle=95" --output ${CMAKE_CURRENT_BINARY_DIR}/cli_set)
+gouge_fe_cli_test(set_malformed 2 "expected 'Section/Entry name=value'" ${INPUTS}/coarse_mesh.prm --set "Poisson ratio 0.3")
+gouge_fe_cli_test(help 0 "usage: gouge fe SCENE.prm.*--set.*--print-parameters" --help)

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <random>
 #include <utility>
 #include <vector>
@@ -32,7 +33,7 @@ namespace {
 using namespace gouge::dem;
 
 constexpr double eps = std::numeric_limits<double>::epsilon();
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = std::numbers::pi;
 
 using test_scenes::bare_scene;
 using test_scenes::free_state;
@@ -64,9 +65,7 @@ struct Pair {
   // The contact law's relative tangential velocity (contact_law.hpp), from the vectors.
   double contact_law_vt() const { return wi * ri + wj * rj + (vxi - vxj) * tx + (vyi - vyj) * ty; }
   // Scale of the velocities for the round-off tolerance.
-  double scale() const {
-    return std::hypot(vxi, vyi) + std::hypot(vxj, vyj) + std::abs(wi) * ri + std::abs(wj) * rj;
-  }
+  double scale() const { return std::hypot(vxi, vyi) + std::hypot(vxj, vyj) + std::abs(wi) * ri + std::abs(wj) * rj; }
   ContactKinematics kinematics(double slip = 0, double dt = 0.05) const {
     return contact_kinematics(ri, rj, wi, wj, vti(), vtj(), slip, dt);
   }
@@ -331,7 +330,7 @@ void randomise_histories(ShearCell& cell, std::mt19937_64& g) {
       const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy);
       if (overlap <= 0) continue;
       const double limit = law.friction * law.normal_stiffness * overlap / law.tangential_stiffness;
-      list.tangential_displacement[k] = uniform(g, -1.3, 1.3) * limit;
+      list.history[k] = uniform(g, -1.3, 1.3) * limit;
     }
 }
 
@@ -360,8 +359,7 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, double> histories(const ShearC
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> h;
   const NeighborList& list = cell.state().list;
   for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
-    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-      h[{i, list.partner[k]}] = list.tangential_displacement[k];
+    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) h[{i, list.partner[k]}] = list.history[k];
   return h;
 }
 
@@ -565,7 +563,7 @@ void check_frame_change(const FrameChange& f, bool expect_exact) {
   ShearCell a(scene, std::move(st));
   ShearCell b(scene, std::move(moved));
   randomise_histories(a, g);
-  b.state().list.tangential_displacement = a.state().list.tangential_displacement;
+  b.state().list.history = a.state().list.history;
   a.compute_forces(Recording::contacts);
   b.compute_forces(Recording::contacts);
   ASSERT_EQ(a.contacts().size(), b.contacts().size());

@@ -115,8 +115,7 @@ TEST(ContactLaw, ViscousPowerIsNonNegativeAndMatchesClosedForm) {
       double dxt = 0.01;
       const ContactForce f = evaluate_contact(p, overlap, vn, vt, m, 0.05, dxt);
       EXPECT_GE(f.viscous_power, 0);
-      EXPECT_NEAR(f.viscous_power, delta0 * m * (p.normal_damping * vn * vn + p.tangential_damping * vt * vt),
-                  tol);
+      EXPECT_NEAR(f.viscous_power, delta0 * m * (p.normal_damping * vn * vn + p.tangential_damping * vt * vt), tol);
     }
 }
 

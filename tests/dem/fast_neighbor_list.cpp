@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -31,8 +32,7 @@ std::set<Pair> listed(const NeighborList& list) {
 std::map<Pair, double> histories(const NeighborList& list) {
   std::map<Pair, double> h;
   for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
-    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-      h[{i, list.partner[k]}] = list.tangential_displacement[k];
+    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) h[{i, list.partner[k]}] = list.history[k];
   return h;
 }
 
@@ -49,8 +49,8 @@ std::set<Pair> brute_force(const Particles& p, const PeriodicCell& cell, double 
   return s;
 }
 
-Particles random_disks(std::mt19937_64& rng, std::size_t n_free, std::size_t n_bottom, std::size_t n_top,
-                       double L, double height) {
+Particles random_disks(std::mt19937_64& rng, std::size_t n_free, std::size_t n_bottom, std::size_t n_top, double L,
+                       double height) {
   std::uniform_real_distribution<double> ux(0, L), uy(0, height), ur(0.5, 1.5);
   Particles p;
   for (std::size_t i = 0; i < n_free; ++i) p.add(ux(rng), uy(rng), ur(rng), 1.0, DiskKind::free);
@@ -146,7 +146,7 @@ TEST(NeighborList, RandomMovesAcrossTheSeamKeepTouchingPairsAndHistory) {
       // Give every listed pair a distinct history, rebuild, and check what survives.
       for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
         for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-          list.tangential_displacement[k] = 1 + i * 1000.0 + list.partner[k];
+          list.history[k] = 1 + i * 1000.0 + list.partner[k];
       const std::map<Pair, double> before = histories(list);
       list.build(p, cell);
       ++rebuilds;
@@ -203,8 +203,8 @@ TEST(NeighborList, ExtraSkinsKeepTouchingPairsOfFastDisks) {
       p.x[i] = p.x[i] >= L ? p.x[i] - L : (p.x[i] < 0 ? p.x[i] + L : p.x[i]);
     }
     for (std::size_t i = 0; i < fast; ++i)
-      fast_beyond_half_skin += list.moved_too_far(cell.minimum_image(p.x[i] - list.x_at_build[i]),
-                                                  p.y[i] - list.y_at_build[i]);
+      fast_beyond_half_skin +=
+          list.moved_too_far(cell.minimum_image(p.x[i] - list.x_at_build[i]), p.y[i] - list.y_at_build[i]);
     if (list.needs_rebuild(p, cell)) {
       list.build(p, cell);
       ++rebuilds;
@@ -257,6 +257,49 @@ TEST(NeighborList, RefusesPlateDisksBeforeFreeOnes) {
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("disk 0 is out of order"), std::string::npos) << e.what();
   }
+}
+
+// A history of H values per pair (a contact law's Law::history_size; 3 here, more than
+// any law has, so that a stride bug cannot hide): every value of a surviving pair is
+// carried over by the rebuild, at its place, and a new pair starts at 0.
+TEST(NeighborList, RebuildCarriesEveryValueOfAWideHistory) {
+  std::mt19937_64 rng(11);
+  const double L = 20;
+  const PeriodicCell cell{L};
+  Particles p = random_disks(rng, 150, 12, 12, L, 25);
+  NeighborList list;
+  list.skin = 0.2;
+  list.history_size = 3;
+  list.build(p, cell);
+  ASSERT_EQ(list.history.size(), 3 * list.pair_count());
+  std::normal_distribution<double> step(0, 0.05);
+  int rebuilds = 0, kept = 0;
+  for (int s = 0; s < 100; ++s) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] = std::fmod(p.x[i] + step(rng) + L, L);
+      p.y[i] += step(rng);
+    }
+    if (!list.needs_rebuild(p, cell)) continue;
+    std::map<Pair, std::array<double, 3>> before;
+    for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
+      for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+        const double base = 1 + i * 1000.0 + list.partner[k];
+        for (std::size_t c = 0; c < 3; ++c) list.history[3 * k + c] = base + 0.25 * static_cast<double>(c);
+        before[{i, list.partner[k]}] = {base, base + 0.25, base + 0.5};
+      }
+    list.build(p, cell);
+    ++rebuilds;
+    ASSERT_EQ(list.history.size(), 3 * list.pair_count());
+    for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
+      for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+        const auto it = before.find({i, list.partner[k]});
+        kept += it != before.end();
+        for (std::size_t c = 0; c < 3; ++c)
+          EXPECT_EQ(list.history[3 * k + c], it == before.end() ? 0.0 : it->second[c]) << i << "-" << list.partner[k];
+      }
+  }
+  EXPECT_GT(rebuilds, 5);
+  EXPECT_GT(kept, 1000);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 
 #include "dem/packing.hpp"
@@ -37,13 +38,13 @@ TEST(Packing, RequestedDisksInRangeWithoutOverlap) {
     EXPECT_LE(p.radius[i], scene.cell.max_radius_factor * R0);
     EXPECT_GE(p.x[i], 0);
     EXPECT_LT(p.x[i], L);
-    const DiskKind want = i < p.free_count ? DiskKind::free
+    const DiskKind want = i < p.free_count    ? DiskKind::free
                           : i < p.top_begin() ? DiskKind::bottom_plate
                                               : DiskKind::top_plate;
     EXPECT_EQ(p.kind[i], want);
-    EXPECT_DOUBLE_EQ(p.mass[i], scene.material.density * 3.14159265358979323846 * p.radius[i] * p.radius[i]);
+    EXPECT_DOUBLE_EQ(p.mass[i], scene.material.density * std::numbers::pi * p.radius[i] * p.radius[i]);
     EXPECT_DOUBLE_EQ(p.inertia[i], 0.5 * p.mass[i] * p.radius[i] * p.radius[i]);
-    if (i < p.free_count) solid += 3.14159265358979323846 * p.radius[i] * p.radius[i];
+    if (i < p.free_count) solid += std::numbers::pi * p.radius[i] * p.radius[i];
     // No overlap between free disks, nor between a free disk and a plate disk.
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       if (p.kind[i] != DiskKind::free && p.kind[j] != DiskKind::free) continue;

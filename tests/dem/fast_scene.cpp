@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -78,7 +79,7 @@ TEST(SceneValidation, CellLengthMustHoldThreeReaches) {
 TEST(SceneValidation, TimeStepBeyondTheVerletLimit) {
   // Verlet limit 2/ω for a pair of the smallest disks: m_min = ρ π (0.5 R0)²,
   // ω² = kn / (m_min / 2), so dt_max = 2 sqrt(m_min / (2 kn)) = 1.2533 for the defaults.
-  const double m_min = 3.14159265358979323846 * 0.25;
+  const double m_min = std::numbers::pi * 0.25;
   const double limit = 2 * std::sqrt(m_min / 2);
   std::ostringstream text;
   text << limit;

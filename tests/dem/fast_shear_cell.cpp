@@ -22,7 +22,7 @@ using test_scenes::free_state;
 // History Δx_t of pair (i, j), i < j, or NaN when the pair is not listed.
 double history(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-    if (list.partner[k] == j) return list.tangential_displacement[k];
+    if (list.partner[k] == j) return list.history[k];
   return std::nan("");
 }
 
@@ -268,7 +268,8 @@ TEST(NonRotating, FreeDisksNeverRotate) {
       ASSERT_EQ(p.spin[i], 0.0) << "disk " << i << " step " << s;
       ASSERT_EQ(p.torque[i], 0.0) << "disk " << i << " step " << s;  // not even computed
     }
-    for (const ContactRecord& c : cell.contacts()) max_tangential = std::max(max_tangential, std::abs(c.tangential_force));
+    for (const ContactRecord& c : cell.contacts())
+      max_tangential = std::max(max_tangential, std::abs(c.tangential_force));
   }
   EXPECT_GT(max_tangential, 1e-6);  // there were frictional contacts that would make them spin
 }

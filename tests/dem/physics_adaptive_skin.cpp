@@ -143,8 +143,8 @@ TEST(AdaptiveSkin, ListHoldsEveryTouchingPairInAGas) {
   for (int s = 0; s < 3000; ++s) {
     cell.step();
     const auto missing = unlisted_contacts(cell, checked);
-    ASSERT_TRUE(missing.empty()) << "pair " << missing[0].first << ", " << missing[0].second << " touches at step "
-                                 << s << " but is not listed (skin " << cell.state().list.skin << ")";
+    ASSERT_TRUE(missing.empty()) << "pair " << missing[0].first << ", " << missing[0].second << " touches at step " << s
+                                 << " but is not listed (skin " << cell.state().list.skin << ")";
   }
   EXPECT_GT(checked, 1000);
   EXPECT_GT(cell.state().list.skin, 0.08) << "the skin should have grown";
@@ -185,8 +185,8 @@ TEST(AdaptiveSkin, ASkinPerDiskOutlastsOneFastDisk) {
     pairs_own += own.state().list.pair_count();
     pairs_one += one.state().list.pair_count();
     const auto missing = unlisted_contacts(own, checked);
-    ASSERT_TRUE(missing.empty()) << "pair " << missing[0].first << ", " << missing[0].second << " touches at step "
-                                 << s << " but is not listed";
+    ASSERT_TRUE(missing.empty()) << "pair " << missing[0].first << ", " << missing[0].second << " touches at step " << s
+                                 << " but is not listed";
   }
   expect_same_state(own.state(), one.state(), "skin per disk against one skin", false);
   const auto& a = own.state().list;

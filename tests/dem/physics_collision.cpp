@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "dem/shear_cell.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 
 using namespace gouge::dem;
 
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = std::numbers::pi;
 
 struct Collision {
   double duration = 0, restitution = 0, m_eff = 0;
@@ -132,8 +133,9 @@ TEST(HeadOnCollision, UndampedDurationIsHalfAPeriodAndRestitutionOne) {
       EXPECT_LT(err_t[level], w2 / 12) << ri << " " << rj << " dt " << dt;
       EXPECT_NEAR(c.duration / verlet, 1.0, 0.01 * w2) << ri << " " << rj << " dt " << dt;
       EXPECT_NEAR(c.restitution, 1.0, w2 / 8) << ri << " " << rj << " dt " << dt;
-      std::printf("undamped R %.2f %.2f dt %.3f: duration %.8f exact %.8f rel err %.2e ((w dt)^2/24 = %.2e), |e-1| %.2e\n",
-                  ri, rj, dt, c.duration, exact, err_t[level], w2 / 24, std::abs(c.restitution - 1));
+      std::printf(
+          "undamped R %.2f %.2f dt %.3f: duration %.8f exact %.8f rel err %.2e ((w dt)^2/24 = %.2e), |e-1| %.2e\n", ri,
+          rj, dt, c.duration, exact, err_t[level], w2 / 24, std::abs(c.restitution - 1));
     }
     EXPECT_GT(err_t[0] / err_t[1], 3.5) << "duration error not second order";
   }
@@ -156,9 +158,9 @@ TEST(HeadOnCollision, DampedMatchesIndependentRk4) {
         const Collision c = engine_collision(ri, rj, 0.1, dt, gamma_n);
         const double omega_dt = dt / std::sqrt(c.m_eff);
         const double loss = 1 - ref.restitution;
-        std::printf("damped R %.2f %.2f gn %.2f dt %.3f: e %.6f rk4 %.6f (1-e rel err %.2e), T %.6f rk4 %.6f\n",
-                    ri, rj, gamma_n, dt, c.restitution, ref.restitution,
-                    std::abs((1 - c.restitution) / loss - 1), c.duration, ref.duration);
+        std::printf("damped R %.2f %.2f gn %.2f dt %.3f: e %.6f rk4 %.6f (1-e rel err %.2e), T %.6f rk4 %.6f\n", ri, rj,
+                    gamma_n, dt, c.restitution, ref.restitution, std::abs((1 - c.restitution) / loss - 1), c.duration,
+                    ref.duration);
         EXPECT_NEAR(1 - c.restitution, loss, omega_dt * loss) << ri << " " << rj << " gn " << gamma_n << " dt " << dt;
         EXPECT_NEAR(c.duration / ref.duration, 1.0, omega_dt * omega_dt / 12 + omega_dt * loss);
       }

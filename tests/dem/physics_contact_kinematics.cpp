@@ -135,12 +135,10 @@ TEST(ContactKinematicsRun, RotatingShearRunWritesTheAggregates) {
     EXPECT_GE(m->error, 0.0);
   }
   // The critical-state means are the means of the columns over its samples.
-  EXPECT_NEAR(cs.mean_abs_rolling.mean, window_mean(r, &Sample::mean_abs_rolling),
-              1e-12 * cs.mean_abs_rolling.mean);
+  EXPECT_NEAR(cs.mean_abs_rolling.mean, window_mean(r, &Sample::mean_abs_rolling), 1e-12 * cs.mean_abs_rolling.mean);
   EXPECT_NEAR(cs.mean_abs_dislocation.mean, window_mean(r, &Sample::mean_abs_dislocation),
               1e-12 * cs.mean_abs_dislocation.mean);
-  EXPECT_NEAR(cs.mean_abs_sliding.mean, window_mean(r, &Sample::mean_abs_sliding),
-              1e-12 * cs.mean_abs_sliding.mean);
+  EXPECT_NEAR(cs.mean_abs_sliding.mean, window_mean(r, &Sample::mean_abs_sliding), 1e-12 * cs.mean_abs_sliding.mean);
   EXPECT_NEAR(cs.mean_abs_rigid_body.mean, window_mean(r, &Sample::mean_abs_rigid_body),
               1e-12 * cs.mean_abs_rigid_body.mean);
   EXPECT_NEAR(cs.antithetic_fraction.mean, window_mean(r, &Sample::antithetic_fraction), 1e-12);

@@ -26,7 +26,7 @@ inline std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> histories(c
   std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> h;
   for (std::uint32_t i = 0; i + 1 < list.offsets.size(); ++i)
     for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-      if (list.tangential_displacement[k] != 0) h.emplace_back(i, list.partner[k], list.tangential_displacement[k]);
+      if (list.history[k] != 0) h.emplace_back(i, list.partner[k], list.history[k]);
   return h;
 }
 
@@ -41,7 +41,7 @@ inline void expect_same_state(const CellState& a, const CellState& b, const std:
     EXPECT_TRUE(same_bits(a.particles.*member, b.particles.*member)) << label;
   EXPECT_TRUE(same_bits(a.particles.image, b.particles.image)) << label;
   if (same_list) {
-    EXPECT_TRUE(same_bits(a.list.tangential_displacement, b.list.tangential_displacement)) << label;
+    EXPECT_TRUE(same_bits(a.list.history, b.list.history)) << label;
     EXPECT_TRUE(same_bits(a.list.skin, b.list.skin)) << label;
     EXPECT_EQ(a.list.builds, b.list.builds) << label;
   } else {

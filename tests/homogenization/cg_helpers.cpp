@@ -10,7 +10,7 @@
 #include "io/hdf5_file.hpp"
 #include "dem/io/run_file.hpp"
 #include "dem/protocol.hpp"
-#include "homogenization/cg_command.hpp"
+#include "apps/cg_command.hpp"
 
 namespace gouge::testing {
 
@@ -83,12 +83,13 @@ void add_neighbour_contacts(dem::Snapshot& s, double length, double factor, doub
 }
 
 void write_minimal_run_file(const std::filesystem::path& path, const std::vector<dem::Snapshot>& snapshots,
-                            double length, const std::string& parameters) {
+                            double length, const std::string& parameters, double density) {
   const io::Hdf5Object f = io::create_file(path);
   f.set_attribute("format", std::string("gouge-dem-run 1"));
   f.set_attribute("parameters", parameters);
   const io::Hdf5Object ts = f.create_group("timeseries");
   ts.set_attribute("cell_length", length);
+  if (density > 0) ts.set_attribute("density", density);
   ts.write("time", std::vector<double>{0.0});
   const io::Hdf5Object snaps = f.create_group("snapshots");
   for (std::size_t k = 0; k < snapshots.size(); ++k)
@@ -147,8 +148,9 @@ const SharedRun& shared_run() {
 
 std::filesystem::path fresh_directory(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("gouge_cg_" + name + "_" + (info ? std::string(info->name()) : "") + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("gouge_cg_" + name + "_" + (info ? std::string(info->name()) : "") + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -161,7 +163,7 @@ CommandResult run_cg(const std::vector<std::string>& args) {
   for (auto& s : a) argv.push_back(s.data());
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
-  const int code = homogenization::cg_main(static_cast<int>(argv.size()), argv.data());
+  const int code = apps::cg_main(static_cast<int>(argv.size()), argv.data());
   CommandResult r{code, ::testing::internal::GetCapturedStdout(), ::testing::internal::GetCapturedStderr()};
   return r;
 }

@@ -20,9 +20,10 @@ dem::Snapshot triangular_lattice(double length, double height, double radius);
 void add_neighbour_contacts(dem::Snapshot& s, double length, double factor, double normal_force,
                             double tangential_force);
 
-// A run file with the layout of docs/data-format.md holding these snapshots (no summary).
+// A run file with the layout of docs/data-format.md holding these snapshots (no summary),
+// with /timeseries@density when `density` > 0 (without: a file older than that attribute).
 void write_minimal_run_file(const std::filesystem::path& path, const std::vector<dem::Snapshot>& snapshots,
-                            double length, const std::string& parameters);
+                            double length, const std::string& parameters, double density = 0);
 
 // The shared DEM run: 400 disks, L = 40, the quick scene, shear strain 0.6, 40 snapshots
 // per unit strain. Made once per build (about 15 s), then reused.

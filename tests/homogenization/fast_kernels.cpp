@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "homogenization/kernel.hpp"
@@ -47,7 +48,8 @@ TEST(CoarseGrainKernel, NormalisedAndOfTheStatedWidth) {
       // Truncation at 3w removes 5.1 % (2D) / 2.7 % (1D) of the variance (closed form).
       const double e = std::exp(-4.5);
       EXPECT_NEAR(var2 / (w * w), 1 - 4.5 * e / (1 - e), 1e-4) << "gaussian";
-      EXPECT_NEAR(var1 / (w * w), 1 - 6 * std::exp(-4.5) / std::sqrt(2 * M_PI) / std::erf(3 / std::sqrt(2.0)), 1e-6)
+      EXPECT_NEAR(var1 / (w * w),
+                  1 - 6 * std::exp(-4.5) / std::sqrt(2 * std::numbers::pi) / std::erf(3 / std::sqrt(2.0)), 1e-6)
           << "gaussian";
     } else {
       EXPECT_NEAR(var2 / (w * w), 1.0, t == KernelType::heaviside ? 3e-3 : 1e-5) << kernel_name(t);

@@ -250,7 +250,8 @@ TEST(CoarseGrainSynthetic, PeriodicWrapIsSeamless) {
       for (std::size_t k = 0; k < sa.nodes; ++k) scale = std::max(scale, std::abs(sa(k, static_cast<Sum>(q))));
       for (int iy = 0; iy < 60; ++iy)
         for (int ix = 0; ix < 80; ++ix) {
-          const std::size_t ka = static_cast<std::size_t>(iy * 80 + ix), kb = static_cast<std::size_t>(iy * 80 + (ix + 20) % 80);
+          const std::size_t ka = static_cast<std::size_t>(iy * 80 + ix),
+                            kb = static_cast<std::size_t>(iy * 80 + (ix + 20) % 80);
           ASSERT_NEAR(sa(ka, static_cast<Sum>(q)), sb(kb, static_cast<Sum>(q)), 1e-12 * scale + 1e-300)
               << "sum " << q << " " << kernel_name(t);
         }

@@ -88,9 +88,10 @@ TEST(CoarseGrainPhysics, RelaxedPackingCarriesThePressureWithoutAntisymmetricStr
     const BulkMean sxy = bulk_mean(r, b, "stress_yx");
     const double plate = top_plate_traction_x(run().snapshots[relaxed_index()], run().cell_length);
     ASSERT_GT(syy.bins, 20);
-    std::printf("relaxed, %s: sigma_yy/p0 = %.4f (worst bin %.4f off), antisymmetric/p0 = %.2e, sigma_yx/p0 = %.2e, "
-                "top plate traction/p0 = %.2e\n",
-                kernel_name(t), syy.mean / p0, syy.worst / p0, anti.mean / p0, sxy.mean / p0, plate / p0);
+    std::printf(
+        "relaxed, %s: sigma_yy/p0 = %.4f (worst bin %.4f off), antisymmetric/p0 = %.2e, sigma_yx/p0 = %.2e, "
+        "top plate traction/p0 = %.2e\n",
+        kernel_name(t), syy.mean / p0, syy.worst / p0, anti.mean / p0, sxy.mean / p0, plate / p0);
     // Static balance: σ_yy is p0 in every bulk bin (1 %; measured 0.05 %), the mean
     // antisymmetric part vanishes (0.2 % of p0; measured 4e-4), and σ_yx is the traction
     // the plates hold. A frictional packing at rest may keep a residual shear (measured

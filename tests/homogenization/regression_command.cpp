@@ -17,8 +17,8 @@ using homogenization::field_table;
 
 TEST(CgCommand, WritesFieldsProfilesAndVtk) {
   const auto dir = fresh_directory("command");
-  const CommandResult r = run_cg({shared_run().file.string(), "--kernel", "lucy", "--grid", "80x40", "--output",
-                                  dir.string()});
+  const CommandResult r =
+      run_cg({shared_run().file.string(), "--kernel", "lucy", "--grid", "80x40", "--output", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("kernel lucy"), std::string::npos) << r.out;
 
@@ -86,8 +86,8 @@ TEST(CgCommand, WritesFieldsProfilesAndVtk) {
 #endif
 }
 
-TEST(CgCommand, PrintOptionsAndHelp) {
-  CommandResult r = run_cg({"--print-options"});
+TEST(CgCommand, PrintParametersAndHelp) {
+  CommandResult r = run_cg({"--print-parameters"});
   EXPECT_EQ(r.code, 0);
   for (const char* o : {"--kernel", "--width", "--cutoff", "--grid", "--profile-bins", "--window", "--strain-window"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;

@@ -1,0 +1,243 @@
+#include "continuum/shear_layer_parameters.hpp"
+
+#include "io/input_error.hpp"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace gouge::continuum {
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+namespace {
+// An angle entered in degrees and used as its sine (mu0 = sin phi,
+// beta = sin psi: docs/continuum.md, Eqs. (P3)-(P4)). The default is given as
+// text because asin of the stored sine does not give back "30".
+void add_angle(ParameterHandler& prm, const std::string& entry, const std::string& default_degrees, double& sine,
+               const std::string& documentation) {
+  prm.declare_entry(entry, default_degrees, Patterns::Double(0, 89), documentation);
+  prm.add_action(entry, [&sine](const std::string& degrees) { sine = std::sin(M_PI / 180.0 * std::stod(degrees)); });
+}
+
+std::string text(const double value) {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
+
+// The laws name their parameters by entry; the file puts them in a section.
+template <class Law>
+void validate_in_section(const Law& law, const std::string& section) {
+  try {
+    validate(law);
+  } catch (const io::InputError& e) {
+    throw io::InputError(e.kind(), section + "/" + e.name(), e.value(), e.allowed());
+  }
+}
+}  // namespace
+
+// Defaults come from the member initialisers (ParameterHandler::add_parameter
+// prints them with the stream's default precision of 6 digits: a default that
+// needs more would be rounded, so keep them short).
+void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Geometry");
+  prm.add_parameter("Length", length, "Layer length L along x (periodic), in units of the mean disk radius R0.",
+                    Patterns::Double(0));
+  prm.add_parameter("Height", height, "Layer height H between the plates.", Patterns::Double(0));
+  prm.add_parameter("Cells x", cells_x,
+                    "Coarse cells along x (at least 2: periodic faces of one cell are not supported).",
+                    Patterns::Integer(1, 100000));
+  prm.add_parameter("Cells y", cells_y, "Coarse cells along y.", Patterns::Integer(1, 100000));
+  prm.add_parameter("Global refinements", refinements, "Uniform refinements of the coarse mesh.",
+                    Patterns::Integer(0, 12));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Finite element");
+  prm.add_parameter("Displacement degree", displacement_degree, "Polynomial degree of the FE_Q for u_x and u_y.",
+                    Patterns::Integer(1, 5));
+  prm.add_parameter("Rotation degree", rotation_degree, "Polynomial degree of the FE_Q for the micro-rotation omega.",
+                    Patterns::Integer(1, 5));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Material");
+  prm.add_parameter("Shear modulus", elasticity.shear_modulus, "G > 0.", Patterns::Double());
+  prm.add_parameter("Poisson ratio", elasticity.poisson_ratio, "nu in (-1, 0.5).", Patterns::Double());
+  prm.add_parameter("Coupling modulus", elasticity.coupling_modulus,
+                    "Cosserat coupling modulus G_c >= 0: sigma_skew = 2 G_c (eps_skew).", Patterns::Double());
+  prm.add_parameter("Internal length", elasticity.internal_length,
+                    "l > 0; bending modulus B = 2 G l^2 (de Borst 1991).", Patterns::Double());
+  prm.leave_subsection();
+
+  prm.enter_subsection("Plasticity");
+  prm.add_parameter("Enabled", plasticity_enabled,
+                    "Cosserat Drucker-Prager plasticity on (true) or linear elasticity (false).", Patterns::Bool());
+  add_angle(prm, "Friction angle", "30", plasticity.friction_coefficient,
+            "Peak friction angle phi in degrees; mu0 = sin(phi).");
+  add_angle(prm, "Residual friction angle", "0", plasticity.residual_friction_coefficient,
+            "Floor of the friction angle under softening, degrees.");
+  prm.add_parameter("Friction hardening modulus", plasticity.friction_hardening,
+                    "h_mu = d sin(phi) / d gamma_p; negative: softening.", Patterns::Double());
+  add_angle(prm, "Dilatancy angle", "0", plasticity.dilatancy_coefficient,
+            "psi in degrees (<= phi); beta = sin(psi); non-associated when psi < phi.");
+  prm.add_parameter("Cohesion", plasticity.cohesion, "c0 >= 0 (stress units).", Patterns::Double());
+  prm.add_parameter("Residual cohesion", plasticity.residual_cohesion, "Floor of the cohesion under softening.",
+                    Patterns::Double());
+  prm.add_parameter("Cohesion hardening modulus", plasticity.cohesion_hardening,
+                    "h_c = dc/d gamma_p; negative: softening.", Patterns::Double());
+  prm.add_parameter(
+      "Invariant weight a1", plasticity.a1,
+      "Weight of s_ij s_ij in tau^2 (default 3/8, attributed to Muehlhaus & Vardoulakis 1987; see docs/continuum.md). "
+      "a1 - a2 >= 0 weighs the skew-symmetric stress; with a1 > a2 keep G_c >= G (docs: slip-mode stiffness).",
+      Patterns::Double());
+  prm.add_parameter("Invariant weight a2", plasticity.a2,
+                    "Weight of s_ij s_ji in tau^2 (default 1/8); a1 + a2 = 1/2 recovers J2 for symmetric stress; a1 = "
+                    "a2 keeps the skew-symmetric stress elastic.",
+                    Patterns::Double());
+  prm.add_parameter("Invariant weight a3", plasticity.a3,
+                    "Weight of m_i m_i / l^2 in tau^2 (default 1/4; 0: couple stresses stay elastic).",
+                    Patterns::Double());
+  prm.leave_subsection();
+
+  prm.enter_subsection("Imperfection");
+  prm.add_parameter("Amplitude", imperfection_amplitude,
+                    "Relative strength reduction a: strength factor 1 - a exp(-((y-y0)/w)^2), uniform in x.",
+                    Patterns::Double(0, 0.99));
+  prm.add_parameter("Position", imperfection_position, "y0 / H.", Patterns::Double(0, 1));
+  prm.add_parameter("Width", imperfection_width, "w / H.", Patterns::Double(0));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Loading");
+  prm.add_parameter("Normal pressure", normal_pressure, "p0 on the top plate (compressive).", Patterns::Double(0));
+  {
+    const std::string entry = "Rotation at plates";
+    prm.declare_entry(entry, rotation_fixed ? "fixed" : "free", Patterns::Selection("fixed|free"),
+                      "fixed: omega = 0 on both plates (the plate disks do not rotate); free: zero couple traction.");
+    prm.add_action(entry, [this](const std::string& value) { rotation_fixed = value == "fixed"; });
+  }
+  prm.add_parameter("Final top displacement", final_top_displacement,
+                    "Horizontal displacement of the top plate at the end of the run.", Patterns::Double());
+  prm.add_parameter("Top velocity", top_velocity,
+                    "v0 of the top plate; converts displacement increments to time (rates in fe.h5).",
+                    Patterns::Double(0));
+  prm.add_parameter("Load steps", load_steps, "Number of equal shear steps after the pressure step.",
+                    Patterns::Integer(1, 1000000));
+  prm.add_parameter("Maximum step cuts", max_cuts, "Halvings of a load step allowed after KINSOL fails.",
+                    Patterns::Integer(0, 30));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Nonlinear solver");
+  prm.add_parameter("Maximum iterations", max_newton_iterations, "KINSOL Newton iterations per load step.",
+                    Patterns::Integer(1, 10000));
+  prm.add_parameter("Relative tolerance", relative_tolerance, "||F||_inf <= rel * max(||F(guess)||_inf, ||F_p0||_inf).",
+                    Patterns::Double(0));
+  prm.add_parameter("Absolute tolerance", absolute_tolerance, "Lower bound of the residual tolerance.",
+                    Patterns::Double(0));
+  prm.add_parameter("Maximum setup calls", maximum_setup_calls, "KINSOL Jacobian reuse; 1 is true Newton.",
+                    Patterns::Integer(1, 100));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Linear solver");
+  prm.add_parameter(
+      "Type", linear_solver,
+      "direct: MUMPS; iterative: GMRES + BoomerAMG; automatic: direct below 'Direct solver maximum DoFs'.",
+      Patterns::Selection("direct|iterative|automatic"));
+  prm.add_parameter("Direct solver maximum DoFs", direct_solver_max_dofs, "Threshold of the automatic choice.",
+                    Patterns::Integer(0));
+  prm.add_parameter("Tolerance", linear_tolerance, "Relative tolerance of the iterative solver.",
+                    Patterns::Double(0, 1));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  prm.add_parameter("Directory", output_directory, "Output directory (overridden by --output).", Patterns::Anything());
+  prm.add_parameter("VTU interval", vtu_interval, "Write VTU every n converged load steps (0: never).",
+                    Patterns::Integer(0));
+  prm.add_parameter("HDF5", write_hdf5, "Write fe.h5 (profiles and plate force per load step).", Patterns::Bool());
+  prm.leave_subsection();
+}
+
+void ShearLayerParameters::declare(ParameterHandler& prm) {
+  // add_parameters() binds the entries to an object; here that object only
+  // receives what prm parses (parse() reads prm itself) and has to live as
+  // long as prm's actions: the last action owns it.
+  auto target = std::make_shared<ShearLayerParameters>();
+  target->add_parameters(prm);
+  prm.enter_subsection("Output");
+  prm.add_action("HDF5", [target](const std::string&) {});
+  prm.leave_subsection();
+}
+
+void ShearLayerParameters::parse(const ParameterHandler& prm) {
+  // The values as prm holds them (text, already checked against the
+  // patterns), read through this object's own bindings.
+  ParameterHandler bound;
+  add_parameters(bound);
+  std::ostringstream values;
+  prm.print_parameters(values, ParameterHandler::ShortPRM);
+  bound.parse_input_from_string(values.str());
+}
+
+void ShearLayerParameters::validate() const {
+  validate_in_section(elasticity, "Material");
+  if (plasticity_enabled) {
+    validate_in_section(plasticity, "Plasticity");
+    if (!(elasticity.coupling_modulus > 0.0))
+      throw io::InputError("parameter", "Material/Coupling modulus", text(elasticity.coupling_modulus),
+                           "allowed range (0, inf) when plasticity is enabled");
+  }
+  if (!rotation_fixed && !(elasticity.coupling_modulus > 0.0))
+    throw io::InputError("parameter", "Material/Coupling modulus", text(elasticity.coupling_modulus),
+                         "allowed range (0, inf) with 'Loading/Rotation at plates' = free, which otherwise leaves "
+                         "omega undetermined");
+  if (cells_x < 2)
+    throw io::InputError("parameter", "Geometry/Cells x", std::to_string(cells_x),
+                         "allowed range [2, 100000] (periodic faces of one cell are not supported)");
+  if (!(length > 0.0)) throw io::InputError("parameter", "Geometry/Length", text(length), "allowed range (0, inf)");
+  if (!(height > 0.0)) throw io::InputError("parameter", "Geometry/Height", text(height), "allowed range (0, inf)");
+}
+
+ConstitutiveLaw ShearLayerParameters::material() const {
+  return plasticity_enabled ? ConstitutiveLaw(elasticity, plasticity) : ConstitutiveLaw(elasticity);
+}
+
+double ShearLayerParameters::cell_height() const { return height / (cells_y * std::pow(2.0, refinements)); }
+
+std::vector<std::string> ShearLayerParameters::warnings() const {
+  std::vector<std::string> w;
+  // The Cosserat length must be resolved by the mesh: a Q_p cell resolves
+  // about p points per cell, we ask for a nodal spacing h/p <= l/2 (and the
+  // same for the elastic boundary-layer length 1/k of Eq. (S5)).
+  const double spacing = cell_height() / std::min(displacement_degree, rotation_degree);
+  const double lc = std::min(elasticity.internal_length, elasticity.boundary_layer_length());
+  if (spacing > 0.5 * lc) {
+    std::ostringstream os;
+    os << "mesh too coarse to resolve the internal length: nodal spacing h/p = " << spacing << " > l_c/2 = " << 0.5 * lc
+       << " (l_c = min(l, 1/k) = " << lc << "); use at least "
+       << static_cast<unsigned int>(std::ceil(2.0 * height / lc / std::min(displacement_degree, rotation_degree)))
+       << " cells across the layer";
+    w.push_back(os.str());
+  }
+  // Skew-symmetric stress in the invariant with softening: the band stays
+  // regularised only while the layer-parallel slip stiffness C_yxyx of the
+  // tangent is positive (docs/continuum.md, Eq. (P10)); its margin grows with
+  // 2 G G_c / (G + G_c). Measured in the band test: G_c = G/2 collapses onto
+  // the mesh, G_c = G does not.
+  const bool softening = plasticity.friction_hardening < 0.0 || plasticity.cohesion_hardening < 0.0;
+  if (plasticity_enabled && softening && plasticity.a1 > plasticity.a2 &&
+      elasticity.coupling_modulus < elasticity.shear_modulus) {
+    std::ostringstream os;
+    os << "skew-symmetric stress in the yield invariant (a1 - a2 = " << plasticity.a1 - plasticity.a2
+       << " > 0) with softening and coupling modulus G_c = " << elasticity.coupling_modulus
+       << " < G = " << elasticity.shear_modulus
+       << ": the shear band may collapse onto the mesh (slip-mode stiffness, docs/continuum.md); use G_c >= G";
+    w.push_back(os.str());
+  }
+  return w;
+}
+
+double ShearLayerParameters::imperfection_strength(const double y) const {
+  if (imperfection_amplitude == 0.0) return 1.0;
+  const double z = (y / height - imperfection_position) / imperfection_width;
+  return 1.0 - imperfection_amplitude * std::exp(-z * z);
+}
+}  // namespace gouge::continuum

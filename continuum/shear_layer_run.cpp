@@ -1,0 +1,227 @@
+// Load stepping with step cutting, records and checkpoints; error norms
+// against the closed-form elastic solution.
+#include "continuum/band_width.hpp"
+#include "continuum/fe_hdf5.hpp"
+#include "continuum/shear_layer_impl.hpp"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace gouge::continuum {
+using namespace dealii;
+
+namespace {
+// Rates between two converged states and the plastic increment of the step.
+void add_increments(Profiles& current, const Profiles* previous, const double dt) {
+  const std::pair<Profile, Profile> rates[] = {{Profile::displacement_x, Profile::velocity_x},
+                                               {Profile::displacement_y, Profile::velocity_y},
+                                               {Profile::rotation, Profile::spin},
+                                               {Profile::shear_strain, Profile::shear_strain_rate},
+                                               {Profile::plastic_strain, Profile::plastic_strain_rate}};
+  const std::size_t n = current.y.size();
+  for (const auto& [field, rate] : rates) {
+    std::vector<double> r(n, 0.0);
+    if (previous && dt > 0.0)
+      for (std::size_t j = 0; j < n; ++j) r[j] = (current[field][j] - (*previous)[field][j]) / dt;
+    current[rate] = std::move(r);
+  }
+  std::vector<double> inc(n, 0.0);
+  if (previous)
+    for (std::size_t j = 0; j < n; ++j)
+      inc[j] = current[Profile::plastic_strain][j] - (*previous)[Profile::plastic_strain][j];
+  current[Profile::plastic_strain_increment] = std::move(inc);
+}
+}  // namespace
+
+RunSummary ShearLayer::run(const bool write_output, const std::string& parameter_text) {
+  return run(RunOptions{write_output, false, parameter_text});
+}
+
+RunSummary ShearLayer::run(const RunOptions& options) {
+  auto& m = *impl;
+  const auto& p = m.prm;
+  const bool write_output = options.write_output;
+  Timer timer(m.comm, /*sync_lap_times=*/true);
+  RunSummary summary;
+  // Rank 0 only, and only when verbose.
+  ConditionalOStream log(std::cout, options.verbose && m.rank == 0);
+  m.records.clear();
+  m.profile_records.clear();
+  m.pvd_entries.clear();
+
+  if (write_output && m.rank == 0) std::filesystem::create_directories(p.output_directory);
+  MPI_Barrier(m.comm);
+
+  // Scale of the residual tolerance: the nodal load of p0 alone.
+  {
+    m.make_constraints(0.0, m.step_constraints);
+    Vector zero(m.owned, m.comm), F(m.owned, m.comm);
+    m.residual_at(zero, F, Response::elastoplastic);
+    m.pressure_load_norm = F.linfty_norm();
+  }
+
+  auto checkpoint = [&](const std::string& status, bool completed) {
+    if (!write_output || !p.write_hdf5) return;
+    // On every rank: the timer's sections synchronise the ranks.
+    TimerOutput::Scope phase(m.timer, "output: HDF5");
+    if (m.rank != 0) return;
+    FeFileContent c;
+    c.parameters = options.parameter_text;
+    c.status = status;
+    c.completed = completed;
+    c.length = p.length;
+    c.height = p.height;
+    c.normal_pressure = p.normal_pressure;
+    c.steps = m.records;
+    c.profiles = m.profile_records;
+    write_fe_file(p.output_directory + "/fe.h5", c);
+  };
+
+  auto record = [&](unsigned int step, double dt, unsigned int its, unsigned int cuts) {
+    Profiles prof = m.compute_profiles();
+    add_increments(prof, m.profile_records.empty() ? nullptr : &m.profile_records.back(), dt);
+    LoadStepRecord r;
+    r.step = step;
+    r.time = m.current_top_displacement / p.top_velocity;
+    r.top_displacement = m.current_top_displacement;
+    r.top_displacement_y = prof[Profile::displacement_y].back();  // nearest level to the plate
+    r.force_x = m.last_forces.x;
+    r.force_y = m.last_forces.y;
+    r.newton_iterations = its;
+    r.cuts = cuts;
+    const auto& inc = prof[Profile::plastic_strain_increment];
+    const bool plastic = *std::max_element(inc.begin(), inc.end()) > 0.0;
+    if (step > 0) r.band_width = half_maximum_width(prof.y, plastic ? inc : prof[Profile::shear_strain_rate]).width;
+    log << "  step " << r.step << "  u_top " << r.top_displacement << "  F_x " << r.force_x << "  F_y " << r.force_y
+        << "  Newton " << r.newton_iterations << "  cuts " << r.cuts << "  band " << r.band_width << std::endl;
+    m.records.push_back(r);
+    m.profile_records.push_back(std::move(prof));
+    if (write_output && p.vtu_interval > 0 && step % p.vtu_interval == 0) m.write_vtu(step, r.time);
+  };
+
+  // Step 0: the normal pressure alone.
+  unsigned int its = 0;
+  m.current_top_displacement = 0.0;
+  m.has_previous = false;
+  // From the stress-free state a cohesionless material sits on the apex of
+  // its cone, where the return map is not differentiable: the pressure step
+  // is solved elastically first and then re-solved with plasticity from that
+  // state (no iteration at all when the elastic K0 state is admissible).
+  bool pressure_ok = true;
+  if (m.material.is_plastic()) {
+    pressure_ok = m.solve_step(0.0, its, Response::elastic);
+    summary.total_newton_iterations += its;
+  }
+  // Every way out of run() reports the time and, when verbose, the phases.
+  auto finish = [&]() -> RunSummary {
+    summary.wall_time = timer.wall_time();
+    summary.phases = m.phase_times();
+    log << "shear layer: " << summary.message << "; " << summary.converged_shear_steps << " shear steps, "
+        << summary.total_newton_iterations << " Newton iterations, " << summary.total_cuts << " cuts, wall time "
+        << summary.wall_time << " s" << std::endl;
+    if (options.verbose) m.timer.print_summary();  // to m.pcout: rank 0
+    return summary;
+  };
+  if (!pressure_ok || !m.solve_step(0.0, its, Response::elastoplastic)) {
+    summary.message = "the pressure step (p0 alone, no shear) did not converge within the allowed Newton iterations";
+    checkpoint("stopped: " + summary.message, false);
+    return finish();
+  }
+  summary.total_newton_iterations += its;
+  record(0, 0.0, its, 0);
+  checkpoint("running", false);
+
+  // Step cutting: the step is nominal / 2^level. A failure raises the level
+  // (the step is retried from the last converged state); two successes lower
+  // it again. The run stops when the level would exceed 'Maximum step cuts',
+  // so the smallest step tried is nominal / 2^max_cuts.
+  const double target = p.final_top_displacement;
+  const double nominal = target / p.load_steps;
+  unsigned int n = 0, level = 0, successes = 0;
+  while (std::abs(target - m.current_top_displacement) > 1e-12 * std::abs(target)) {
+    const double step = std::ldexp(nominal, -static_cast<int>(level));
+    const double remaining = target - m.current_top_displacement;
+    const double increment = (std::abs(step) < std::abs(remaining)) ? step : remaining;
+    const double previous = m.current_top_displacement;
+    if (m.solve_step(previous + increment, its)) {
+      ++n;
+      summary.total_newton_iterations += its;
+      record(n, increment / p.top_velocity, its, level);
+      if (level > 0 && ++successes >= 2) {
+        --level;
+        successes = 0;
+      }
+      if (n % 10 == 0) checkpoint("running", false);
+    } else {
+      ++summary.total_cuts;
+      successes = 0;
+      log << "  load step from top displacement " << previous << " by " << increment << " did not converge: step cut"
+          << std::endl;
+      if (++level > p.max_cuts) {
+        std::ostringstream os;
+        os << "load step from top displacement " << previous << " by " << increment << " did not converge after "
+           << p.max_cuts << " step cuts (parameter 'Maximum step cuts'); the last converged state (top displacement "
+           << previous << ", shear step " << n << ") is written";
+        summary.message = os.str();
+        summary.converged_shear_steps = n;
+        checkpoint("stopped: " + summary.message, false);
+        return finish();
+      }
+    }
+  }
+  summary.completed = true;
+  summary.converged_shear_steps = n;
+  summary.message = "completed";
+  checkpoint("completed", true);
+  return finish();
+}
+
+namespace {
+class ExactSolution : public Function<dim> {
+ public:
+  explicit ExactSolution(const ClosedFormShearLayer& s) : Function<dim>(dim + 1), exact(s) {}
+  double value(const Point<dim>& p, const unsigned int c) const override {
+    return c == 0 ? exact.displacement_x(p[1]) : c == 1 ? exact.displacement_y(p[1]) : exact.rotation(p[1]);
+  }
+  Tensor<1, dim> gradient(const Point<dim>& p, const unsigned int c) const override {
+    Tensor<1, dim> g;
+    g[1] = c == 0   ? exact.displacement_x_derivative(p[1])
+           : c == 1 ? exact.displacement_y_derivative(p[1])
+                    : exact.rotation_derivative(p[1]);
+    return g;
+  }
+
+ private:
+  const ClosedFormShearLayer& exact;
+};
+}  // namespace
+
+ErrorNorms ShearLayer::errors(const ClosedFormShearLayer& exact) const {
+  auto& m = *impl;
+  const ExactSolution f(exact);
+  const QGauss<dim> q(std::max(m.prm.displacement_degree, m.prm.rotation_degree) + 3);
+  const Functions::ConstantFunction<dim> dummy(0.0, dim + 1);
+  const ComponentSelectFunction<dim> u_mask(std::make_pair(0u, 2u), dim + 1), w_mask(dim, dim + 1);
+  dealii::Vector<float> cell_errors(m.triangulation.n_active_cells());
+  auto norm = [&](const ComponentSelectFunction<dim>& mask, VectorTools::NormType type) {
+    VectorTools::integrate_difference(m.dof_handler, m.ghosted, f, cell_errors, q, type, &mask);
+    return VectorTools::compute_global_error(m.triangulation, cell_errors, type);
+  };
+  ErrorNorms e;
+  e.l2_displacement = norm(u_mask, VectorTools::L2_norm);
+  e.h1_displacement = norm(u_mask, VectorTools::H1_seminorm);
+  e.l2_rotation = norm(w_mask, VectorTools::L2_norm);
+  e.h1_rotation = norm(w_mask, VectorTools::H1_seminorm);
+  return e;
+}
+}  // namespace gouge::continuum

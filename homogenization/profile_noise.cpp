@@ -1,0 +1,137 @@
+#include "profile_noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace gouge::homogenization {
+
+double integrated_correlation_time(const std::vector<double>& series) {
+  const std::size_t n = series.size();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (n < 3) return nan;
+  double mean = 0;
+  for (double v : series) mean += v;
+  mean /= static_cast<double>(n);
+  double c0 = 0;
+  for (double v : series) c0 += (v - mean) * (v - mean);
+  if (!(c0 > 0)) return nan;
+  // Sokal's window: sum the autocorrelation up to the smallest lag M with M >= 5 τ(M),
+  // beyond which the estimate of ρ is mostly noise.
+  constexpr double window_factor = 5;
+  double tau = 1;
+  for (std::size_t lag = 1; lag <= n / 2; ++lag) {
+    double c = 0;
+    for (std::size_t k = 0; k + lag < n; ++k) c += (series[k] - mean) * (series[k + lag] - mean);
+    tau += 2 * c / c0;
+    if (static_cast<double>(lag) >= window_factor * tau) break;
+  }
+  return tau;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t replicates, std::uint64_t seed,
+                           std::size_t block_length) {
+  const std::size_t n = sums.size();
+  if (n < 2) throw std::invalid_argument("profile_noise: needs at least 2 snapshots");
+  if (replicates < 2) throw std::invalid_argument("profile_noise: needs at least 2 replicates");
+  const std::size_t bins = sums.front().nodes;
+  ProfileNoise out;
+  out.snapshots = n;
+  out.replicates = replicates;
+  out.seed = seed;
+
+  // Correlation times from each bin's series of per-snapshot fields.
+  std::vector<Fields> per_snapshot;
+  per_snapshot.reserve(n);
+  for (const FieldSums& s : sums) per_snapshot.push_back(derive_fields(s, true));
+  for (std::size_t f = 0; f < field_count; ++f) {
+    std::vector<double> taus;
+    for (std::size_t b = 0; b < bins; ++b) {
+      std::vector<double> series(n);
+      bool defined = true;
+      for (std::size_t k = 0; k < n && defined; ++k) {
+        series[k] = per_snapshot[k][f][b];
+        defined = std::isfinite(series[k]);
+      }
+      if (!defined) continue;
+      const double tau = integrated_correlation_time(series);
+      if (std::isfinite(tau)) taus.push_back(tau);
+    }
+    out.correlation_time[f] = median(taus);
+  }
+  // Each field gets blocks of ⌈2 τ⌉ of its own: a slowly drifting field (the solid
+  // fraction of a compacting layer) must not force long blocks, hence few, on the others.
+  const std::size_t longest = std::max<std::size_t>(1, n / 2);
+  for (std::size_t f = 0; f < field_count; ++f) {
+    const double tau = out.correlation_time[f];
+    const std::size_t own =
+        block_length > 0 ? block_length : static_cast<std::size_t>(std::ceil(2 * (std::isfinite(tau) ? tau : 1.0)));
+    out.block_length[f] = std::clamp<std::size_t>(own, 1, longest);
+  }
+
+  // Deviations are summed from the window's own mean, which keeps the variance free of
+  // cancellation where a field's error is tiny against its value (the density).
+  const double weight = 1.0 / static_cast<double>(n);
+  FieldSums all(bins);
+  for (const FieldSums& s : sums) all.add(s, weight);
+  const Fields reference = derive_fields(all, true);
+  for (std::size_t f = 0; f < field_count; ++f)
+    out.standard_error[f].assign(bins, std::numeric_limits<double>::quiet_NaN());
+
+  // One moving-block bootstrap per block length in use: ⌈n/b⌉ blocks per replicate,
+  // the last one cut to n snapshots; the same seed for each, so results do not depend
+  // on which fields share a length.
+  std::vector<std::size_t> lengths(out.block_length.begin(), out.block_length.end());
+  std::sort(lengths.begin(), lengths.end());
+  lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
+  FieldSums replicate(bins);
+  for (const std::size_t length : lengths) {
+    std::mt19937_64 random(seed);
+    std::uniform_int_distribution<std::size_t> start(0, n - length);
+    std::vector<std::vector<double>> sum(field_count, std::vector<double>(bins, 0.0)), square = sum;
+    std::vector<std::vector<std::size_t>> count(field_count, std::vector<std::size_t>(bins, 0));
+    for (std::size_t r = 0; r < replicates; ++r) {
+      std::fill(replicate.value.begin(), replicate.value.end(), 0.0);
+      replicate.sliding_velocity_known = true;  // add() keeps it only if every snapshot knows it
+      for (std::size_t taken = 0; taken < n;) {
+        const std::size_t first = start(random);
+        for (std::size_t k = first; k < first + length && taken < n; ++k, ++taken) replicate.add(sums[k], weight);
+      }
+      const Fields fields = derive_fields(replicate, true);
+      for (std::size_t f = 0; f < field_count; ++f) {
+        if (out.block_length[f] != length) continue;
+        for (std::size_t b = 0; b < bins; ++b)
+          if (std::isfinite(fields[f][b])) {
+            const double d = fields[f][b] - (std::isfinite(reference[f][b]) ? reference[f][b] : 0.0);
+            sum[f][b] += d;
+            square[f][b] += d * d;
+            ++count[f][b];
+          }
+      }
+    }
+    for (std::size_t f = 0; f < field_count; ++f) {
+      if (out.block_length[f] != length) continue;
+      for (std::size_t b = 0; b < bins; ++b) {
+        if (count[f][b] < 2) continue;
+        const double m = static_cast<double>(count[f][b]), mean = sum[f][b] / m;
+        out.standard_error[f][b] = std::sqrt(std::max(0.0, (square[f][b] / m - mean * mean) * m / (m - 1)));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace gouge::homogenization

@@ -1,0 +1,92 @@
+// The one-dimensional column (continuum/cosserat_column.hpp) against the 2D deal.II
+// model on the same layer: the column is the exact reduction of the x-periodic layer,
+// so with the same element, mesh in y and load steps it must give the same solution up
+// to round-off and the Newton tolerance. The calibration asks for 1e-6 relative in the
+// elastic case and 1e-3 in the softening elastoplastic band of
+// examples/shear_layer_fe_small.prm; measured 3e-13 and 2e-10, asserted 1e-10 and 1e-7.
+#include "continuum/cosserat_column.hpp"
+#include "continuum/shear_layer.hpp"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace gouge::continuum;
+
+namespace {
+ColumnSettings column_of(const ShearLayerParameters& p) {
+  ColumnSettings c;
+  c.height = p.height;
+  c.cells = p.cells_y * (1u << p.refinements);
+  c.displacement_degree = p.displacement_degree;
+  c.rotation_degree = p.rotation_degree;
+  c.normal_pressure = p.normal_pressure;
+  c.rotation_fixed = p.rotation_fixed;
+  c.strength = [p](double y) { return p.imperfection_strength(y); };
+  c.max_newton_iterations = p.max_newton_iterations;
+  c.relative_tolerance = p.relative_tolerance;
+  c.absolute_tolerance = p.absolute_tolerance;
+  return c;
+}
+
+// max |a - b| / max |b| over the profile.
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, m = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    d = std::max(d, std::abs(a[i] - b[i]));
+    m = std::max(m, std::abs(b[i]));
+  }
+  return m > 0 ? d / m : d;
+}
+
+// Runs the column through the 2D run's converged top displacements (the same steps,
+// cuts included) and compares every step's plate forces and the last profiles.
+void expect_column_equals_layer(const ShearLayerParameters& p, double tolerance) {
+  ShearLayer layer(p, MPI_COMM_WORLD);
+  const RunSummary s = layer.run(RunOptions{});
+  ASSERT_TRUE(s.completed) << s.message;
+  CosseratColumn column(p.material(), column_of(p));
+  unsigned int its = 0;
+  if (p.material().is_plastic()) {
+    ASSERT_TRUE(column.solve_step(0.0, Response::elastic, its));
+  }
+  const auto& history = layer.history();
+  for (const LoadStepRecord& r : history) {
+    ASSERT_TRUE(column.solve_step(r.top_displacement, Response::elastoplastic, its)) << "step " << r.step;
+    const double scale = std::max(std::abs(r.force_x), 1e-3 * std::abs(r.force_y));
+    EXPECT_NEAR(column.force_x() * p.length, r.force_x, tolerance * scale) << "step " << r.step;
+    EXPECT_NEAR(column.force_y() * p.length, r.force_y, tolerance * std::abs(r.force_y)) << "step " << r.step;
+  }
+  const Profiles a = column.profiles(), b = layer.profiles();
+  ASSERT_EQ(a.y.size(), b.y.size());
+  for (std::size_t k = 0; k < a.y.size(); ++k) ASSERT_NEAR(a.y[k], b.y[k], 1e-12 * p.height);
+  for (const Profile f : {Profile::displacement_x, Profile::displacement_y, Profile::rotation, Profile::shear_strain,
+                          Profile::stress_xy, Profile::stress_yy, Profile::couple_stress, Profile::plastic_strain})
+    EXPECT_LE(relative_difference(a[f], b[f]), tolerance) << profile_table[profile_index(f)].name;
+}
+}  // namespace
+
+TEST(CosseratColumn, EqualsTheTwoDimensionalModelElastically) {
+  ShearLayerParameters p;
+  p.cells_x = 2;
+  p.cells_y = 16;
+  p.load_steps = 2;
+  p.final_top_displacement = 0.01;
+  p.plasticity_enabled = false;
+  expect_column_equals_layer(p, 1e-10);  // measured 3e-13
+}
+
+TEST(CosseratColumn, EqualsTheTwoDimensionalModelThroughASofteningBand) {
+  const std::string source = GOUGE_SOURCE_DIR;
+  dealii::ParameterHandler prm;
+  ShearLayerParameters::declare(prm);
+  prm.parse_input(source + "/examples/shear_layer_fe_small.prm");
+  ShearLayerParameters p;
+  p.parse(prm);
+  p.cells_x = 2;                        // the fields do not depend on x: two cells hold them
+  expect_column_equals_layer(p, 1e-7);  // measured 2e-10 (the Newton tolerance is 1e-9)
+}

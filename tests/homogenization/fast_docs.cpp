@@ -1,0 +1,39 @@
+// The field table of docs/homogenization.md is the one generated from field_table.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "homogenization/fields.hpp"
+
+namespace gouge::testing {
+namespace {
+
+TEST(CgDocs, FieldTableIsCurrent) {
+  const char* source = std::getenv("GOUGE_SOURCE_DIR");
+  ASSERT_NE(source, nullptr) << "CTest sets GOUGE_SOURCE_DIR";
+  std::ifstream in(std::string(source) + "/docs/homogenization.md");
+  ASSERT_TRUE(in) << "cannot read docs/homogenization.md";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::string begin_marker = "<!-- field table:", end_marker = "<!-- end of field table -->";
+  const auto begin = doc.find(begin_marker), end = doc.find(end_marker);
+  ASSERT_NE(begin, std::string::npos) << "the field table's opening marker is missing";
+  ASSERT_NE(end, std::string::npos) << "the field table's closing marker is missing";
+  const auto table_start = doc.find('\n', begin) + 1;
+  EXPECT_EQ(doc.substr(table_start, end - table_start), homogenization::field_table_markdown())
+      << "regenerate the table between the markers of docs/homogenization.md from field_table "
+         "(homogenization::field_table_markdown(), e.g. print it from a test)";
+}
+
+TEST(CgFields, NamesAreTheEnumeratorsInOrder) {
+  using homogenization::Field;
+  EXPECT_EQ(homogenization::field_name(Field::solid_fraction), "solid_fraction");
+  EXPECT_EQ(homogenization::field_name(Field::temperature_rotational), "temperature_rotational");
+  EXPECT_EQ(homogenization::field_index("cosserat_rotation"), static_cast<std::size_t>(Field::cosserat_rotation));
+  EXPECT_EQ(homogenization::field_index("no_such_field"), homogenization::field_count);
+}
+
+}  // namespace
+}  // namespace gouge::testing
