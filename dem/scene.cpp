@@ -64,15 +64,26 @@ void SceneParameters::validate() const {
                "disks (accurate runs use about 1/40 of a contact duration)";
     fail("Time step", integration.time_step, allowed.str());
   }
-  // The rolling spring of two of the smallest disks is an oscillator of k_r = β kt (r/2)²
-  // against I_r = ¾ m r² (rolling_resistance_law.hpp): ω² = β kt / (3 m_min).
+  // The rolling moment turns the spins alone (inertia I = ½ m r², not the ¾ m r² of a
+  // disk rolling on its contact), a disk carries several rolling springs, and the damper
+  // is explicit. Bound: a smallest disk, k_r <= β kt r² (R_r < r), z = 6 springs, its
+  // neighbours counter-rotating or fixed: ω² <= 2 z β kt / m_min; explicit damping of
+  // ratio ζ lowers velocity Verlet's limit dt < 2/ω by sqrt(1 + ζ²) - ζ, with ζ up to
+  // √3 η_r (the damper is sized for ¾ m r² in rolling_resistance_law.hpp). Measured on
+  // the 400-disk quick scene at dt = 0.05, η_r = 0.3: β = 300 closes the energy audit
+  // (-9e-5), β = 1000 does not (-29 × the plate work); this bound is 386.
   if (rolling.friction > 0) {
     const double dt = integration.time_step;
-    const double beta_limit = 12 * m_min / (law.tangential_stiffness * dt * dt);  // dt < 2/ω
+    constexpr double springs_per_disk = 6;
+    const double zeta = std::sqrt(3.0) * rolling.damping_ratio;
+    const double damping_factor = std::sqrt(1 + zeta * zeta) - zeta;
+    const double beta_limit = 4 * damping_factor * damping_factor * m_min /
+                              (2 * springs_per_disk * law.tangential_stiffness * dt * dt);  // dt < 2/ω
     if (!(rolling.stiffness_factor < beta_limit)) {
       std::ostringstream allowed;
       allowed << "must be below " << beta_limit << " for 'Time step' = " << integration.time_step
-              << ": beyond, velocity Verlet is unstable for the rolling spring of two of the smallest disks";
+              << " and 'Rolling damping ratio' = " << rolling.damping_ratio
+              << ": beyond, velocity Verlet is unstable for the rolling springs of the smallest disks";
       fail("Rolling stiffness", rolling.stiffness_factor, allowed.str());
     }
   }

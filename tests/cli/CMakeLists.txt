@@ -3,7 +3,7 @@ gouge_add_test(NAME cli_fast_tests LABELS fast
   SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp cli_helpers.cpp
   LIBS gouge_cli_dem gouge_cli_cg gouge_command_line)
 gouge_add_test(NAME cli_resume_tests LABELS regression
-  SOURCES regression_resume.cpp regression_paper_scene.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)
+  SOURCES regression_resume.cpp regression_paper_scene.cpp regression_rolling_resistance.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)
 # The quick scene runs once for all its checks.
 gouge_add_test(NAME cli_quick_scene_test WHOLE LABELS regression
   SOURCES regression_quick_scene.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)

@@ -94,4 +94,25 @@ TEST(SceneValidation, TimeStepBeyondTheVerletLimit) {
   EXPECT_NO_THROW(s.validate());
 }
 
+TEST(SceneValidation, RollingStiffnessBeyondTheSpinOscillatorLimit) {
+  // docs/physics.md, "Rolling resistance": β < 4 (√(1+ζ²) − ζ)² m_min / (2 z kt dt²),
+  // z = 6, ζ = √3 η_r; 386 for the defaults (kt = 0.1, dt = 0.05, η_r = 0.3), where the
+  // quick scene measured β = 300 stable and β = 1000 not.
+  const double m_min = std::numbers::pi * 0.25, zeta = std::sqrt(3.0) * 0.3;
+  const double factor = std::sqrt(1 + zeta * zeta) - zeta;
+  const double limit = 4 * factor * factor * m_min / (2 * 6 * 0.1 * 0.05 * 0.05);
+  EXPECT_NEAR(limit, 386.3, 0.1);
+  std::ostringstream text;
+  text << limit;
+  const auto rolling = [](SceneParameters& s, double beta) {
+    s.material.rolling.friction = 10;
+    s.material.rolling.stiffness_factor = beta;
+  };
+  expect_error([&](auto& s) { rolling(s, 1000); }, "Rolling stiffness", 1000, text.str());
+  expect_error([&](auto& s) { rolling(s, limit * 1.01); }, "Rolling stiffness", limit * 1.01, text.str());
+  SceneParameters s;
+  rolling(s, 300);
+  EXPECT_NO_THROW(s.validate());
+}
+
 }  // namespace
