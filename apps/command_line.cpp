@@ -66,7 +66,7 @@ void parse_arguments(CommandLine& c, int argc, char** argv) {
       continue;
     }
     if (c.positional.empty()) throw io::InputError("unexpected argument '" + a + "'");
-    if (!c.many_positionals && !c.positionals.empty())
+    if (!c.positionals.empty())
       throw io::InputError("more than one " + c.positional + " given ('" + c.positionals.front() + "', '" + a + "')");
     c.positionals.push_back(a);
   }

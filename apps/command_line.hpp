@@ -44,7 +44,6 @@ struct CommandLine {
   std::string description;            // a paragraph after the usage lines
   std::vector<Option> options;
   std::string positional;                // "SCENE.prm"; empty: none accepted
-  bool many_positionals = false;         // more than one positional argument accepted
   std::vector<std::string> positionals;  // filled by parse_arguments
   bool help = false;                     // --help / -h was given
   std::string text;                      // the whole command line, for the record

@@ -1,5 +1,7 @@
 #include "band_width.hpp"
 
+#include "continuum/band_width.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -182,11 +184,10 @@ BandWidths measure_band_widths(const VelocityProfile& profile) {
     const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? n - 1 : i + 1;
     rate[i] = sign * (d.u[b] - d.u[a]) / (d.y[b] - d.y[a]);
   }
-  const std::size_t peak = static_cast<std::size_t>(std::max_element(rate.begin(), rate.end()) - rate.begin());
-  const double rate_max = rate[peak];
-  const double below = crossing(d.y, rate, 0.5 * rate_max, static_cast<std::ptrdiff_t>(peak), -1);
-  const double above = crossing(d.y, rate, 0.5 * rate_max, static_cast<std::ptrdiff_t>(peak), +1);
-  out.fwhm = std::isfinite(below) && std::isfinite(above) ? above - below : nan;
+  // The FE model's own measure (continuum/band_width.hpp), so both stages use one FWHM.
+  const continuum::BandWidth half = continuum::half_maximum_width(d.y, rate);
+  const double rate_max = half.peak;
+  out.fwhm = half.touches_boundary || !(half.width > 0) ? nan : half.width;
   out.integral = rate_max > 0 ? std::abs(jump) / rate_max : nan;
   std::vector<double> normalised(n);
   for (std::size_t i = 0; i < n; ++i) normalised[i] = jump != 0 ? (d.u[i] - d.u.front()) / jump : nan;

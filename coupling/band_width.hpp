@@ -8,7 +8,8 @@
 // reference band, a Gaussian strain-rate γ̇(y) ∝ exp(−(y − y_c)²/2s²) (velocity an erf):
 //   erf fit         w = 2√(2 ln 2) s ≈ 2.355 s, from a weighted least-squares fit of
 //                   u = u0 + A erf((y − y_c)/(√2 s)) (variable projection: u0, A linear)
-//   fwhm            full width at half maximum of γ̇ = du/dy          (= 2.355 s)
+//   fwhm            full width at half maximum of γ̇ = du/dy above its minimum, the FE
+//                   model's measure (continuum::half_maximum_width)   (= 2.355 s)
 //   interquantile   y_90 − y_10 of ũ = (u − u_bottom)/(u_top − u_bottom)  (= 2.563 s)
 //   integral        ΔU / γ̇_max, ΔU the velocity jump across the profile (= 2.507 s)
 // so for a Gaussian band they differ by the stated factors and for any other shape by

@@ -115,7 +115,7 @@ inline PairStep pair_step(const Law& law, const PairGeometry& g, const StateView
   constexpr std::size_t H = Law::history_size;
   const ContactPair c = contact_pair(g, s, effective_mass, i, j);
   const std::array<double, H> previous = load_history<H, History>(history);
-  std::array<double, H> updated = load_history<H, History>(history);
+  std::array<double, H> updated = previous;  // advanced by the law
   const ContactResponse f = law.evaluate(c, dt, std::span<double, H>(updated));
   if constexpr (History) store_history(history, updated, g.touching);
   // An open pair has no force; its history is reset, and the little elastic energy its

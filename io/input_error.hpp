@@ -30,7 +30,6 @@ class InputError : public std::runtime_error {
   const std::string& name() const { return name_; }    // 'Section/Entry', or an option field
   const std::string& value() const { return value_; }  // as given
   const std::string& allowed() const { return allowed_; }
-  bool names_input() const { return !name_.empty(); }
 
   static std::string describe(const std::string& kind, const std::string& name, const std::string& value,
                               const std::string& allowed) {

@@ -38,14 +38,6 @@ void ParameterBinder::operator()(const std::string& name, int& value, const deal
     value = static_cast<int>(prm_.get_integer(name));
 }
 
-void ParameterBinder::operator()(const std::string& name, unsigned int& value,
-                                 const dealii::Patterns::PatternBase& pattern, const std::string& doc) {
-  if (mode_ == Mode::declare)
-    declare(name, std::to_string(value), pattern, doc);
-  else
-    value = static_cast<unsigned int>(prm_.get_integer(name));
-}
-
 void ParameterBinder::operator()(const std::string& name, std::uint64_t& value,
                                  const dealii::Patterns::PatternBase& pattern, const std::string& doc) {
   if (mode_ == Mode::declare)
@@ -60,14 +52,6 @@ void ParameterBinder::operator()(const std::string& name, bool& value, const dea
     declare(name, value ? "true" : "false", pattern, doc);
   else
     value = prm_.get_bool(name);
-}
-
-void ParameterBinder::operator()(const std::string& name, std::string& value,
-                                 const dealii::Patterns::PatternBase& pattern, const std::string& doc) {
-  if (mode_ == Mode::declare)
-    declare(name, value, pattern, doc);
-  else
-    value = prm_.get(name);
 }
 
 }  // namespace gouge::io

@@ -34,16 +34,10 @@ class ParameterBinder {
                   const std::string& doc);
   void operator()(const std::string& name, int& value, const dealii::Patterns::PatternBase& pattern,
                   const std::string& doc);
-  void operator()(const std::string& name, unsigned int& value, const dealii::Patterns::PatternBase& pattern,
-                  const std::string& doc);
   void operator()(const std::string& name, std::uint64_t& value, const dealii::Patterns::PatternBase& pattern,
                   const std::string& doc);
   void operator()(const std::string& name, bool& value, const dealii::Patterns::PatternBase& pattern,
                   const std::string& doc);
-  void operator()(const std::string& name, std::string& value, const dealii::Patterns::PatternBase& pattern,
-                  const std::string& doc);
-
-  Mode mode() const { return mode_; }
 
   // The shortest text that reads back as the same double ("1e-04", "0.1", "2000").
   static std::string text(double value);

@@ -6,6 +6,7 @@
 // examples/shear_layer_fe_small.prm; measured 3e-13 and 2e-10, asserted 1e-10 and 1e-7.
 #include "continuum/cosserat_column.hpp"
 #include "continuum/shear_layer.hpp"
+#include "example_scene.hpp"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -81,12 +82,7 @@ TEST(CosseratColumn, EqualsTheTwoDimensionalModelElastically) {
 }
 
 TEST(CosseratColumn, EqualsTheTwoDimensionalModelThroughASofteningBand) {
-  const std::string source = GOUGE_SOURCE_DIR;
-  dealii::ParameterHandler prm;
-  ShearLayerParameters::declare(prm);
-  prm.parse_input(source + "/examples/shear_layer_fe_small.prm");
-  ShearLayerParameters p;
-  p.parse(prm);
+  ShearLayerParameters p = example_parameters("shear_layer_fe_small.prm");
   p.cells_x = 2;                        // the fields do not depend on x: two cells hold them
   expect_column_equals_layer(p, 1e-7);  // measured 2e-10 (the Newton tolerance is 1e-9)
 }

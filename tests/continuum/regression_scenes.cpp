@@ -4,6 +4,7 @@
 // 2026-12-13; relative tolerance 1e-6, the Newton tolerance being 1e-9), plus
 // the equilibrium check F_y = -p0 L that needs no reference.
 #include "continuum/shear_layer.hpp"
+#include "example_scene.hpp"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -19,12 +20,7 @@
 using namespace gouge::continuum;
 
 TEST(Regression, ShearLayerFeSmall) {
-  const std::string source = GOUGE_SOURCE_DIR;
-  dealii::ParameterHandler prm;
-  ShearLayerParameters::declare(prm);
-  prm.parse_input(source + "/examples/shear_layer_fe_small.prm");
-  ShearLayerParameters p;
-  p.parse(prm);
+  ShearLayerParameters p = example_parameters("shear_layer_fe_small.prm");
   ShearLayer layer(p, MPI_COMM_WORLD);
   RunOptions options;
   options.verbose = true;  // the steps and the table of phases in the test log
@@ -46,7 +42,7 @@ TEST(Regression, ShearLayerFeSmall) {
                                          {"mid_plastic_strain", prof.get("plastic_strain")[mid]}};
   for (const auto& r : h) EXPECT_NEAR(r.force_y, -p.normal_pressure * p.length, 1e-12);
 
-  std::ifstream ref(source + "/tests/continuum/reference/shear_layer_fe_small.txt");
+  std::ifstream ref(std::string(GOUGE_SOURCE_DIR) + "/tests/continuum/reference/shear_layer_fe_small.txt");
   ASSERT_TRUE(ref.good());
   std::string name;
   double expected;
@@ -62,11 +58,7 @@ TEST(Regression, ShearLayerFeSmall) {
 }
 
 TEST(Regression, PhaseTimesCountWhatTheRunDid) {
-  const std::string source = GOUGE_SOURCE_DIR;
-  dealii::ParameterHandler prm;
-  ShearLayerParameters p;
-  p.add_parameters(prm);
-  prm.parse_input(source + "/examples/shear_layer_fe_small.prm");
+  ShearLayerParameters p = example_parameters("shear_layer_fe_small.prm");
   p.load_steps = 4;  // a short run: only the counts matter here
   p.final_top_displacement = 0.06;
   ShearLayer layer(p, MPI_COMM_WORLD);
