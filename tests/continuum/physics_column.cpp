@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 using namespace gouge::continuum;
 
@@ -65,9 +66,14 @@ void expect_column_equals_layer(const ShearLayerParameters& p, double tolerance)
   const Profiles a = column.profiles(), b = layer.profiles();
   ASSERT_EQ(a.y.size(), b.y.size());
   for (std::size_t k = 0; k < a.y.size(); ++k) ASSERT_NEAR(a.y[k], b.y[k], 1e-12 * p.height);
+  double largest = 0;
   for (const Profile f : {Profile::displacement_x, Profile::displacement_y, Profile::rotation, Profile::shear_strain,
-                          Profile::stress_xy, Profile::stress_yy, Profile::couple_stress, Profile::plastic_strain})
+                          Profile::stress_xy, Profile::stress_yy, Profile::couple_stress, Profile::plastic_strain}) {
     EXPECT_LE(relative_difference(a[f], b[f]), tolerance) << profile_table[profile_index(f)].name;
+    largest = std::max(largest, relative_difference(a[f], b[f]));
+  }
+  std::printf("column against the 2D model: largest relative difference of a profile %.2e over %zu steps\n", largest,
+              history.size());
 }
 }  // namespace
 
