@@ -123,7 +123,9 @@ class DemRun {
         std::int64_t chunk = 1000;
         if (options_.stop_after >= 0) chunk = std::min<std::int64_t>(chunk, options_.stop_after - steps_done);
         if (chunk <= 0) break;
+        const dem::Stage stage_before = run.stage();
         steps_done += run.advance(chunk);
+        if (stage_before == dem::Stage::probe && run.stage() != dem::Stage::probe) print_probe(run);
         write_pending_snapshots(run);
         for (const std::string& w : run.warnings) std::printf("gouge dem: warning: %s\n", w.c_str());
         run.warnings.clear();
@@ -211,6 +213,9 @@ class DemRun {
       case dem::Stage::relaxation:
         remaining_time = sc.protocol.relaxation_max_time - in_stage;
         break;
+      case dem::Stage::probe:
+        remaining_time = (1 - run.stage_progress()) * dem::probe_phases * dem::probe_phase_time(sc);
+        break;
       case dem::Stage::shear:
         remaining_time = (sc.protocol.shear_strain - s.shear_strain) * run.cell().state().walls.gap() /
                          (2 * sc.loading.shear_velocity);
@@ -226,10 +231,29 @@ class DemRun {
     std::fflush(stdout);
   }
 
+  // The elastic probe's result, when its stage has ended (docs/physics.md, "Elastic probe").
+  static void print_probe(const dem::Protocol& run) {
+    const dem::ProbeResult& r = run.state().probe;
+    if (!r.measured) return;
+    std::printf(
+        "gouge dem: elastic probe (gamma_p %.3g, delta %.3g, gap %.4g): G = %.5g +- %.2g, M = %.5g +- %.2g, "
+        "nu = %.4f +- %.2g, hysteresis %.3g, void ratio change %.2e, coordination change %.2e\n",
+        r.shear_strain, r.pressure_step, r.gap, r.shear_modulus, r.shear_modulus_err, r.constrained_modulus,
+        r.constrained_modulus_err, r.poisson_ratio, r.poisson_ratio_err, r.hysteresis, r.void_ratio_change,
+        r.coordination_change);
+    std::fflush(stdout);
+  }
+
   void report(const dem::Protocol& run) {
     const io::RunSummary sum = io::summarize(run, "finished");
     const auto& cs = sum.critical;
     std::printf("gouge dem: finished after %lld steps\n", static_cast<long long>(sum.steps));
+    if (run.state().probe.measured) {
+      const dem::ProbeResult& r = run.state().probe;
+      std::printf("  elastic probe: G = %.5g +- %.2g, M = %.5g +- %.2g, nu = %.4f +- %.2g\n", r.shear_modulus,
+                  r.shear_modulus_err, r.constrained_modulus, r.constrained_modulus_err, r.poisson_ratio,
+                  r.poisson_ratio_err);
+    }
     if (cs.samples > 0) {
       std::printf("  critical state from shear strain %.3f (%zu samples)\n", cs.start_strain, cs.samples);
       std::printf("  mu_s = %.4f +- %.4f\n  mu_h = %.4f +- %.4f\n", cs.mu_s.mean, cs.mu_s.error, cs.mu_h.mean,
@@ -256,9 +280,10 @@ CommandLine command_line(Options& o, std::vector<std::string>& overrides) {
   c.synopsis = {"SCENE.prm [--output DIR] [--resume] [--set 'Section/Entry=value']...",
                 "           [--stop-after-steps N] [--threads T]", "--print-parameters"};
   c.description =
-      "Runs the shear-cell protocol of SCENE.prm (compression, relaxation, shear) and writes\n"
-      "DIR/run.h5 (time series, summary, snapshots), DIR/checkpoint.h5, DIR/used_parameters.prm\n"
-      "and, with VTK output on, DIR/snapshots.pvd over DIR/vtk/*.vtp.";
+      "Runs the shear-cell protocol of SCENE.prm (compression, relaxation, the optional elastic\n"
+      "probe, shear) and writes DIR/run.h5 (time series, summary, snapshots, probe),\n"
+      "DIR/checkpoint.h5, DIR/used_parameters.prm and, with VTK output on, DIR/snapshots.pvd\n"
+      "over DIR/vtk/*.vtp.";
   c.positional = "scene file";
   c.options = {
       {"--output", "DIR", "output folder (default: output)", [&o](const std::string& v) { o.output = v; }},

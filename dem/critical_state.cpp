@@ -73,7 +73,8 @@ std::size_t mser_truncation(const std::vector<double>& x) {
 CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   CriticalState cs;
   std::size_t first = 0;
-  while (first < series.size() && series[first].stage < 2) ++first;
+  // The shear rows follow the preparation's (0, 1) and the elastic probe's (4).
+  while (first < series.size() && series[first].stage != 2) ++first;
   if (series.size() - first < 20) return cs;
 
   std::vector<double> mu;

@@ -39,7 +39,7 @@ struct CriticalState {
   double plate_work = 0;
 };
 
-// Over the shear-stage rows of `series` (stage == 2). Returns samples == 0 when the
+// Over the shear-stage rows of `series` (stage == 2, after any others). Returns samples == 0 when the
 // shear stage has fewer than 20 samples.
 CriticalState critical_state(const TimeSeries& series, double shear_velocity);
 

@@ -19,8 +19,51 @@ const char* stage_name(Stage s) {
       return "shear";
     case Stage::finished:
       return "finished";
+    case Stage::probe:
+      return "probe";
   }
   return "?";
+}
+
+ProbeResult probe_result(const std::array<ProbeHold, probe_hold_count>& holds, double shear_strain,
+                         double pressure_step, double pressure) {
+  const ProbeHold &reference = holds[0], &sheared = holds[1], &reversed = holds[2], &loaded = holds[3],
+                  &restored = holds[4];
+  ProbeResult r;
+  r.measured = true;
+  r.shear_strain = shear_strain;
+  r.pressure_step = pressure_step;
+  r.pressure = pressure;
+  r.gap = reference.gap.mean;
+  auto squared = [](double x) { return x * x; };
+  // τ = G γ (engineering shear strain γ = Δx / h). The mean of the holds before and
+  // after the shear is the reference, so a slow drift of the packing cancels to first order.
+  const double stress_ref = 0.5 * (reference.stress.mean + reversed.stress.mean);
+  const double stress_step = sheared.stress.mean - stress_ref;
+  r.shear_modulus = stress_step / shear_strain;
+  r.shear_modulus_err = std::sqrt(squared(sheared.stress.error) +
+                                  0.25 * (squared(reference.stress.error) + squared(reversed.stress.error))) /
+                        shear_strain;
+  r.hysteresis = stress_step != 0 ? std::abs(reversed.stress.mean - reference.stress.mean) / std::abs(stress_step) : 0;
+  // Δσ_yy = M Δε_yy with ε_yy = -Δh / h (compression > 0): the layer cannot strain along
+  // x (periodic, rough plates), so this is the constrained (oedometric) modulus.
+  const double gap_ref = 0.5 * (reversed.gap.mean + restored.gap.mean);
+  const double gap_step = gap_ref - loaded.gap.mean;  // > 0: the layer shortens under the larger load
+  const double pressure_change = pressure_step * pressure;
+  r.constrained_modulus = pressure_change * gap_ref / gap_step;
+  // h_ref's error counts relative to h, Δh's relative to Δh = δ p0 h / M, so only Δh's matters.
+  const double gap_step_err =
+      std::sqrt(squared(loaded.gap.error) + 0.25 * (squared(reversed.gap.error) + squared(restored.gap.error)));
+  r.constrained_modulus_err = std::abs(r.constrained_modulus) * gap_step_err / std::abs(gap_step);
+  // Plane strain, M = λ + 2G = 2G (1 - ν) / (1 - 2ν)  ⇔  ν = (M - 2G) / (2 (M - G)), with
+  // ∂ν/∂M = G / (2 (M - G)²) and ∂ν/∂G = -M / (2 (M - G)²).
+  const double G = r.shear_modulus, M = r.constrained_modulus;
+  r.poisson_ratio = (M - 2 * G) / (2 * (M - G));
+  r.poisson_ratio_err =
+      std::sqrt(squared(G * r.constrained_modulus_err) + squared(M * r.shear_modulus_err)) / (2 * squared(M - G));
+  r.void_ratio_change = restored.void_ratio - reference.void_ratio;
+  r.coordination_change = restored.coordination - reference.coordination;
+  return r;
 }
 
 namespace {
@@ -65,22 +108,121 @@ void Protocol::begin_stage(Stage s) {
     const Particles& p = cell_.state().particles;
     state_.reference_x = unwrapped_x(p, cell_.cell().length);
     state_.reference_y = p.y;
+  } else if (s == Stage::probe) {
+    // The preparation's viscosity: it damps the ramps' transients and, the disks being at
+    // rest in the holds, adds no force to what they measure.
+    cell_.set_drive_velocity(0);
+    cell_.set_body_viscosity(scene_.protocol.preparation_viscosity);
+    cell_.state().totals.shear_strain = 0;
+    const double phase_steps = probe_phase_time(scene_) / dt;
+    state_.sample_interval =
+        std::max<std::int64_t>(1, std::llround(phase_steps / static_cast<double>(probe_samples_per_phase)));
+    state_.probe_start_step = cell_.state().totals.steps;
+    state_.probe_load = cell_.state().walls.load;
+    state_.probe_holds = {};
+    state_.probe = {};
   } else if (s != Stage::finished) {
     cell_.set_drive_velocity(0);
     cell_.set_body_viscosity(scene_.protocol.preparation_viscosity);
     state_.sample_interval = std::max<std::int64_t>(1, std::llround(scene_.output.preparation_sample_interval / dt));
   }
   state_.next_sample_step = cell_.state().totals.steps + state_.sample_interval;
-  state_.record_contacts_next = s != Stage::shear || state_.samples_per_snapshot == 1;
+  // The probe's samples need the contact statistics (coordination), not the contacts.
+  state_.record_contacts_next = (s != Stage::shear && s != Stage::probe) || state_.samples_per_snapshot == 1;
+}
+
+// The loading of the next step, a function of the step count alone (so that a resumed
+// run drives it the same). The plates are driven as in the shear, at -v (bottom) and +v
+// (top), with v for this step such that the offset ∫ 2 v dt follows
+// U (1 - cos(π s)) / 2 exactly at every step (s: the fraction of the ramp done); the load
+// follows the same curve from p0 L to p0 L (1 + δ).
+bool Protocol::drive_probe() {
+  const std::int64_t phase_steps = probe_phase_steps();
+  const std::int64_t in_probe = cell_.state().totals.steps - state_.probe_start_step;
+  const std::int64_t phase = std::min<std::int64_t>(in_probe / phase_steps, probe_phases - 1);
+  const std::int64_t n = in_probe - phase * phase_steps;  // steps done in the phase
+  const double N = static_cast<double>(phase_steps);
+  const auto curve = [N](std::int64_t k) { return 0.5 * (1 - std::cos(pi * static_cast<double>(k) / N)); };
+  const double load0 = state_.probe_load, delta = scene_.protocol.probe_pressure_step;
+  Walls& w = cell_.state().walls;
+  double drive = 0;
+  double load = phase == 6 ? load0 * (1 + delta) : load0;
+  const bool ramp = phase % 2 == 1;
+  if (phase == 1 || phase == 3) {
+    const double offset = scene_.protocol.probe_shear_strain * state_.probe_holds[0].gap.mean;
+    const double sign = phase == 1 ? 1.0 : -1.0;
+    drive = sign * offset * (curve(n + 1) - curve(n)) / (2 * scene_.integration.time_step);
+  } else if (phase == 5) {
+    load = load0 * (1 + delta * curve(n + 1));
+  } else if (phase == 7) {
+    load = load0 * (1 + delta * (1 - curve(n + 1)));
+  }
+  if (drive != w.drive_velocity) cell_.set_drive_velocity(drive);
+  w.load = load;
+  return ramp;
+}
+
+// At the end of a phase: a hold is measured over the second half of its samples (the last
+// rows of the series); after the last one the shear starts.
+void Protocol::end_probe_phase(std::int64_t phase) {
+  if (phase % 2 == 0) {
+    const std::size_t count = static_cast<std::size_t>(probe_samples_per_phase / 2);
+    const double L = cell_.cell().length;
+    std::vector<double> stress, gap;
+    double void_ratio = 0, coordination = 0;
+    for (std::size_t k = series_.size() - count; k < series_.size(); ++k) {
+      stress.push_back(series_[k].force_tangential / L);
+      gap.push_back(series_[k].plate_top_y - series_[k].plate_bottom_y);
+      void_ratio += series_[k].void_ratio;
+      coordination += series_[k].coordination;
+    }
+    ProbeHold& hold = state_.probe_holds[static_cast<std::size_t>(phase / 2)];
+    hold.stress = block_average(stress);
+    hold.gap = block_average(gap);
+    hold.void_ratio = void_ratio / static_cast<double>(count);
+    hold.coordination = coordination / static_cast<double>(count);
+  }
+  if (phase + 1 < probe_phases) return;
+  const double L = cell_.cell().length;
+  state_.probe = probe_result(state_.probe_holds, scene_.protocol.probe_shear_strain,
+                              scene_.protocol.probe_pressure_step, state_.probe_load / L);
+  const ProbeResult& r = state_.probe;
+  if (!(r.shear_modulus > 0 && r.constrained_modulus > r.shear_modulus)) {
+    std::ostringstream msg;
+    msg << "the elastic probe measured G = " << r.shear_modulus << " +- " << r.shear_modulus_err
+        << " and M = " << r.constrained_modulus << " +- " << r.constrained_modulus_err
+        << ", not 0 < G < M: the packing is not at rest or 'Probe time' is too short for a quasi-static probe";
+    warnings.push_back(msg.str());
+  } else if (r.hysteresis > 0.01) {
+    std::ostringstream msg;
+    msg << "the elastic probe's hysteresis is " << r.hysteresis << " of the stress step (G = " << r.shear_modulus
+        << "): contacts slipped, the probe left the linear range; a smaller 'Probe shear strain' than "
+        << r.shear_strain << " measures the small-strain modulus";
+    warnings.push_back(msg.str());
+  }
+  start_shear(series_.back());
+}
+
+void Protocol::start_shear(const Sample& s) {
+  begin_stage(Stage::shear);
+  // The shear stage's first row: the same instant with the plates now driven,
+  // the reference of the energy audit.
+  Sample start = s;
+  start.stage = 2;
+  start.shear_strain = 0;
+  start.kinetic_energy = cell_.kinetic_energy();
+  series_.push_back(start);
 }
 
 std::int64_t Protocol::advance(std::int64_t max_steps) {
   std::int64_t done = 0;
   while (done < max_steps && !finished()) {
-    // The steps before the next sample at once (ShearCell::advance), then the sample step.
+    // The steps before the next sample at once (ShearCell::advance), then the sample step;
+    // in a ramp of the probe one at a time (its loading changes every step).
+    const bool ramp = state_.stage == Stage::probe && drive_probe();
     const std::int64_t before_sample = state_.next_sample_step - 1 - cell_.state().totals.steps;
     if (before_sample > 0) {
-      const std::int64_t k = std::min(before_sample, max_steps - done);
+      const std::int64_t k = std::min(ramp ? 1 : before_sample, max_steps - done);
       cell_.advance(k);
       done += k;
       continue;
@@ -118,8 +260,10 @@ Sample Protocol::measure() const {
   const ContactStatistics& c = cell_.statistics();
   Sample s;
   s.time = st.totals.time;
-  s.stage = static_cast<double>(std::min(state_.stage, Stage::shear));
-  s.shear_strain = state_.stage == Stage::shear || state_.stage == Stage::finished ? st.totals.shear_strain : 0;
+  s.stage = state_.stage == Stage::finished ? 2.0 : static_cast<double>(state_.stage);
+  // In the probe: the probe's own strain, offset / gap (reset when the shear starts).
+  const bool strained = state_.stage == Stage::shear || state_.stage == Stage::finished || state_.stage == Stage::probe;
+  s.shear_strain = strained ? st.totals.shear_strain : 0;
   const PlateForceSums& sums = st.plate_sums;
   if (sums.steps > 0) {
     s.force_tangential = sums.tangential / static_cast<double>(sums.steps);
@@ -213,15 +357,14 @@ void Protocol::on_sample() {
         warnings.push_back(msg.str());
       }
       stage_snapshot = true;
-      begin_stage(Stage::shear);
-      // The shear stage's first row: the same instant with the plates now driven,
-      // the reference of the energy audit.
-      Sample start = s;
-      start.stage = 2;
-      start.shear_strain = 0;
-      start.kinetic_energy = cell_.kinetic_energy();
-      series_.push_back(start);
+      if (scene_.protocol.elastic_probe)
+        begin_stage(Stage::probe);
+      else
+        start_shear(s);
     }
+  } else if (before == Stage::probe) {
+    if (state_.samples_in_stage % probe_samples_per_phase == 0)
+      end_probe_phase(state_.samples_in_stage / probe_samples_per_phase - 1);
   } else if (before == Stage::shear && s.shear_strain >= scene_.protocol.shear_strain) {
     state_.stage = Stage::finished;
     stage_snapshot = true;
@@ -253,6 +396,9 @@ double Protocol::stage_progress() const {
       return std::min(1.0, t / scene_.protocol.relaxation_max_time);
     case Stage::shear:
       return std::min(1.0, cell_.state().totals.shear_strain / scene_.protocol.shear_strain);
+    case Stage::probe:
+      return std::min(1.0, static_cast<double>(cell_.state().totals.steps - state_.probe_start_step) /
+                               static_cast<double>(probe_phases * probe_phase_steps()));
     case Stage::finished:
       return 1.0;
   }

@@ -102,6 +102,26 @@ void SceneParameters::validate() const {
   if (!(loading.pressure > 0)) fail("Pressure", loading.pressure, "must be > 0");
   if (!(loading.shear_velocity > 0)) fail("Shear velocity", loading.shear_velocity, "must be > 0");
   if (!(protocol.shear_strain > 0)) fail("Shear strain", protocol.shear_strain, "must be > 0");
+  if (!(protocol.probe_shear_strain > 0 && protocol.probe_shear_strain <= 0.01))
+    fail("Probe shear strain", protocol.probe_shear_strain, "must be in (0, 0.01] (the linear range)");
+  if (!(protocol.probe_pressure_step > 0 && protocol.probe_pressure_step <= 0.5))
+    fail("Probe pressure step", protocol.probe_pressure_step, "must be in (0, 0.5] (a fraction of 'Pressure')");
+  // One sample per step at least: a phase holds probe_samples_per_phase samples.
+  const double shortest_probe = 128 * integration.time_step;
+  if (!(protocol.probe_time == 0 || protocol.probe_time >= shortest_probe)) {
+    std::ostringstream allowed;
+    allowed << "must be 0 (automatic) or at least 128 'Time step' = " << shortest_probe
+            << " (each ramp and hold takes 128 samples)";
+    fail("Probe time", protocol.probe_time, allowed.str());
+  }
+}
+
+double probe_phase_time(const SceneParameters& scene) {
+  if (scene.protocol.probe_time > 0) return scene.protocol.probe_time;
+  const auto& law = scene.material.contact;
+  const double m0 = disk_mass(scene.material.density, law.mean_radius);
+  const double contact_duration = pi * std::sqrt(0.5 * m0 / law.normal_stiffness);
+  return probe_contact_durations * contact_duration;
 }
 
 }  // namespace gouge::dem

@@ -60,6 +60,12 @@ struct ProtocolParameters {
   double relaxation_kinetic_energy = 1e-10;  // per free disk, ends the relaxation
   double relaxation_max_time = 1e5;
   double shear_strain = 2.0;  // total shear strain of the shear stage
+  // The elastic probe between relaxation and shear (docs/physics.md, "Elastic probe"):
+  // G and M = λ + 2G of the prepared packing from small quasi-static steps. Off by default.
+  bool elastic_probe = false;
+  double probe_shear_strain = 3e-5;   // γ_p: the top plate is moved by γ_p × gap relative to the bottom one
+  double probe_pressure_step = 0.02;  // δ: the load steps from p0 to p0 (1 + δ)
+  double probe_time = 0;              // model time per ramp or hold; 0: automatic (probe_phase_time())
 };
 
 struct OutputParameters {
@@ -93,5 +99,11 @@ struct SceneParameters {
   // Throws ParameterError for combinations that cannot run.
   void validate() const;
 };
+
+// The model time of one phase (ramp or hold) of the elastic probe: the scene's 'Probe
+// time', or with 0 automatically probe_contact_durations contact durations
+// t_n = π sqrt(m0 / (2 kn)) of two mean disks (docs/physics.md, "Elastic probe").
+inline constexpr double probe_contact_durations = 400;
+double probe_phase_time(const SceneParameters& scene);
 
 }  // namespace gouge::dem

@@ -1,7 +1,9 @@
 #include "run_file.hpp"
 
+#include <array>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 #include <string>
 
 #include "io/hdf5_file.hpp"
@@ -50,6 +52,76 @@ void split(const std::vector<T>& in, std::vector<T>& a, std::vector<T>& b) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     a[i] = in[2 * i];
     b[i] = in[2 * i + 1];
+  }
+}
+
+// The elastic probe's result (docs/data-format.md, /probe), as attributes of `g`; the
+// same names in run.h5 and in the checkpoint.
+constexpr std::pair<const char*, double dem::ProbeResult::*> probe_attributes[] = {
+    {"shear_modulus", &dem::ProbeResult::shear_modulus},
+    {"shear_modulus_err", &dem::ProbeResult::shear_modulus_err},
+    {"constrained_modulus", &dem::ProbeResult::constrained_modulus},
+    {"constrained_modulus_err", &dem::ProbeResult::constrained_modulus_err},
+    {"poisson_ratio", &dem::ProbeResult::poisson_ratio},
+    {"poisson_ratio_err", &dem::ProbeResult::poisson_ratio_err},
+    {"shear_strain", &dem::ProbeResult::shear_strain},
+    {"pressure_step", &dem::ProbeResult::pressure_step},
+    {"gap", &dem::ProbeResult::gap},
+    {"pressure", &dem::ProbeResult::pressure},
+    {"hysteresis", &dem::ProbeResult::hysteresis},
+    {"void_ratio_change", &dem::ProbeResult::void_ratio_change},
+    {"coordination_change", &dem::ProbeResult::coordination_change},
+};
+
+void write_probe(const Hdf5Object& g, const dem::ProbeResult& r) {
+  for (const auto& [name, member] : probe_attributes) g.set_attribute(name, r.*member);
+}
+
+dem::ProbeResult read_probe(const Hdf5Object& g) {
+  dem::ProbeResult r;
+  r.measured = true;
+  for (const auto& [name, member] : probe_attributes) r.*member = g.attribute_double(name);
+  return r;
+}
+
+// The probe's holds in a checkpoint: one row per hold.
+void write_probe_holds(const Hdf5Object& g, const std::array<dem::ProbeHold, dem::probe_hold_count>& holds) {
+  std::vector<double> stress, stress_err, gap, gap_err, void_ratio, coordination;
+  std::vector<std::int64_t> stress_blocks, gap_blocks;
+  for (const dem::ProbeHold& h : holds) {
+    stress.push_back(h.stress.mean);
+    stress_err.push_back(h.stress.error);
+    stress_blocks.push_back(static_cast<std::int64_t>(h.stress.blocks));
+    gap.push_back(h.gap.mean);
+    gap_err.push_back(h.gap.error);
+    gap_blocks.push_back(static_cast<std::int64_t>(h.gap.blocks));
+    void_ratio.push_back(h.void_ratio);
+    coordination.push_back(h.coordination);
+  }
+  g.write("hold_stress", stress);
+  g.write("hold_stress_err", stress_err);
+  g.write("hold_stress_blocks", stress_blocks);
+  g.write("hold_gap", gap);
+  g.write("hold_gap_err", gap_err);
+  g.write("hold_gap_blocks", gap_blocks);
+  g.write("hold_void_ratio", void_ratio);
+  g.write("hold_coordination", coordination);
+}
+
+void read_probe_holds(const Hdf5Object& g, std::array<dem::ProbeHold, dem::probe_hold_count>& holds) {
+  const auto stress = g.read<double>("hold_stress"), stress_err = g.read<double>("hold_stress_err");
+  const auto gap = g.read<double>("hold_gap"), gap_err = g.read<double>("hold_gap_err");
+  const auto stress_blocks = g.read<std::int64_t>("hold_stress_blocks");
+  const auto gap_blocks = g.read<std::int64_t>("hold_gap_blocks");
+  const auto void_ratio = g.read<double>("hold_void_ratio"), coordination = g.read<double>("hold_coordination");
+  if (stress.size() != holds.size() || gap.size() != holds.size() || void_ratio.size() != holds.size())
+    throw std::runtime_error("the elastic probe's holds in " + g.where() + " are not " + std::to_string(holds.size()) +
+                             " rows");
+  for (std::size_t k = 0; k < holds.size(); ++k) {
+    holds[k].stress = {stress[k], stress_err[k], static_cast<std::size_t>(stress_blocks[k])};
+    holds[k].gap = {gap[k], gap_err[k], static_cast<std::size_t>(gap_blocks[k])};
+    holds[k].void_ratio = void_ratio[k];
+    holds[k].coordination = coordination[k];
   }
 }
 
@@ -192,6 +264,9 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
     sum.set_attribute("plate_disks", static_cast<std::int64_t>(run.cell().state().particles.size() -
                                                                run.cell().state().particles.free_count));
 
+    // Only when the probe has run (absent without it, so such a run writes the file it always wrote).
+    if (run.state().probe.measured) write_probe(file.create_group("probe"), run.state().probe);
+
     const Hdf5Object snaps = file.create_group("snapshots");
     for (std::size_t k = 0; k < snapshots.size(); ++k)
       write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
@@ -294,6 +369,15 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
     g.set_attribute("relaxed", static_cast<std::int64_t>(ps.relaxed));
     g.write("reference_x", ps.reference_x);
     g.write("reference_y", ps.reference_y);
+    // The elastic probe, once it has started (a run without it writes the checkpoint it always wrote).
+    if (ps.stage == dem::Stage::probe || ps.probe.measured) {
+      const Hdf5Object probe = g.create_group("probe");
+      probe.set_attribute("start_step", static_cast<std::int64_t>(ps.probe_start_step));
+      probe.set_attribute("load", ps.probe_load);
+      probe.set_attribute("measured", static_cast<std::int64_t>(ps.probe.measured));
+      write_probe_holds(probe, ps.probe_holds);
+      if (ps.probe.measured) write_probe(probe.create_group("result"), ps.probe);
+    }
 
     write_series(file.create_group("timeseries"), run.series(), true, true);
   });
@@ -387,6 +471,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   ps.relaxed = g.attribute_int("relaxed") != 0;
   ps.reference_x = g.read<double>("reference_x");
   ps.reference_y = g.read<double>("reference_y");
+  if (g.exists("probe")) {  // checkpoints without it: no probe (or one from before it existed)
+    const Hdf5Object probe = g.open_group("probe");
+    ps.probe_start_step = probe.attribute_int("start_step");
+    ps.probe_load = probe.attribute_double("load");
+    read_probe_holds(probe, ps.probe_holds);
+    if (probe.attribute_int("measured") != 0) ps.probe = read_probe(probe.open_group("result"));
+  }
 
   c.series = read_series(file.open_group("timeseries"));
   return c;

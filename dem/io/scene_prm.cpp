@@ -102,6 +102,22 @@ void bind(ParameterBinder& entry, dem::SceneParameters& s) {
         "Longest relaxation; beyond it the shear starts anyway, with a warning.");
   entry("Shear strain", s.protocol.shear_strain, Double(0),
         "Total shear strain of the shear stage (integral of 2 v0 / gap dt).");
+  entry("Elastic probe", s.protocol.elastic_probe, Bool(),
+        "Measure the shear modulus G and the constrained modulus M = lambda + 2G of the relaxed "
+        "packing before the shear (docs/physics.md, 'Elastic probe'): the top plate is shifted by "
+        "'Probe shear strain' x gap and back, then the load is stepped by 'Probe pressure step' and "
+        "back, each as a smooth ramp followed by a hold; results in run.h5 /probe. Off: the run is "
+        "the one without the probe, bit for bit.");
+  entry("Probe shear strain", s.protocol.probe_shear_strain, Double(0, 0.01),
+        "gamma_p of the elastic probe: the top plate's displacement relative to the bottom one is "
+        "gamma_p x gap at the top of the ramp; in (0, 0.01].");
+  entry("Probe pressure step", s.protocol.probe_pressure_step, Double(0, 0.5),
+        "delta of the elastic probe: the load steps from p0 to p0 (1 + delta) and back; in (0, 0.5].");
+  entry("Probe time", s.protocol.probe_time, Double(0),
+        "Model time of each ramp and each hold of the elastic probe (9 phases in all); 0: automatic, "
+        "400 contact durations pi sqrt(m0 / (2 kn)) of two mean disks (1575 with the default "
+        "material), slow enough that G changes by less than 1 % when it is doubled. Otherwise at "
+        "least 128 time steps.");
   entry.leave();
 
   entry.enter("Output");

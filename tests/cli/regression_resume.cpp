@@ -65,6 +65,69 @@ TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   EXPECT_EQ(io::read_snapshots(whole / "run.h5", total).size(), io::read_snapshots(split / "run.h5", total).size());
 }
 
+// Across the elastic probe: interrupted in its first ramp and again in its pressure
+// hold, the resumed run is the uninterrupted one bit for bit, /probe included.
+TEST(Resume, ResumedAcrossTheElasticProbeIsBitIdentical) {
+  const auto dir = fresh_directory("resume_probe");
+  const auto scene = write_scene(dir, "");
+  const auto whole = dir / "whole", split = dir / "split";
+  const auto probe = with(small_cell, {"--set", "Protocol/Elastic probe=true", "--set", "Protocol/Probe time=100",
+                                       "--set", "Protocol/Shear strain=0.01"});
+  const auto a = run_dem(with({scene.string(), "--output", whole.string()}, probe));
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("elastic probe"), std::string::npos) << a.out;
+  const io::Checkpoint end_a = io::read_checkpoint(whole / "checkpoint.h5");
+  ASSERT_EQ(end_a.protocol.stage, dem::Stage::finished);
+  ASSERT_TRUE(end_a.protocol.probe.measured);
+  const std::int64_t start = end_a.protocol.probe_start_step, total = end_a.cell.totals.steps;
+  const std::int64_t phase = 2000;  // Probe time / Time step (the phase: 128 samples of 16 steps)
+  ASSERT_GT(start, 0);
+
+  const auto b1 = run_dem(with(
+      {scene.string(), "--output", split.string(), "--stop-after-steps", std::to_string(start + phase + phase / 3)},
+      probe));
+  ASSERT_EQ(b1.code, 0) << b1.err;
+  EXPECT_EQ(io::read_checkpoint(split / "checkpoint.h5").protocol.stage, dem::Stage::probe);
+  const auto b2 = run_dem(
+      with({scene.string(), "--output", split.string(), "--resume", "--stop-after-steps", std::to_string(5 * phase)},
+           probe));
+  ASSERT_EQ(b2.code, 0) << b2.err;
+  EXPECT_EQ(io::read_checkpoint(split / "checkpoint.h5").protocol.stage, dem::Stage::probe);
+  const auto b3 = run_dem(with({scene.string(), "--output", split.string(), "--resume"}, probe));
+  ASSERT_EQ(b3.code, 0) << b3.err;
+  const io::Checkpoint end_b = io::read_checkpoint(split / "checkpoint.h5");
+  EXPECT_EQ(end_b.cell.totals.steps, total);
+  EXPECT_EQ(end_b.cell.particles.x, end_a.cell.particles.x);
+  EXPECT_EQ(end_b.cell.particles.vx, end_a.cell.particles.vx);
+  EXPECT_EQ(end_b.cell.list.history, end_a.cell.list.history);
+  EXPECT_EQ(end_b.cell.totals.drive_work, end_a.cell.totals.drive_work);
+  const auto sa = io::read_time_series(whole / "run.h5"), sb = io::read_time_series(split / "run.h5");
+  ASSERT_EQ(sa.size(), sb.size());
+  std::size_t probe_rows = 0;
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    probe_rows += sa[i].stage == 4 ? 1 : 0;
+    for (const auto& f : dem::series_fields) ASSERT_EQ(sa[i].*(f.member), sb[i].*(f.member)) << f.name << " row " << i;
+  }
+  EXPECT_EQ(probe_rows, 9u * 128u);
+  const auto fa = io::open_file_read(whole / "run.h5"), fb = io::open_file_read(split / "run.h5");
+  const auto pa = fa.open_group("probe"), pb = fb.open_group("probe");
+  for (const char* name : {"shear_modulus", "shear_modulus_err", "constrained_modulus", "constrained_modulus_err",
+                           "poisson_ratio", "poisson_ratio_err", "shear_strain", "pressure_step", "gap", "pressure",
+                           "hysteresis", "void_ratio_change", "coordination_change"})
+    EXPECT_EQ(pa.attribute_double(name), pb.attribute_double(name)) << name;
+  EXPECT_EQ(pa.attribute_double("shear_strain"), 3e-5);  // the default
+  EXPECT_EQ(pa.attribute_double("pressure_step"), 0.02);
+}
+
+// Without the probe run.h5 has no /probe group.
+TEST(Resume, NoProbeGroupWithoutTheProbe) {
+  const auto dir = fresh_directory("no_probe");
+  const auto scene = write_scene(dir, "");
+  const auto out = dir / "out";
+  ASSERT_EQ(run_dem(with({scene.string(), "--output", out.string(), "--stop-after-steps", "100"}, small_cell)).code, 0);
+  EXPECT_FALSE(io::open_file_read(out / "run.h5").exists("probe"));
+}
+
 TEST(Resume, RefusesAChangedScene) {
   const auto dir = fresh_directory("resume_changed");
   const auto scene = write_scene(dir, "");

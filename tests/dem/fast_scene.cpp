@@ -61,6 +61,38 @@ TEST(SceneValidation, EachErrorNamesItsParameterAndValue) {
   expect_error([](auto& s) { s.protocol.shear_strain = 0; }, "Shear strain", 0);
 }
 
+// The elastic probe's entries (docs/physics.md, "Elastic probe"): each bound, and the
+// edges that are allowed.
+TEST(SceneValidation, ElasticProbeEntriesOutOfRange) {
+  expect_error([](auto& s) { s.protocol.probe_shear_strain = 0; }, "Probe shear strain", 0, "(0, 0.01]");
+  expect_error([](auto& s) { s.protocol.probe_shear_strain = -1e-4; }, "Probe shear strain", -1e-4);
+  expect_error([](auto& s) { s.protocol.probe_shear_strain = 0.011; }, "Probe shear strain", 0.011, "(0, 0.01]");
+  expect_error([](auto& s) { s.protocol.probe_pressure_step = 0; }, "Probe pressure step", 0, "(0, 0.5]");
+  expect_error([](auto& s) { s.protocol.probe_pressure_step = 0.6; }, "Probe pressure step", 0.6, "(0, 0.5]");
+  expect_error([](auto& s) { s.protocol.probe_time = -1; }, "Probe time", -1, "0 (automatic)");
+  // At least 128 time steps (one per sample of a phase): 6.4 at dt = 0.05.
+  expect_error([](auto& s) { s.protocol.probe_time = 6; }, "Probe time", 6, "6.4");
+  expect_error([](auto& s) { s.protocol.probe_shear_strain = std::nan(""); }, "Probe shear strain", std::nan(""));
+  SceneParameters s;
+  s.protocol.elastic_probe = true;
+  s.protocol.probe_shear_strain = 0.01;
+  s.protocol.probe_pressure_step = 0.5;
+  s.protocol.probe_time = 6.4;
+  EXPECT_NO_THROW(s.validate());
+}
+
+// The automatic probe time: 400 contact durations π sqrt(m0 / (2 kn)), m0 = ρ π R0².
+TEST(SceneValidation, AutomaticProbeTimeFollowsTheContactDuration) {
+  SceneParameters s;
+  const double t_n = std::numbers::pi * std::sqrt(std::numbers::pi / 2);
+  EXPECT_NEAR(probe_phase_time(s), 400 * t_n, 1e-9);
+  EXPECT_NEAR(probe_phase_time(s), 1575.0, 0.1);
+  s.material.contact.normal_stiffness = 4;
+  EXPECT_NEAR(probe_phase_time(s), 200 * t_n, 1e-9);
+  s.protocol.probe_time = 100;
+  EXPECT_EQ(probe_phase_time(s), 100);
+}
+
 TEST(SceneValidation, AFixedSkinNeedNotLieInTheAdaptiveRange) {
   SceneParameters s;
   s.integration.adaptive_skin = false;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dem/critical_state.hpp"
+#include "dem/protocol.hpp"
 
 namespace {
 
@@ -101,6 +102,47 @@ TEST(Mser, StationarySeriesKeepsMostOfTheData) {
   EXPECT_LE(mser_truncation(x), x.size() / 2);
   std::vector<double> constant(100, 1.0);
   EXPECT_EQ(mser_truncation(constant), 0u);
+}
+
+// The elastic probe's moduli from five synthetic holds (dem/protocol.cpp, probe_result)
+// against the closed forms of docs/physics.md, "Elastic probe": a linear drift of the
+// reference cancels, the errors propagate as stated.
+TEST(ProbeResult, ModuliAndErrorsFromTheHolds) {
+  const double gamma = 1e-4, delta = 0.02, p0 = 1e-3, h = 40, G = 0.05, M = 0.3;
+  const double drift = 2e-8;  // per hold, in τ and (times -1) in h
+  std::array<ProbeHold, probe_hold_count> holds;
+  const double tau0 = -5e-5;
+  holds[0].stress = {tau0, 1e-9, 16};
+  holds[1].stress = {tau0 + drift + G * gamma, 2e-9, 16};
+  holds[2].stress = {tau0 + 2 * drift, 1e-9, 16};
+  holds[3].stress = {tau0 + 3 * drift, 1e-9, 16};
+  holds[4].stress = {tau0 + 4 * drift, 1e-9, 16};
+  const double dh = delta * p0 / M * (h - 3e-6);  // -Δh = h_ref Δp / M, h_ref the mean of holds 2 and 4
+  for (std::size_t k = 0; k < holds.size(); ++k) holds[k].gap = {h - static_cast<double>(k) * 1e-6, 1e-7, 16};
+  holds[3].gap.mean -= dh;
+  holds[0].void_ratio = 0.25;
+  holds[4].void_ratio = 0.25 + 1e-6;
+  holds[0].coordination = 3.9;
+  holds[4].coordination = 3.8;
+  const ProbeResult r = probe_result(holds, gamma, delta, p0);
+  EXPECT_TRUE(r.measured);
+  EXPECT_NEAR(r.shear_modulus, G, 1e-12);
+  EXPECT_NEAR(r.constrained_modulus, M, 1e-9);
+  EXPECT_NEAR(r.poisson_ratio, (M - 2 * G) / (2 * (M - G)), 1e-9);
+  EXPECT_NEAR(r.poisson_ratio, 0.4, 1e-8);
+  EXPECT_NEAR(r.shear_modulus_err, std::sqrt(4e-18 + 0.25 * 2e-18) / gamma, 1e-15);
+  const double gap_err = std::sqrt(1e-14 + 0.25 * 2e-14);
+  EXPECT_NEAR(r.constrained_modulus_err, M * gap_err / dh, 1e-6 * M * gap_err / dh);
+  const double nu_err = std::sqrt(std::pow(G * r.constrained_modulus_err, 2) + std::pow(M * r.shear_modulus_err, 2)) /
+                        (2 * (M - G) * (M - G));
+  EXPECT_NEAR(r.poisson_ratio_err, nu_err, 1e-12);
+  EXPECT_NEAR(r.hysteresis, 2 * drift / (G * gamma), 1e-12);
+  EXPECT_NEAR(r.gap, h, 1e-12);
+  EXPECT_EQ(r.pressure, p0);
+  EXPECT_EQ(r.shear_strain, gamma);
+  EXPECT_EQ(r.pressure_step, delta);
+  EXPECT_NEAR(r.void_ratio_change, 1e-6, 1e-15);
+  EXPECT_NEAR(r.coordination_change, -0.1, 1e-12);
 }
 
 }  // namespace
