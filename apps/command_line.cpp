@@ -66,8 +66,11 @@ void parse_arguments(CommandLine& c, int argc, char** argv) {
       continue;
     }
     if (c.positional.empty()) throw io::InputError("unexpected argument '" + a + "'");
-    if (!c.positionals.empty())
-      throw io::InputError("more than one " + c.positional + " given ('" + c.positionals.front() + "', '" + a + "')");
+    if (c.positionals.size() >= c.max_positionals)
+      throw io::InputError(c.max_positionals == 1 ? "more than one " + c.positional + " given ('" +
+                                                        c.positionals.front() + "', '" + a + "')"
+                                                  : "too many arguments (at most " + std::to_string(c.max_positionals) +
+                                                        ": " + c.positional + "; '" + a + "' is one more)");
     c.positionals.push_back(a);
   }
 }

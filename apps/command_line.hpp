@@ -6,6 +6,7 @@
 // whole text must be the number, within its range). Every error is an io::InputError
 // naming the flag, the value and what is allowed; run_command() turns errors into the
 // exit codes below, the same for every command.
+#include <cstddef>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -45,6 +46,7 @@ struct CommandLine {
   std::vector<Option> options;
   std::string positional;                // "SCENE.prm"; empty: none accepted
   std::vector<std::string> positionals;  // filled by parse_arguments
+  std::size_t max_positionals = 1;       // more than one: `positional` names them all ("RUN.h5 [FIELDS.h5 ...]")
   bool help = false;                     // --help / -h was given
   std::string text;                      // the whole command line, for the record
 };

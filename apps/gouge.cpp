@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <string_view>
 
+#include "calibrate_command.hpp"
 #include "cg_command.hpp"
 #include "command_line.hpp"
+#include "compare_command.hpp"
 #include "dem_command.hpp"
 #include "sweep_command.hpp"
 #ifdef GOUGE_WITH_CONTINUUM
@@ -22,15 +24,17 @@ constexpr Command commands[] = {
     {"dem", "run the DEM shear cell of a scene file", gouge::apps::dem_main},
     {"sweep", "run a parameter study of DEM runs on all cores", gouge::apps::sweep_main},
     {"cg", "coarse-grain a DEM run into continuum fields", gouge::apps::cg_main},
+    {"calibrate", "identify the FE model's parameters from a DEM run", gouge::apps::calibrate_main},
 #ifdef GOUGE_WITH_CONTINUUM
     {"fe", "run the Cosserat finite-element shear layer", gouge::apps::fe_main},
 #endif
+    {"compare", "compare the FE layer with the coarse-grained DEM", gouge::apps::compare_main},
 };
 
 void print_usage(std::FILE* out) {
   std::fputs("usage: gouge <command> [arguments]\ncommands:\n", out);
   for (const Command& c : commands)
-    std::fprintf(out, "  %-6.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
+    std::fprintf(out, "  %-9.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data(), static_cast<int>(c.name.size()), c.name.data());
   std::fputs("exit codes: 0 done, 1 failed, 2 bad input, 3 unstable or stopped (last good state kept)\n", out);
 }

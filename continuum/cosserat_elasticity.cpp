@@ -78,11 +78,14 @@ GeneralisedMatrix projector_couple() {
 }
 
 GeneralisedMatrix CosseratElasticity::stiffness() const {
+  // The projectors are built once (every return map asks for D).
+  static const GeneralisedMatrix volumetric = projector_volumetric(), deviatoric = projector_deviatoric(),
+                                 skew = projector_skew(), couple = projector_couple();
   auto d = zero_matrix();
-  add_scaled(d, 3.0 * bulk_modulus(), projector_volumetric());
-  add_scaled(d, 2.0 * shear_modulus, projector_deviatoric());
-  add_scaled(d, 2.0 * coupling_modulus, projector_skew());
-  add_scaled(d, 2.0 * shear_modulus, projector_couple());
+  add_scaled(d, 3.0 * bulk_modulus(), volumetric);
+  add_scaled(d, 2.0 * shear_modulus, deviatoric);
+  add_scaled(d, 2.0 * coupling_modulus, skew);
+  add_scaled(d, 2.0 * shear_modulus, couple);
   return d;
 }
 

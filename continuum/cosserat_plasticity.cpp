@@ -48,7 +48,8 @@ void validate(const DruckerPragerCosserat& p) {
 double mean_pressure(const GeneralisedVector& s) { return -(s[xx] + s[yy] + s[zz]) / 3.0; }
 
 double generalised_shear_stress(const DruckerPragerCosserat& pl, const GeneralisedVector& stress) {
-  const GeneralisedMatrix proj[3] = {projector_deviatoric(), projector_skew(), projector_couple()};
+  // Built once: the return map runs at every quadrature point of every Newton iteration.
+  static const GeneralisedMatrix proj[3] = {projector_deviatoric(), projector_skew(), projector_couple()};
   const double weight[3] = {pl.a1 + pl.a2, pl.a1 - pl.a2, pl.a3};
   double t2 = 0.0;
   for (unsigned int k = 0; k < 3; ++k) {
@@ -89,7 +90,8 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
   // Euler update is s_k = q_k / (1 + g2_k pi_k r) with r = Delta gp / tau
   // (docs/continuum.md, Eq. (P6)). This is exact also for G_c != G, where the
   // return is not radial.
-  const GeneralisedMatrix proj[3] = {projector_deviatoric(), projector_skew(), projector_couple()};
+  // Built once: the return map runs at every quadrature point of every Newton iteration.
+  static const GeneralisedMatrix proj[3] = {projector_deviatoric(), projector_skew(), projector_couple()};
   const double pi[3] = {pl.a1 + pl.a2, pl.a1 - pl.a2, pl.a3};
   const double g2[3] = {2.0 * el.shear_modulus, 2.0 * el.coupling_modulus, 2.0 * el.shear_modulus};
   GeneralisedVector q[3];

@@ -27,6 +27,18 @@ fi
 # Continuum fields of the critical state (second half of the shear), and their profiles.
 "$gouge" cg "$out/run.h5" --strain-window 1:1e9 --output "$out/cg"
 /usr/bin/python3 scripts/plot_profiles.py "$out/cg/fields.h5"
+# The coupling (docs/coupling.md): the Cosserat model calibrated from the run, run as a
+# 2D FE layer of the same cell, and compared with the DEM through one observation
+# operator. A calibration that does not converge (exit 3) still writes its last iterate.
+status=0
+"$gouge" calibrate "$out/run.h5" "$out/cg/fields.h5" --output "$out/calibration" --profile-points 5 || status=$?
+[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
+/usr/bin/python3 scripts/plot_calibration.py "$out/calibration/calibration.h5"
+"$gouge" fe "$out/calibration/calibrated.prm" --output "$out/fe"
+"$gouge" compare "$out/fe/fe.h5" "$out/cg/fields.h5" --output "$out/compare" --quiet
+/usr/bin/python3 scripts/plot_compare.py "$out/compare/compare.h5"
 echo "main job: data in $out/run.h5 and $out/cg/fields.h5; plots $out/timeseries.png,"
 echo "          $out/last_snapshot_contacts.png, $out/last_snapshot_displacement.png, $out/cg/*.png;"
 echo "          ParaView: $out/snapshots.pvd, $out/cg/fields.pvd"
+echo "          coupling: $out/calibration/{calibration.h5,calibrated.prm,calibration.png},"
+echo "          $out/fe/fe.h5, $out/compare/{compare.h5,compare.md,compare.csv,compare.png}"

@@ -13,3 +13,9 @@ add_test(NAME sweep_tiny COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh 
 set_tests_properties(sweep_tiny PROPERTIES LABELS regression)
 add_test(NAME sweep_tiny_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR} mpi)
 set_tests_properties(sweep_tiny_mpi PROPERTIES LABELS "regression;mpi")
+
+# gouge calibrate end to end; one small run for all its cases.
+if(TARGET gouge_cli_calibrate)
+  gouge_add_test(NAME cli_calibrate_test WHOLE LABELS regression
+    SOURCES regression_calibrate.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg gouge_cli_calibrate gouge_hdf5)
+endif()

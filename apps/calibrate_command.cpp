@@ -1,0 +1,146 @@
+#include "calibrate_command.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "command_line.hpp"
+#include "coupling/calibration.hpp"
+#include "coupling/calibration_output.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace gouge::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace coupling;
+
+struct CalibrateOptions {
+  fs::path output;
+  bool output_given = false, print_parameters = false;
+  CalibrationSettings settings;
+};
+
+Parameter parameter_of(const std::string& flag, const std::string& name) {
+  const auto p = parameter_named(name);
+  if (!p) {
+    std::string names;
+    for (std::size_t i = 0; i < parameter_count; ++i) names += std::string(i ? ", " : "") + info(Parameter(i)).name;
+    throw io::InputError("flag", flag, "'" + name + "'", "a parameter name: " + names);
+  }
+  return *p;
+}
+
+CommandLine command_line(CalibrateOptions& o) {
+  CommandLine c;
+  c.name = "calibrate";
+  c.synopsis = {"RUN.h5 [FIELDS.h5 ...] [options] [--output DIR]", "--print-parameters"};
+  c.description =
+      "Identifies the Cosserat Drucker-Prager model of `gouge fe` from a DEM run: direct\n"
+      "estimates (elastic probe, peak and residual mu*, dilation, skew stress), a joint fit of\n"
+      "mu*(gamma), h(gamma) and the profiles of each FIELDS.h5 (gouge cg, with --bootstrap) with\n"
+      "the 1D column of the same law in the loop, and identifiability (SVD, correlations,\n"
+      "profile likelihood). Writes DIR/calibration.h5 and DIR/calibrated.prm (a `gouge fe`\n"
+      "scene of the same cell) and prints the table. Method: docs/coupling.md.\n"
+      "options (default in brackets):";
+  c.positional = "RUN.h5 [FIELDS.h5 ...]";
+  c.max_positionals = 64;
+  CalibrationSettings& s = o.settings;
+  c.options = {
+      {"--output", "DIR", "output folder [the folder of RUN.h5, subfolder calibration]",
+       [&o](const std::string& v) {
+         o.output = v;
+         o.output_given = true;
+       }},
+      {"--hold", "NAME=VALUE", "hold a parameter at a value (repeatable); names: --print-parameters",
+       [&s](const std::string& v) {
+         const auto [name, value] = split_pair("--hold", v, '=', "NAME=VALUE");
+         s.hold.emplace_back(parameter_of("--hold", name), parse_number("--hold " + name, value, -1e300, 1e300));
+       }},
+      {"--bounds", "NAME=LO:HI", "bounds of a fitted parameter (repeatable) [docs/coupling.md]",
+       [&s](const std::string& v) {
+         const auto [name, range] = split_pair("--bounds", v, '=', "NAME=LO:HI");
+         const auto [lo, hi] = split_pair("--bounds " + name, range, ':', "LO:HI");
+         const double a = parse_number("--bounds " + name, lo, -1e300, 1e300);
+         const double b = parse_number("--bounds " + name, hi, -1e300, 1e300);
+         if (!(a < b)) throw io::InputError("flag", "--bounds " + name, range, "LO < HI");
+         s.bounds.emplace_back(parameter_of("--bounds", name), std::make_pair(a, b));
+       }},
+      {"--cells", "N", "elements of the column, in [2, 512] [16]",
+       [&s](const std::string& v) { s.cells = static_cast<unsigned int>(parse_integer("--cells", v, 2, 512)); }},
+      {"--degree", "P", "polynomial degree of u and omega, in [1, 3] [2]",
+       [&s](const std::string& v) { s.degree = static_cast<unsigned int>(parse_integer("--degree", v, 1, 3)); }},
+      {"--steps", "N", "shear steps of the column, in [10, 100000] [one per 0.04 of strain]",
+       [&s](const std::string& v) { s.steps = static_cast<unsigned int>(parse_integer("--steps", v, 10, 100000)); }},
+      {"--max-iterations", "N", "iterations of the joint fit, in [1, 10000] [60]",
+       [&s](const std::string& v) {
+         s.max_iterations = static_cast<unsigned int>(parse_integer("--max-iterations", v, 1, 10000));
+       }},
+      {"--profile-points", "N", "points per profile-likelihood curve, 0 or in [3, 101] [9]",
+       [&s](const std::string& v) {
+         s.profile_points = static_cast<unsigned int>(parse_integer("--profile-points", v, 0, 101));
+         if (s.profile_points > 0 && s.profile_points < 3)
+           throw io::InputError("flag", "--profile-points", v, "0 (none) or 3 to 101");
+       }},
+      {"--identified-error", "R", "relative error above which a parameter is not identified and held, in (0, 10] [0.5]",
+       [&s](const std::string& v) { s.identified_relative_error = parse_number("--identified-error", v, 1e-6, 10); }},
+      {"--quiet", "", "no progress lines or table", [&s](const std::string&) { s.verbose = false; }},
+  };
+  add_print_parameters(c, o.print_parameters);
+  return c;
+}
+
+void print_parameters(std::ostream& out) {
+  out << "# gouge calibrate: the parameters it identifies (name, the gouge fe entry it sets, unit)\n";
+  for (std::size_t i = 0; i < parameter_count; ++i) {
+    const ParameterInfo& p = info(Parameter(i));
+    out << p.name << "  '" << p.entry << "'  [" << p.unit << "]\n";
+  }
+  out << "# default bounds: G, G_c in [G0/100, 100 G0] (G_c down to G0/1000), nu in [0, 0.45],\n"
+         "# internal length in [0.05 R0, H/4], friction angles in [1, 80] (residual [0.5, 80]) degrees,\n"
+         "# friction hardening in [-50, 0], dilatancy angle in [0, 45] degrees\n";
+}
+
+int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const std::string& command_text) {
+  const fs::path run_file = inputs.front();
+  const std::vector<std::string> fields(inputs.begin() + 1, inputs.end());
+  const DemRun run = load_dem_run(run_file);
+  if (run.status != "finished")
+    throw io::InputError("file", "RUN.h5", run_file.string(),
+                         "a finished run (its status is '" + run.status + "': calibrate from a finished run)");
+  const CalibrationData data = calibration_data(run, fields);
+  if (!o.output_given) o.output = run_file.parent_path() / "calibration";
+  const CalibrationResult result = calibrate(data, o.settings);
+  fs::create_directories(o.output);
+  write_calibration_file(o.output / "calibration.h5", {run_file.string(), command_text, fields}, data, o.settings,
+                         result);
+  const std::string scene = calibrated_scene(data, o.settings, result);
+  io::write_atomically(o.output / "calibrated.prm", [&](const fs::path& tmp) {
+    std::ofstream out(tmp);
+    out << scene;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  });
+  if (o.settings.verbose) {
+    print_calibration_table(std::cout, result);
+    std::cout << "calibrate: wrote " << (o.output / "calibration.h5").string() << " and "
+              << (o.output / "calibrated.prm").string() << "\n"
+              << "calibrate: plot: /usr/bin/python3 scripts/plot_calibration.py "
+              << (o.output / "calibration.h5").string() << "\n";
+  }
+  if (!result.converged)
+    throw StoppedError("the joint fit did not converge (" + result.message +
+                       "); the last iterate is in calibration.h5 and calibrated.prm");
+  return exit_done;
+}
+}  // namespace
+
+int calibrate_main(int argc, char** argv) {
+  CalibrateOptions o;
+  CommandLine c = command_line(o);
+  return run_main(
+      c, argc, argv, o.print_parameters, [] { print_parameters(std::cout); },
+      [&](const std::string&) { return calibrate(c.positionals, o, c.text); }, std::cout, std::cerr);
+}
+
+}  // namespace gouge::apps

@@ -1,0 +1,973 @@
+#include "coupling/calibration.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include "coupling/observation.hpp"
+#include "homogenization/fields_hdf5.hpp"
+#include "io/input_error.hpp"
+
+namespace gouge::coupling {
+
+namespace {
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+constexpr ParameterInfo parameter_table[parameter_count] = {
+    {Parameter::shear_modulus, "shear_modulus", "Material/Shear modulus", "stress"},
+    {Parameter::poisson_ratio, "poisson_ratio", "Material/Poisson ratio", "1"},
+    {Parameter::coupling_modulus, "coupling_modulus", "Material/Coupling modulus", "stress"},
+    {Parameter::internal_length, "internal_length", "Material/Internal length", "length"},
+    {Parameter::friction_angle, "friction_angle", "Plasticity/Friction angle", "degree"},
+    {Parameter::residual_friction_angle, "residual_friction_angle", "Plasticity/Residual friction angle", "degree"},
+    {Parameter::friction_hardening, "friction_hardening", "Plasticity/Friction hardening modulus", "1"},
+    {Parameter::dilatancy_angle, "dilatancy_angle", "Plasticity/Dilatancy angle", "degree"},
+};
+
+std::size_t index(const Parameter p) { return static_cast<std::size_t>(p); }
+
+std::string number(const double x) {
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
+
+// ---- the observation -------------------------------------------------------------
+
+// ---- regression helpers ------------------------------------------------------------
+
+}  // namespace
+
+Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx, const std::vector<double>& y,
+                    const std::vector<double>& sy) {
+  Measured out;
+  out.value = nan;
+  out.error = nan;
+  if (x.size() < 3) return out;
+  // Start from the ordinary least-squares slope.
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= x.size();
+  my /= y.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  if (!(sxx > 0)) return out;
+  double b = sxy / sxx, error = nan;
+  for (int it = 0; it < 100; ++it) {
+    double W = 0, xbar = 0, ybar = 0;
+    std::vector<double> w(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      w[i] = 1.0 / (sy[i] * sy[i] + b * b * sx[i] * sx[i]);
+      W += w[i];
+      xbar += w[i] * x[i];
+      ybar += w[i] * y[i];
+    }
+    xbar /= W;
+    ybar /= W;
+    double num = 0, den = 0, sum_wu = 0;
+    std::vector<double> beta(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double U = x[i] - xbar, V = y[i] - ybar;
+      // β_i = W_i (U_i σy² + b V_i σx²) (York et al. 2004, Eq. 13c with ω = 1/σ², r = 0).
+      beta[i] = w[i] * (U * sy[i] * sy[i] + b * V * sx[i] * sx[i]);
+      num += w[i] * beta[i] * V;
+      den += w[i] * beta[i] * U;
+    }
+    const double next = num / den;
+    double xsmall = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) xsmall += w[i] * (xbar + beta[i]);
+    xsmall /= W;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double u = xbar + beta[i] - xsmall;
+      sum_wu += w[i] * u * u;
+    }
+    error = 1.0 / std::sqrt(sum_wu);
+    const bool done = std::abs(next - b) <= 1e-12 * std::max(1.0, std::abs(b));
+    b = next;
+    if (done) break;
+  }
+  out.value = b;
+  out.error = error;
+  out.source = "York errors-in-variables line through the window's profile bins";
+  return out;
+}
+
+namespace {
+// The steady μ* and dilation rate of the model in homogeneous simple shear (the
+// model's own plane-strain relation: σ_xx is free and found by the column, not assumed).
+struct Plateau {
+  double mu = nan, dilation_rate = nan;
+};
+Plateau plateau(MaterialParameters m, const CalibrationData& data) {
+  m.friction_hardening = 0;
+  m.residual_friction_angle = m.friction_angle;
+  ForwardSettings s;
+  s.height = data.initial_gap;
+  s.pressure = data.pressure;
+  s.strain_max = 0.3;
+  s.steps = 15;
+  s.cells = 4;
+  s.degree = 2;
+  const ForwardResult r = simulate(m, s);
+  Plateau p;
+  if (!r.converged || r.mu.size() < 3) return p;
+  const std::size_t n = r.mu.size();
+  p.mu = r.mu[n - 1];
+  p.dilation_rate = (r.dilation[n - 1] - r.dilation[n - 3]) / ((r.strain[n - 1] - r.strain[n - 3]) * s.height);
+  return p;
+}
+
+// Bisection of a monotonic increasing g(angle) = target over [lo, hi] degrees.
+template <class G>
+double invert(const G& g, const double target, double lo, double hi) {
+  double glo = g(lo), ghi = g(hi);
+  if (!(std::isfinite(glo) && std::isfinite(ghi)) || target < glo || target > ghi) return nan;
+  for (int it = 0; it < 40 && hi - lo > 1e-6; ++it) {
+    const double mid = 0.5 * (lo + hi), gm = g(mid);
+    if (!std::isfinite(gm)) return nan;
+    (gm < target ? lo : hi) = mid;
+    (gm < target ? glo : ghi) = gm;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// ---- the joint fit -----------------------------------------------------------------
+
+struct Layout {
+  std::vector<Parameter> free;
+  std::vector<double> scale;
+  MaterialParameters base;        // held values
+  bool coupling_follows = false;  // G_c held at G: it follows a fitted G
+  MaterialParameters material(const double* x) const {
+    MaterialParameters m = base;
+    for (std::size_t i = 0; i < free.size(); ++i) value_of(m, free[i]) = x[i] * scale[i];
+    if (coupling_follows) m.coupling_modulus = m.shear_modulus;
+    // The residual friction is a floor below the peak (the FE refuses φ_res > φ); without
+    // softening it does not act, and equals φ.
+    if (m.friction_hardening == 0.0 || m.residual_friction_angle > m.friction_angle)
+      m.residual_friction_angle = m.friction_angle;
+    return m;
+  }
+};
+
+// The observation operators of the data's windows for the column's levels, built once
+// per fit (their weights cost more than applying them).
+using Operators = std::vector<ObservationOperator>;
+Operators operators_for(const CalibrationData& data, const ForwardResult& r) {
+  Operators ops;
+  for (std::size_t w = 0; w < data.profiles.size() && w < r.windows.size(); ++w) {
+    const ProfileObservation& o = data.profiles[w];
+    const homogenization::Kernel kernel(homogenization::parse_kernel_type(o.kernel), o.kernel_width, o.kernel_cutoff);
+    const LayerMap map = LayerMap::aligned_mid_planes(r.windows[w].reference_height, o.mid_plane - 0.5 * o.gap,
+                                                      o.mid_plane + 0.5 * o.gap);
+    ops.emplace_back(kernel, map, r.windows[w].y, o.y);
+  }
+  return ops;
+}
+
+// Weighted residuals of a forward result against the data; false if the model did not
+// reach the data's strains.
+bool weighted_residuals(const CalibrationData& data, const ForwardResult& r, double* out, Operators* cache = nullptr) {
+  if (!r.converged) return false;
+  auto at = [&](const std::vector<double>& values, const double strain) {
+    const auto it = std::lower_bound(r.strain.begin(), r.strain.end(), strain);
+    if (it == r.strain.begin()) return values.front() * strain / r.strain.front();  // linear from the start
+    if (it == r.strain.end()) return values.back();
+    const std::size_t k = it - r.strain.begin();
+    const double t = (strain - r.strain[k - 1]) / (r.strain[k] - r.strain[k - 1]);
+    return (1 - t) * values[k - 1] + t * values[k];
+  };
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < data.mu.strain.size(); ++i)
+    out[k++] = (at(r.mu, data.mu.strain[i]) - data.mu.value[i]) / data.mu.error[i];
+  for (std::size_t i = 0; i < data.dilation.strain.size(); ++i)
+    if (data.dilation.strain[i] <= data.dilation_fit_to)
+      out[k++] = (at(r.dilation, data.dilation.strain[i]) - data.dilation.value[i]) / data.dilation.error[i];
+  for (std::size_t w = 0; w < data.profiles.size(); ++w) {
+    const ProfileObservation& o = data.profiles[w];
+    const WindowProfiles& m = r.windows[w];
+    Operators local;
+    if (!cache) cache = &local;
+    if (cache->size() != data.profiles.size()) *cache = operators_for(data, r);
+    const ObservationOperator& op = (*cache)[w];
+    const auto ratio = KernelNormalisation::renormalised;
+    const std::vector<double> v = op.apply(m.velocity, ratio), s = op.apply(m.spin, ratio),
+                              c = op.apply(m.cosserat_rotation, ratio);
+    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (v[b] - o.velocity[b]) / o.velocity_err[b];
+    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (s[b] - o.spin[b]) / o.spin_err[b];
+    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (c[b] - o.cosserat[b]) / o.cosserat_err[b];
+  }
+  for (std::size_t i = 0; i < k; ++i)
+    if (!std::isfinite(out[i])) return false;
+  return true;
+}
+
+std::size_t residual_count(const CalibrationData& data) {
+  std::size_t n = data.mu.strain.size();
+  for (const double g : data.dilation.strain) n += g <= data.dilation_fit_to ? 1 : 0;
+  for (const ProfileObservation& o : data.profiles) n += 3 * o.y.size();
+  return n;
+}
+
+struct Residuals {
+  const CalibrationData* data;
+  ForwardSettings forward;
+  Layout layout;
+  mutable unsigned int* solves;
+  mutable Operators operators;  // one fit, one thread: built at the first evaluation
+  mutable std::string failure;  // the forward model's last failure, for the report
+  bool operator()(double const* const* x, double* residuals) const {
+    ++*solves;
+    const ForwardResult r = simulate(layout.material(x[0]), forward);
+    if (!r.converged) failure = r.failure;
+    return weighted_residuals(*data, r, residuals, &operators);
+  }
+};
+
+struct Fit {
+  bool converged = false;
+  std::string message;
+  std::vector<double> x;
+  double chi2 = nan, chi2_initial = nan;
+  unsigned int iterations = 0;
+  std::vector<double> covariance;  // free × free in θ
+  bool covariance_ok = false;
+  Eigen::MatrixXd jacobian;  // weighted residuals by θ_i / scale_i
+};
+
+Fit fit(const CalibrationData& data, const ForwardSettings& forward, const Layout& layout,
+        const std::vector<std::pair<double, double>>& bounds, const unsigned int max_iterations, unsigned int& solves,
+        const bool with_covariance) {
+  Fit out;
+  const std::size_t n = layout.free.size(), m = residual_count(data);
+  out.x.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.x[i] = value_of(layout.base, layout.free[i]) / layout.scale[i];
+  ceres::Problem problem;
+  ceres::NumericDiffOptions diff;
+  diff.relative_step_size = 1e-4;
+  auto* functor = new Residuals{&data, forward, layout, &solves, {}, {}};
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<Residuals, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP,
+                                                                                   diff);
+  cost->AddParameterBlock(static_cast<int>(std::max<std::size_t>(n, 1)));
+  cost->SetNumResiduals(static_cast<int>(m));
+  std::vector<double> x = out.x;
+  if (n == 0) x.assign(1, 0.0);
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    problem.SetParameterLowerBound(x.data(), static_cast<int>(i), bounds[i].first / layout.scale[i]);
+    problem.SetParameterUpperBound(x.data(), static_cast<int>(i), bounds[i].second / layout.scale[i]);
+  }
+  if (n == 0) problem.SetParameterBlockConstant(x.data());
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = static_cast<int>(max_iterations);
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.function_tolerance = 1e-8;
+  options.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary summary;
+  if (n > 0) ceres::Solve(options, &problem, &summary);
+  std::vector<double> r(m);
+  double cost_now = 0;
+  const bool ok = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_now, &r, nullptr, nullptr);
+  out.chi2 = ok ? 2 * cost_now : nan;
+  out.chi2_initial = n > 0 ? 2 * summary.initial_cost : out.chi2;
+  out.iterations = n > 0 ? static_cast<unsigned int>(summary.iterations.size()) : 0;
+  out.converged = ok && (n == 0 || summary.termination_type == ceres::CONVERGENCE);
+  out.message = n > 0 ? summary.message : "nothing to fit";
+  if (!functor->failure.empty()) out.message += " (the column last failed: " + functor->failure + ")";
+  out.x = n > 0 ? x : std::vector<double>{};
+  if (!with_covariance || n == 0 || !ok) return out;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &crs)) return out;
+  out.jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) out.jacobian(row, crs.cols[k]) = crs.values[k];
+  // A forward solve that failed in a difference leaves no usable Jacobian.
+  if (out.jacobian.size() == 0 || !out.jacobian.allFinite()) {
+    out.jacobian.resize(0, 0);
+    return out;
+  }
+  // Ceres' covariance only where the Jacobian has full rank (the gating in calibrate()
+  // holds what makes it singular); otherwise Ceres would log its refusal.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(out.jacobian);
+  const auto& sv = svd.singularValues();
+  if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-8 * sv(0))) return out;
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.min_reciprocal_condition_number = 1e-17;  // of JᵀJ: below the 1e-8 of J checked above
+  ceres::Covariance covariance(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
+  if (covariance.Compute(blocks, &problem)) {
+    std::vector<double> cx(n * n);
+    covariance.GetCovarianceBlock(x.data(), x.data(), cx.data());
+    out.covariance.resize(n * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) out.covariance[i * n + j] = cx[i * n + j] * layout.scale[i] * layout.scale[j];
+    out.covariance_ok = true;
+  }
+  return out;
+}
+
+struct Bound {
+  double lower, upper, scale;
+};
+
+bool settings_hold(const CalibrationSettings& s, const Parameter p) {
+  for (const auto& h : s.hold)
+    if (h.first == p) return true;
+  return false;
+}
+// G_c follows G unless the user holds it.
+bool coupling_follows_default(const CalibrationSettings& s) { return !settings_hold(s, Parameter::coupling_modulus); }
+
+Bound default_bound(const Parameter p, const MaterialParameters& start, const CalibrationData& data) {
+  const double G = std::max(start.shear_modulus, 1e-12);
+  switch (p) {
+    case Parameter::shear_modulus:
+      return {G / 100, G * 100, G};
+    case Parameter::poisson_ratio:
+      return {0.0, 0.45, 0.1};
+    case Parameter::coupling_modulus:
+      return {G / 1000, G * 100, G};
+    case Parameter::internal_length:
+      return {0.05 * data.mean_radius, 0.25 * data.initial_gap, std::max(start.internal_length, data.mean_radius)};
+    case Parameter::friction_angle:
+      return {1.0, 80.0, 10.0};
+    case Parameter::residual_friction_angle:
+      return {0.5, 80.0, 10.0};
+    case Parameter::friction_hardening:
+      return {-50.0, 0.0, 0.1};
+    case Parameter::dilatancy_angle:
+      return {0.0, 45.0, 5.0};
+  }
+  return {0, 0, 1};
+}
+}  // namespace
+
+const ParameterInfo& info(const Parameter p) { return parameter_table[index(p)]; }
+
+std::optional<Parameter> parameter_named(const std::string& name) {
+  for (const ParameterInfo& i : parameter_table)
+    if (name == i.name) return i.id;
+  return std::nullopt;
+}
+
+double& value_of(MaterialParameters& m, const Parameter p) {
+  switch (p) {
+    case Parameter::shear_modulus:
+      return m.shear_modulus;
+    case Parameter::poisson_ratio:
+      return m.poisson_ratio;
+    case Parameter::coupling_modulus:
+      return m.coupling_modulus;
+    case Parameter::internal_length:
+      return m.internal_length;
+    case Parameter::friction_angle:
+      return m.friction_angle;
+    case Parameter::residual_friction_angle:
+      return m.residual_friction_angle;
+    case Parameter::friction_hardening:
+      return m.friction_hardening;
+    case Parameter::dilatancy_angle:
+      return m.dilatancy_angle;
+  }
+  return m.shear_modulus;
+}
+double value_of(const MaterialParameters& m, const Parameter p) {
+  return value_of(const_cast<MaterialParameters&>(m), p);
+}
+
+std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
+                            const ProfileObservation& where) {
+  // The comparison's operator (observation.hpp): the DEM's kernel at its bins, the
+  // layers' mid-planes aligned, ratio fields renormalised over the layer.
+  const homogenization::Kernel kernel(homogenization::parse_kernel_type(where.kernel), where.kernel_width,
+                                      where.kernel_cutoff);
+  const LayerMap map = LayerMap::aligned_mid_planes(model.reference_height, where.mid_plane - 0.5 * where.gap,
+                                                    where.mid_plane + 0.5 * where.gap);
+  return ObservationOperator(kernel, map, model.y, where.y).apply(field, KernelNormalisation::renormalised);
+}
+
+CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files) {
+  CalibrationData d;
+  d.cell_length = run.cell_length;
+  d.pressure = run.pressure;
+  d.shear_velocity = run.shear_velocity;
+  d.mean_radius = run.mean_radius;
+  d.initial_gap = run.initial_gap();
+  d.strain_max = run.strain.back();
+  d.mu_s = run.mu_s;
+  d.mu_s_err = run.mu_s_err;
+  d.probe = run.probe;
+  constexpr double bin = 0.02;
+  d.mu = bin_curve(run.strain, run.mu, bin, d.strain_max, run.critical_state_start_strain);
+  std::vector<double> dh(run.gap.size());
+  for (std::size_t i = 0; i < dh.size(); ++i) dh[i] = run.gap[i] - run.gap.front();
+  d.dilation = bin_curve(run.strain, dh, bin, d.strain_max, run.critical_state_start_strain);
+  if (d.mu.strain.size() < 5)
+    throw io::InputError("file", "RUN.h5", run.path.string(), "a shear stage of at least 5 bins of strain 0.02");
+  // The model's dilatancy is constant (β = sin ψ); a dense DEM packing dilates and then
+  // stops, a loose one compacts and stops: the fit takes the whole h(γ) and finds the
+  // constant ψ that fits it best; the transient it cannot follow shows in its residuals
+  // (docs/coupling.md, "What the model cannot follow").
+  d.dilation_fit_to = d.strain_max;
+  d.critical_state_from = run.critical_state_start_strain;
+  for (const std::string& path : fields_files) {
+    const homogenization::FieldsFile f = homogenization::read_fields_file(path);
+    using homogenization::Field;
+    if (std::abs(f.grid.length - run.cell_length) > 1e-9 * run.cell_length)
+      throw io::InputError("file", "FIELDS.h5", path,
+                           "fields of the run's cell (L = " + number(run.cell_length) +
+                               ", this file has L = " + number(f.grid.length) + ")");
+    if (!f.has_profile_noise)
+      throw io::InputError("file", "FIELDS.h5", path,
+                           "fields with measured noise (/profile_error): run `gouge cg` with --bootstrap > 0 over "
+                           "at least 2 snapshots");
+    ProfileObservation o;
+    o.strain_from = f.window.front().shear_strain;
+    o.strain_to = f.window.back().shear_strain;
+    if (!(o.strain_to > o.strain_from))
+      throw io::InputError("file", "FIELDS.h5", path, "a window of the shear stage over a range of strain");
+    o.mid_plane = run.mid_plane(o.strain_from, o.strain_to);
+    o.gap = run.mean_gap(o.strain_from, o.strain_to);
+    o.kernel = f.kernel;
+    o.kernel_width = f.width;
+    o.kernel_cutoff = f.gaussian_cutoff;
+    const double rate = 2 * run.shear_velocity / o.gap;
+    const auto& mean = f.profile_mean;
+    const auto& err = f.profile_noise.standard_error;
+    const auto field = [](const homogenization::Fields& fs, Field which) -> const std::vector<double>& {
+      return fs[static_cast<std::size_t>(which)];
+    };
+    // Bins two kernel widths apart are nearly independent; closer ones would count the
+    // same grains twice in χ².
+    double last = -std::numeric_limits<double>::infinity();
+    const double bottom = o.mid_plane - 0.5 * o.gap, top_y = o.mid_plane + 0.5 * o.gap;
+    for (std::size_t b = 0; b < f.profile_y.size(); ++b) {
+      const double y = f.profile_y[b];
+      if (y < bottom || y > top_y || y - last < 2 * f.width) continue;
+      const double v = field(mean, Field::velocity_x)[b], ve = field(err, Field::velocity_x)[b];
+      const double s = field(mean, Field::spin)[b], se = field(err, Field::spin)[b];
+      const double c = field(mean, Field::cosserat_rotation)[b], ce = field(err, Field::cosserat_rotation)[b];
+      const double k = field(mean, Field::stress_antisymmetric)[b], ke = field(err, Field::stress_antisymmetric)[b];
+      if (!(std::isfinite(v) && std::isfinite(s) && std::isfinite(c) && ve > 0 && se > 0 && ce > 0)) continue;
+      last = y;
+      o.y.push_back(y);
+      o.velocity.push_back(v / run.shear_velocity);
+      o.velocity_err.push_back(ve / run.shear_velocity);
+      o.spin.push_back(s / rate);
+      o.spin_err.push_back(se / rate);
+      o.cosserat.push_back(c / rate);
+      o.cosserat_err.push_back(ce / rate);
+      o.skew_stress.push_back(std::isfinite(k) ? k / run.pressure : nan);
+      o.skew_stress_err.push_back(std::isfinite(ke) ? ke / run.pressure : nan);
+    }
+    if (o.y.size() < 6)
+      throw io::InputError("file", "FIELDS.h5", path, "a profile with at least 6 bins with errors inside the layer");
+    d.profiles.push_back(std::move(o));
+  }
+  return d;
+}
+
+ForwardSettings forward_settings(const CalibrationData& data, const CalibrationSettings& settings) {
+  ForwardSettings s;
+  s.height = data.initial_gap;
+  s.pressure = data.pressure;
+  s.strain_max = data.strain_max;
+  s.steps =
+      settings.steps > 0 ? settings.steps : std::max(10u, static_cast<unsigned int>(std::ceil(data.strain_max / 0.04)));
+  s.cells = settings.cells;
+  s.degree = settings.degree;
+  for (const ProfileObservation& o : data.profiles) s.windows.push_back({o.strain_from, o.strain_to});
+  return s;
+}
+
+namespace {
+DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& start) {
+  DirectEstimates e;
+  auto unmeasured = [](const std::string& why) { return Measured{nan, nan, why}; };
+  if (d.probe) {
+    e.shear_modulus = {d.probe->shear_modulus, d.probe->shear_modulus_err, "elastic probe of the DEM run (/probe)"};
+    e.poisson_ratio = {d.probe->poisson_ratio, d.probe->poisson_ratio_err, "elastic probe: ν = (M − 2G)/(2(M − G))"};
+  } else {
+    e.shear_modulus = unmeasured("no elastic probe in the run (Protocol/Elastic probe = true measures it)");
+    e.poisson_ratio = unmeasured("no elastic probe in the run");
+  }
+  // Peak and residual of μ*(γ): the largest bin, and the run's critical-state mean.
+  const auto peak = std::max_element(d.mu.value.begin(), d.mu.value.end()) - d.mu.value.begin();
+  e.peak_mu = {d.mu.value[peak], d.mu.error[peak], "largest bin (Δγ = 0.02) of μ*(γ)"};
+  e.peak_strain = {d.mu.strain[peak], 0.01, "strain of that bin (± half a bin)"};
+  e.residual_mu = {d.mu_s, d.mu_s_err, "critical-state mean μ_s of the run (/summary)"};
+  // Dilation rate of the critical state: the weighted least-squares slope of h(γ)/h0
+  // over the bins from the start of the critical state.
+  double sw = 0, swx = 0, swy = 0, swxx = 0, swxy = 0;
+  for (std::size_t i = 0; i < d.dilation.strain.size(); ++i) {
+    if (d.dilation.strain[i] < d.critical_state_from) continue;
+    const double w = 1 / (d.dilation.error[i] * d.dilation.error[i]), x = d.dilation.strain[i];
+    const double y = d.dilation.value[i] / d.initial_gap;
+    sw += w;
+    swx += w * x;
+    swy += w * y;
+    swxx += w * x * x;
+    swxy += w * x * y;
+  }
+  const double det = sw * swxx - swx * swx;
+  const double best = det > 0 ? (sw * swxy - swx * swy) / det : 0.0;
+  const double best_err = det > 0 ? std::sqrt(sw / det) : nan;
+  e.dilation_rate = {best, best_err, "weighted slope of h(γ)/h0 over the critical state (bins from its start)"};
+
+  // Through the model's own relation: the column in homogeneous simple shear.
+  MaterialParameters m = start;
+  if (d.probe) {
+    m.shear_modulus = d.probe->shear_modulus;
+    m.poisson_ratio = d.probe->poisson_ratio;
+  }
+  auto mu_of = [&](const double angle, const double dilatancy) {
+    MaterialParameters t = m;
+    t.friction_angle = angle;
+    t.dilatancy_angle = std::min(dilatancy, angle);
+    return plateau(t, d).mu;
+  };
+  auto dilation_of = [&](const double dilatancy) {
+    MaterialParameters t = m;
+    t.friction_angle = std::max(m.friction_angle, dilatancy);
+    t.dilatancy_angle = dilatancy;
+    return plateau(t, d).dilation_rate;
+  };
+  const double psi = best > 0 ? invert(dilation_of, best, 0.0, 45.0) : 0.0;
+  e.dilatancy_angle = {std::isfinite(psi) ? psi : 0.0, nan, "ψ whose homogeneous column dilates at that rate"};
+  if (best <= 0) e.dilatancy_angle.source = "the critical state does not dilate: ψ = 0 (the model's lower bound)";
+  if (std::isfinite(psi) && std::isfinite(best_err) && best > 0) {
+    const double h = 0.5, up = dilation_of(psi + h), down = dilation_of(std::max(0.0, psi - h));
+    const double slope = (up - down) / (psi + h - std::max(0.0, psi - h));
+    if (slope > 0) e.dilatancy_angle.error = best_err / slope;
+  }
+  auto angle_for = [&](const Measured& mu, const double dilatancy, const char* what) {
+    const double a = invert([&](double x) { return mu_of(x, dilatancy); }, mu.value, 1.0, 80.0);
+    Measured out{a, nan, std::string("φ whose homogeneous column's steady μ* equals the ") + what};
+    if (std::isfinite(a)) {
+      const double h = 0.5, slope = (mu_of(a + h, dilatancy) - mu_of(a - h, dilatancy)) / (2 * h);
+      if (slope > 0) out.error = mu.error / slope;
+    }
+    return out;
+  };
+  e.friction_angle = angle_for(e.peak_mu, e.dilatancy_angle.value, "DEM's peak μ*");
+  e.residual_friction_angle = angle_for(e.residual_mu, 0.0, "DEM's μ_s (no dilatancy: the DEM has stopped dilating)");
+  // Softening: from the peak to the first bin back at μ_s (γ_p ≈ γ after the peak).
+  e.friction_hardening = {0.0, nan, "no peak above μ_s: no softening"};
+  if (e.peak_mu.value - e.residual_mu.value > 2 * std::hypot(e.peak_mu.error, e.residual_mu.error)) {
+    for (std::size_t i = peak + 1; i < d.mu.value.size(); ++i)
+      if (d.mu.value[i] <= e.residual_mu.value) {
+        const double dg = d.mu.strain[i] - d.mu.strain[peak];
+        const double sp = std::sin(e.friction_angle.value * std::numbers::pi / 180);
+        const double sr = std::sin(e.residual_friction_angle.value * std::numbers::pi / 180);
+        e.friction_hardening = {(sr - sp) / dg, nan,
+                                "(sin φ_res − sin φ) over the strain from the peak back to μ_s (γ_p ≈ γ)"};
+        break;
+      }
+  }
+  // G_c: skew stress against the Cosserat rotation per unit strain, both noisy.
+  std::vector<double> x, sx, y, sy;
+  for (const ProfileObservation& o : d.profiles)
+    for (std::size_t b = 0; b < o.y.size(); ++b)
+      if (std::isfinite(o.skew_stress[b]) && o.skew_stress_err[b] > 0) {
+        x.push_back(o.cosserat[b]);
+        sx.push_back(o.cosserat_err[b]);
+        y.push_back(o.skew_stress[b]);
+        sy.push_back(o.skew_stress_err[b]);
+      }
+  e.skew_slope = york_slope(x, sx, y, sy);
+  // The starting point of the joint fit: the direct estimates where they exist.
+  if (d.probe) {
+    start.shear_modulus = d.probe->shear_modulus;
+    start.poisson_ratio = std::clamp(d.probe->poisson_ratio, 0.0, 0.45);
+  }
+  if (std::isfinite(e.friction_angle.value)) start.friction_angle = e.friction_angle.value;
+  if (std::isfinite(e.residual_friction_angle.value)) start.residual_friction_angle = e.residual_friction_angle.value;
+  start.friction_hardening = std::clamp(e.friction_hardening.value, -50.0, 0.0);
+  start.dilatancy_angle = std::clamp(e.dilatancy_angle.value, 0.0, start.friction_angle);
+  return e;
+}
+
+// The secant stiffness of μ*(γ) before the peak, as the start for G without a probe.
+double secant_shear_modulus(const CalibrationData& d) {
+  for (std::size_t i = 0; i < d.mu.strain.size(); ++i)
+    if (d.mu.value[i] > 0.5 * d.mu_s && d.mu.strain[i] > 0) return d.mu.value[i] * d.pressure / d.mu.strain[i];
+  return 100 * d.pressure;
+}
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettings& settings) {
+  CalibrationResult result;
+  auto say = [&](const std::string& line) {
+    if (settings.verbose) std::cout << "calibrate: " << line << std::endl;
+  };
+  MaterialParameters start;
+  start.shear_modulus = secant_shear_modulus(data);
+  start.coupling_modulus = start.shear_modulus;
+  start.internal_length = data.mean_radius;
+  result.direct = direct_estimates(data, start);
+  start.coupling_modulus = start.shear_modulus;  // G_c = G keeps the slip mode stable with a1 > a2
+  say("direct estimates done; joint fit with the column in the loop");
+
+  // Which parameters are free to begin with, and the stated values of the held ones.
+  std::array<bool, parameter_count> held{};
+  std::array<std::string, parameter_count> why{};
+  if (data.probe) {
+    held[index(Parameter::shear_modulus)] = held[index(Parameter::poisson_ratio)] = true;
+    why[index(Parameter::shear_modulus)] = "held at the elastic probe's value";
+    why[index(Parameter::poisson_ratio)] = "held at the elastic probe's value";
+  }
+  held[index(Parameter::coupling_modulus)] = true;
+  why[index(Parameter::coupling_modulus)] =
+      "held at G_c = G (the data hold no elastic skew response; G_c >= G keeps the slip mode stable with a1 > a2)";
+  const bool softening = result.direct.friction_hardening.value < 0.0;
+  if (!softening) {
+    held[index(Parameter::friction_hardening)] = held[index(Parameter::residual_friction_angle)] = true;
+    why[index(Parameter::friction_hardening)] =
+        "held at 0: the data show no peak above μ_s (peak − μ_s below 2σ), so no softening";
+    why[index(Parameter::residual_friction_angle)] = "no softening: equal to the friction angle";
+    start.friction_hardening = 0;
+  } else {
+    start.residual_friction_angle = std::min(start.residual_friction_angle, start.friction_angle - 0.5);
+  }
+  if (data.profiles.empty()) {
+    held[index(Parameter::internal_length)] = true;
+    why[index(Parameter::internal_length)] = "held at the mean radius (no profiles given: nothing sees the length)";
+  }
+  for (const auto& [p, v] : settings.hold) {
+    held[index(p)] = true;
+    value_of(start, p) = v;
+    why[index(p)] = "held by the user (--hold)";
+  }
+  std::array<Bound, parameter_count> bound{};
+  for (const ParameterInfo& i : parameter_table) bound[index(i.id)] = default_bound(i.id, start, data);
+  for (const auto& [p, b] : settings.bounds) {
+    bound[index(p)].lower = b.first;
+    bound[index(p)].upper = b.second;
+  }
+  // User bounds that exclude what the data say directly (by more than 3σ) leave no
+  // solution the data allow: refused before any fit.
+  auto direct_of = [&](const Parameter p) -> const Measured* {
+    switch (p) {
+      case Parameter::shear_modulus:
+        return &result.direct.shear_modulus;
+      case Parameter::poisson_ratio:
+        return &result.direct.poisson_ratio;
+      case Parameter::friction_angle:
+        return &result.direct.friction_angle;
+      case Parameter::residual_friction_angle:
+        return &result.direct.residual_friction_angle;
+      case Parameter::dilatancy_angle:
+        return &result.direct.dilatancy_angle;
+      default:
+        return nullptr;
+    }
+  };
+  for (const auto& [p, b] : settings.bounds) {
+    const Measured* e = direct_of(p);
+    if (!e || !std::isfinite(e->value) || !std::isfinite(e->error)) continue;
+    if (e->value + 3 * e->error < b.first || e->value - 3 * e->error > b.second)
+      throw io::InputError("option", std::string("bounds of ") + info(p).name, number(b.first) + ":" + number(b.second),
+                           "a range that admits the direct estimate " + number(e->value) + " ± " + number(e->error) +
+                               " within 3σ (these bounds exclude every solution the data allow)");
+  }
+  for (const ParameterInfo& i : parameter_table) {
+    const double v = value_of(start, i.id);
+    const Bound& b = bound[index(i.id)];
+    if (!(b.lower < b.upper))
+      throw io::InputError("option", std::string("bounds of ") + i.name, number(b.lower) + ":" + number(b.upper),
+                           "a lower bound below the upper one");
+    if (held[index(i.id)] && (v < b.lower || v > b.upper))
+      throw io::InputError("option", std::string("held ") + i.name, number(v),
+                           "a value within its bounds " + number(b.lower) + ":" + number(b.upper));
+    if (!held[index(i.id)]) value_of(start, i.id) = std::clamp(v, b.lower, b.upper);
+  }
+
+  const ForwardSettings forward = forward_settings(data, settings);
+  result.residual_count = residual_count(data);
+  // χ² need not have one minimum in the length (the boundary layers and the band trade
+  // against each other): the fit starts from the best of a log scan over its range.
+  if (!held[index(Parameter::internal_length)]) {
+    const Bound& b = bound[index(Parameter::internal_length)];
+    double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
+    std::vector<double> r(result.residual_count);
+    for (int k = 0; k < 7; ++k) {
+      MaterialParameters m = start;
+      // From a quarter radius: below it a softening column localises into one element.
+      const double lo = std::max(b.lower, 0.25 * data.mean_radius);
+      m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
+      if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
+      ++result.forward_solves;
+      if (!weighted_residuals(data, simulate(m, forward), r.data())) continue;
+      double chi2 = 0;
+      for (const double x : r) chi2 += x * x;
+      if (chi2 < best_chi2) best_chi2 = chi2, best_length = m.internal_length;
+    }
+    start.internal_length = best_length;
+    say("start of the internal length from a scan of its range: " + number(best_length));
+  }
+  const bool coupling_follows = coupling_follows_default(settings);
+  auto layout_of = [&](const MaterialParameters& base, const std::array<bool, parameter_count>& h) {
+    Layout l;
+    l.base = base;
+    l.coupling_follows = coupling_follows && h[index(Parameter::coupling_modulus)];
+    for (const ParameterInfo& i : parameter_table)
+      if (!h[index(i.id)]) {
+        l.free.push_back(i.id);
+        l.scale.push_back(bound[index(i.id)].scale);
+      }
+    return l;
+  };
+  auto bounds_of = [&](const Layout& l) {
+    std::vector<std::pair<double, double>> b;
+    for (const Parameter p : l.free) b.emplace_back(bound[index(p)].lower, bound[index(p)].upper);
+    return b;
+  };
+
+  // Fit with every candidate free; then decide from the scaled Jacobian at the optimum
+  // which parameters the data cannot fix: while the smallest singular value is below
+  // 1e-8 of the largest, hold the parameter that dominates its direction; while a
+  // parameter's error relative to max(|value|, scale) exceeds the threshold, hold the
+  // worst. Held parameters go back to their stated start values and the rest is refitted
+  // once (docs/coupling.md, "Identifiability").
+  Layout layout = layout_of(start, held);
+  Fit best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
+  for (int round = 0; round < 4 && std::isfinite(best.chi2) && best.jacobian.size() > 0; ++round) {
+    std::vector<std::size_t> active(layout.free.size());
+    for (std::size_t i = 0; i < active.size(); ++i) active[i] = i;
+    const double dof0 = std::max<double>(1, static_cast<double>(result.residual_count) - active.size());
+    const double birge0 = std::max(1.0, std::sqrt(best.chi2 / dof0));
+    bool changed = false;
+    while (!active.empty()) {
+      Eigen::MatrixXd J(best.jacobian.rows(), static_cast<Eigen::Index>(active.size()));
+      for (std::size_t c = 0; c < active.size(); ++c) {
+        const std::size_t i = active[c];
+        const double value = best.x[i] * layout.scale[i];
+        J.col(static_cast<Eigen::Index>(c)) = best.jacobian.col(static_cast<Eigen::Index>(i)) *
+                                              std::max(std::abs(value), layout.scale[i]) / layout.scale[i];
+      }
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+      const auto& sv = svd.singularValues();
+      std::size_t hold = active.size();
+      std::string reason;
+      if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-8 * sv(0))) {
+        Eigen::Index k = 0;
+        svd.matrixV().col(sv.size() - 1).cwiseAbs().maxCoeff(&k);
+        hold = static_cast<std::size_t>(k);
+        reason = "not identified (it dominates a null direction of the scaled Jacobian)";
+      } else {
+        const Eigen::MatrixXd C = (J.transpose() * J).inverse();
+        double worst = settings.identified_relative_error;
+        for (std::size_t c = 0; c < active.size(); ++c) {
+          const double rel = birge0 * std::sqrt(std::max(0.0, C(c, c)));
+          if (rel > worst) {
+            worst = rel;
+            hold = c;
+            reason = "not identified (relative error " + number(rel) + " in the joint fit)";
+          }
+        }
+      }
+      if (hold == active.size()) break;
+      const Parameter p = layout.free[active[hold]];
+      held[index(p)] = true;
+      why[index(p)] = reason + ": held at its stated start value " + number(value_of(start, p));
+      say(std::string(info(p).name) + " " + why[index(p)]);
+      active.erase(active.begin() + static_cast<std::ptrdiff_t>(hold));
+      changed = true;
+    }
+    if (changed) {
+      MaterialParameters restart = layout.material(best.x.data());
+      for (const ParameterInfo& i : parameter_table)
+        if (held[index(i.id)]) value_of(restart, i.id) = value_of(start, i.id);
+      layout = layout_of(restart, held);
+      best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
+    } else {
+      break;
+    }
+  }
+  result.free = layout.free;
+  result.converged = best.converged;
+  result.message = best.message;
+  result.chi2 = best.chi2;
+  result.chi2_initial = best.chi2_initial;
+  result.iterations = best.iterations;
+  result.material = layout.material(best.x.data());
+  const std::size_t n = layout.free.size();
+  const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
+  result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
+  if (best.covariance_ok) {
+    result.covariance = best.covariance;
+    for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;
+    result.correlation.assign(n * n, nan);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        result.correlation[i * n + j] =
+            result.covariance[i * n + j] / std::sqrt(result.covariance[i * n + i] * result.covariance[j * n + j]);
+  }
+  if (best.jacobian.size() > 0) {
+    // Scaled Jacobian: the change of the weighted residuals per relative change of each
+    // parameter (per scale where the value is near 0).
+    Eigen::MatrixXd J = best.jacobian;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double value = best.x[i] * layout.scale[i];
+      J.col(i) *= std::max(std::abs(value), 0.01 * layout.scale[i]) / layout.scale[i];
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+    for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
+      result.singular_values.push_back(svd.singularValues()(k));
+    const Eigen::Index last = svd.matrixV().cols() - 1;
+    for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k) result.weakest_direction.push_back(svd.matrixV()(k, last));
+  }
+  for (const ParameterInfo& i : parameter_table) {
+    ParameterResult& r = result.parameters[index(i.id)];
+    r.value = value_of(result.material, i.id);
+    r.lower = bound[index(i.id)].lower;
+    r.upper = bound[index(i.id)].upper;
+    r.error = nan;
+    r.note = why[index(i.id)];
+    r.profile_lower = r.profile_upper = nan;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    ParameterResult& r = result.parameters[index(layout.free[i])];
+    r.fitted = true;
+    r.identified = best.covariance_ok;
+    r.error = best.covariance_ok ? std::sqrt(std::max(0.0, result.covariance[i * n + i])) : nan;
+    r.note = "fitted";
+    // At a bound the optimum is the bound, not a stationary point: its error is one-sided
+    // and the value is not identified by the data (it would go beyond).
+    const double margin = 1e-3 * (r.upper - r.lower);
+    if (r.value <= r.lower + margin || r.value >= r.upper - margin) {
+      r.identified = false;
+      r.note = std::string("fitted, at its ") + (r.value <= r.lower + margin ? "lower" : "upper") + " bound " +
+               number(r.value <= r.lower + margin ? r.lower : r.upper) +
+               ": the data push it there (the error is one-sided)";
+    }
+  }
+  if (result.material.friction_hardening == 0.0) {
+    ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
+    r.value = result.material.friction_angle;
+    r.note = "no softening (friction hardening 0): the floor does not act; set equal to the friction angle";
+  }
+  result.model = simulate(result.material, forward);
+  ++result.forward_solves;
+  result.residuals.resize(result.residual_count);
+  weighted_residuals(data, result.model, result.residuals.data());
+
+  // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
+  // (or by half its value), the others at the fit.
+  for (const ParameterInfo& i : parameter_table) {
+    if (result.parameters[index(i.id)].fitted) continue;
+    if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
+    const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
+    const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
+    double worst = 0;
+    for (const double moved : {v - step, v + step}) {
+      if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
+      MaterialParameters m = result.material;
+      value_of(m, i.id) = moved;
+      std::vector<double> r(result.residual_count);
+      ++result.forward_solves;
+      if (!weighted_residuals(data, simulate(m, forward), r.data())) continue;
+      double chi2 = 0;
+      for (const double x : r) chi2 += x * x;
+      worst = std::max(worst, chi2 - result.chi2);
+    }
+    std::ostringstream w;
+    w << "; moving it by " << number(step) << " changes χ² by " << number(worst);
+    result.parameters[index(i.id)].note += w.str();
+  }
+
+  // Profile likelihood for the length and the softening modulus: χ² minimised over the
+  // other free parameters with it held at each point of a grid.
+  if (settings.profile_points >= 3) {
+    for (const Parameter p : {Parameter::internal_length, Parameter::friction_hardening}) {
+      if (p == Parameter::friction_hardening && !softening) continue;  // nothing in the data to profile
+      if (p == Parameter::internal_length && data.profiles.empty()) continue;
+      ParameterResult& r = result.parameters[index(p)];
+      const Bound& b = bound[index(p)];
+      say(std::string("profile likelihood of ") + info(p).name);
+      double lo = b.lower, hi = b.upper;
+      if (std::isfinite(r.error) && r.error > 0) {
+        lo = std::max(b.lower, r.value - 3 * r.error);
+        hi = std::min(b.upper, r.value + 3 * r.error);
+      } else if (p == Parameter::internal_length) {
+        lo = b.lower;  // the whole range: the length's χ² need not have one minimum
+        hi = b.upper;
+      } else {
+        lo = std::max(b.lower, -1.0);
+        hi = b.upper;
+      }
+      std::array<bool, parameter_count> h = held;
+      h[index(p)] = true;
+      // The grid's refits are independent: they run on every core.
+      const unsigned int points = settings.profile_points;
+      r.profile_values.resize(points);
+      r.profile_chi2.resize(points);
+      std::vector<unsigned int> solves(points, 0);
+      std::vector<std::future<void>> tasks;
+      const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
+      for (unsigned int k = 0; k < points; ++k) {
+        const double t = static_cast<double>(k) / (points - 1);
+        const double v = p == Parameter::internal_length ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
+        MaterialParameters base = result.material;
+        value_of(base, p) = v;
+        r.profile_values[k] = v;
+        const Layout l = layout_of(base, h);
+        tasks.push_back(std::async(std::launch::async, [&, l, k] {
+          r.profile_chi2[k] =
+              fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
+        }));
+        if (tasks.size() == cores || k + 1 == points) {
+          for (auto& task : tasks) task.get();
+          tasks.clear();
+        }
+      }
+      for (const unsigned int n : solves) result.forward_solves += n;
+      // The Δχ² = 1 crossings on either side of the grid's minimum.
+      const auto m = std::min_element(r.profile_chi2.begin(), r.profile_chi2.end()) - r.profile_chi2.begin();
+      if (r.profile_chi2[m] < result.chi2 - 1) {
+        // A better point than the fit's: its optimum is local. Said, not hidden.
+        const std::string warning = "the profile found χ² lower by " + number(result.chi2 - r.profile_chi2[m]) +
+                                    " at " + number(r.profile_values[m]) + ": the joint fit's optimum is local";
+        r.note += "; " + warning;
+        say("warning: " + std::string(info(p).name) + ": " + warning);
+      }
+      const double floor = std::min(r.profile_chi2[m], result.chi2);
+      const double level = floor + result.birge_ratio * result.birge_ratio;
+      for (std::size_t k = m; k-- > 0;)
+        if (r.profile_chi2[k] > level) {
+          const double t = (level - r.profile_chi2[k + 1]) / (r.profile_chi2[k] - r.profile_chi2[k + 1]);
+          r.profile_lower = r.profile_values[k + 1] + t * (r.profile_values[k] - r.profile_values[k + 1]);
+          break;
+        }
+      for (std::size_t k = m + 1; k < r.profile_chi2.size(); ++k)
+        if (r.profile_chi2[k] > level) {
+          const double t = (level - r.profile_chi2[k - 1]) / (r.profile_chi2[k] - r.profile_chi2[k - 1]);
+          r.profile_upper = r.profile_values[k - 1] + t * (r.profile_values[k] - r.profile_values[k - 1]);
+          break;
+        }
+    }
+  }
+  say("done: χ² " + number(result.chi2) + " over " + std::to_string(result.residual_count) + " residuals, " +
+      std::to_string(result.forward_solves) + " forward solves");
+  return result;
+}
+
+}  // namespace gouge::coupling

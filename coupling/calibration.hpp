@@ -1,0 +1,140 @@
+#pragma once
+// Identification of `gouge fe`'s Cosserat Drucker–Prager model from a DEM run, in the
+// stages of docs/coupling.md ("gouge calibrate"): direct estimates with errors, a joint
+// weighted fit with the 1D column in the loop (Ceres Solver), and identifiability
+// (scaled-Jacobian SVD, correlations, profile likelihood). A parameter the data cannot
+// fix is held at a stated value and reported as held, never invented. Plain data in,
+// plain data out: the command (apps/calibrate_command.cpp) reads the files.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/dem_run.hpp"
+#include "coupling/forward_model.hpp"
+
+namespace gouge::coupling {
+
+enum class Parameter : unsigned int {
+  shear_modulus,
+  poisson_ratio,
+  coupling_modulus,
+  internal_length,
+  friction_angle,
+  residual_friction_angle,
+  friction_hardening,
+  dilatancy_angle,
+};
+inline constexpr std::size_t parameter_count = 8;
+
+struct ParameterInfo {
+  Parameter id;
+  const char* name;   // in calibration.h5 and on --hold
+  const char* entry;  // the `gouge fe` entry it sets
+  const char* unit;
+};
+const ParameterInfo& info(Parameter p);
+std::optional<Parameter> parameter_named(const std::string& name);
+double& value_of(MaterialParameters& m, Parameter p);
+double value_of(const MaterialParameters& m, Parameter p);
+
+// A coarse-grained profile window of the DEM, normalised as the forward model's
+// (forward_model.hpp), on bins that are nearly independent (spaced by at least two
+// kernel widths), with the standard errors of fields.h5.
+struct ProfileObservation {
+  double strain_from = 0, strain_to = 0;
+  double mid_plane = 0, gap = 0;    // the plates' mid-plane and gap over the window
+  std::string kernel = "gaussian";  // the DEM's kernel, through which the model is observed
+  double kernel_width = 1, kernel_cutoff = 3;
+  std::vector<double> y;  // bin centres, DEM coordinates
+  std::vector<double> velocity, velocity_err, spin, spin_err, cosserat, cosserat_err;
+  // For the direct G_c estimate: skew stress / p0 against the Cosserat rotation per unit strain.
+  std::vector<double> skew_stress, skew_stress_err;
+};
+
+struct CalibrationData {
+  double cell_length = 0, pressure = 0, shear_velocity = 0, mean_radius = 1, initial_gap = 0;
+  double strain_max = 0;
+  BinnedCurve mu;                  // μ*(γ)
+  BinnedCurve dilation;            // h(γ) − h(0)
+  double dilation_fit_to = 0;      // h(γ) is fitted up to here (the whole run)
+  double critical_state_from = 0;  // the run's critical-state start strain
+  double mu_s = 0, mu_s_err = 0;
+  std::optional<ElasticProbe> probe;
+  std::vector<ProfileObservation> profiles;
+};
+
+struct CalibrationSettings {
+  unsigned int cells = 16, degree = 2, steps = 0;  // steps 0: one per 0.04 of strain
+  unsigned int max_iterations = 60;
+  unsigned int profile_points = 9;                                      // per profile-likelihood curve (0: none)
+  std::vector<std::pair<Parameter, double>> hold;                       // held by the user at these values
+  std::vector<std::pair<Parameter, std::pair<double, double>>> bounds;  // replace the default bounds
+  double identified_relative_error = 0.5;                               // above it a parameter is not identified
+  bool verbose = true;
+};
+
+struct Measured {
+  double value = 0, error = 0;  // NaN error: not measured
+  std::string source;           // how it was obtained
+};
+
+struct DirectEstimates {
+  Measured shear_modulus, poisson_ratio;
+  Measured peak_mu, peak_strain, residual_mu;                            // from μ*(γ)
+  Measured friction_angle, residual_friction_angle, friction_hardening;  // through the model's own relation
+  Measured dilation_rate, dilatancy_angle;                               // max dh/dγ / h0 and its ψ
+  Measured skew_slope;  // EIV slope of skew stress / p0 against (ω̇ − Ω̇)/γ̇
+};
+
+struct ParameterResult {
+  double value = 0, error = 0;  // ± one standard deviation (NaN when held)
+  double lower = 0, upper = 0;  // bounds of the fit
+  bool fitted = false;          // false: held
+  bool identified = false;
+  std::string note;                                  // why held, what it was held at, the fit's sensitivity to it
+  std::vector<double> profile_values, profile_chi2;  // profile likelihood (empty if not computed)
+  double profile_lower = 0, profile_upper = 0;       // Δχ² = 1 interval (NaN where the curve does not rise)
+};
+
+struct CalibrationResult {
+  bool converged = false;
+  std::string message;  // the solver's or the forward model's last word
+  DirectEstimates direct;
+  MaterialParameters material;  // the calibrated set (held values included)
+  std::array<ParameterResult, parameter_count> parameters{};
+  std::vector<Parameter> free;                  // in the order of the matrices below
+  std::vector<double> covariance, correlation;  // free × free, row-major
+  std::vector<double> singular_values;          // of the scaled Jacobian, descending
+  std::vector<double> weakest_direction;        // right singular vector of the smallest one
+  double chi2 = 0, chi2_initial = 0;
+  std::size_t residual_count = 0;
+  double birge_ratio = 1;  // √(χ²/dof), by which the errors were inflated when > 1
+  unsigned int iterations = 0, forward_solves = 0;
+  ForwardResult model;            // at the calibrated set
+  std::vector<double> residuals;  // weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window)
+};
+
+// The DEM data of the calibration from a run and its fields files (their windows).
+CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files);
+
+// The calibration. Throws io::InputError for inconsistent settings (a held value outside
+// its bounds, bounds that exclude the starting point); a fit that does not converge is
+// returned with converged = false and the last iterate.
+CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettings& settings);
+
+// York's errors-in-variables straight line y = a + b x through points with errors on
+// both coordinates (York et al. 2004, Am. J. Phys. 72:367, uncorrelated errors): the
+// slope b and its standard error. NaN for fewer than 3 points or no spread in x.
+Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx, const std::vector<double>& y,
+                    const std::vector<double>& sy);
+
+// The forward settings that reproduce the data's cell, load, strain and windows.
+ForwardSettings forward_settings(const CalibrationData& data, const CalibrationSettings& settings);
+
+// The column's profile (levels y, 0 at the bottom plate) observed at the DEM's bins
+// through the comparison's operator (coupling/observation.hpp): one operator for both.
+std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
+                            const ProfileObservation& where);
+
+}  // namespace gouge::coupling

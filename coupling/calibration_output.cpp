@@ -1,0 +1,267 @@
+#include "coupling/calibration_output.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "io/hdf5_file.hpp"
+#include "io/input_error.hpp"
+
+namespace gouge::coupling {
+
+namespace {
+std::string join(const std::vector<std::string>& parts, const char* separator) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
+  return out;
+}
+
+void write_estimate(const io::Hdf5Object& group, const std::string& name, const Measured& e) {
+  const io::Hdf5Object g = group.create_group(name);
+  g.set_attribute("value", e.value);
+  g.set_attribute("error", e.error);
+  g.set_attribute("source", e.source);
+}
+
+std::string value_with_error(const double value, const double error) {
+  std::ostringstream s;
+  s << std::setprecision(4) << value;
+  if (std::isfinite(error)) s << " ± " << std::setprecision(2) << error;
+  return s.str();
+}
+}  // namespace
+
+std::string file_hash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 1099511628211ull;
+    }
+    if (!in) break;
+  }
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << h;
+  return s.str();
+}
+
+void write_calibration_file(const std::filesystem::path& path, const CalibrationInputs& inputs,
+                            const CalibrationData& data, const CalibrationSettings& settings,
+                            const CalibrationResult& result) {
+  io::write_atomically(path, [&](const std::filesystem::path& tmp) {
+    const io::Hdf5Object file = io::create_file(tmp);
+    file.set_attribute("format", std::string("gouge-calibration 1"));
+    file.set_attribute("run", inputs.run);
+    file.set_attribute("run_hash", file_hash(inputs.run));
+    file.set_attribute("fields", join(inputs.fields, "\n"));
+    std::vector<std::string> hashes;
+    for (const std::string& f : inputs.fields) hashes.push_back(file_hash(f));
+    file.set_attribute("fields_hash", join(hashes, "\n"));
+    file.set_attribute("options", inputs.command_line);
+    file.set_attribute("converged", static_cast<std::int64_t>(result.converged));
+    file.set_attribute("message", result.message);
+    file.set_attribute("chi2", result.chi2);
+    file.set_attribute("chi2_initial", result.chi2_initial);
+    file.set_attribute("residual_count", static_cast<std::int64_t>(result.residual_count));
+    file.set_attribute("birge_ratio", result.birge_ratio);
+    file.set_attribute("iterations", static_cast<std::int64_t>(result.iterations));
+    file.set_attribute("forward_solves", static_cast<std::int64_t>(result.forward_solves));
+    file.set_attribute("column_cells", static_cast<std::int64_t>(settings.cells));
+    file.set_attribute("column_degree", static_cast<std::int64_t>(settings.degree));
+    file.set_attribute("identified_relative_error", settings.identified_relative_error);
+
+    const io::Hdf5Object parameters = file.create_group("parameters");
+    for (std::size_t i = 0; i < parameter_count; ++i) {
+      const Parameter p = static_cast<Parameter>(i);
+      const ParameterResult& r = result.parameters[i];
+      const io::Hdf5Object g = parameters.create_group(info(p).name);
+      g.set_attribute("entry", std::string(info(p).entry));
+      g.set_attribute("unit", std::string(info(p).unit));
+      g.set_attribute("value", r.value);
+      g.set_attribute("error", r.error);
+      g.set_attribute("lower_bound", r.lower);
+      g.set_attribute("upper_bound", r.upper);
+      g.set_attribute("fitted", static_cast<std::int64_t>(r.fitted));
+      g.set_attribute("identified", static_cast<std::int64_t>(r.identified));
+      g.set_attribute("note", r.note);
+      g.set_attribute("profile_lower", r.profile_lower);
+      g.set_attribute("profile_upper", r.profile_upper);
+      if (!r.profile_values.empty()) {
+        g.write("profile_values", r.profile_values);
+        g.write("profile_chi2", r.profile_chi2);
+      }
+    }
+    const io::Hdf5Object direct = file.create_group("direct");
+    const DirectEstimates& d = result.direct;
+    write_estimate(direct, "shear_modulus", d.shear_modulus);
+    write_estimate(direct, "poisson_ratio", d.poisson_ratio);
+    write_estimate(direct, "peak_mu", d.peak_mu);
+    write_estimate(direct, "peak_strain", d.peak_strain);
+    write_estimate(direct, "residual_mu", d.residual_mu);
+    write_estimate(direct, "friction_angle", d.friction_angle);
+    write_estimate(direct, "residual_friction_angle", d.residual_friction_angle);
+    write_estimate(direct, "friction_hardening", d.friction_hardening);
+    write_estimate(direct, "dilation_rate", d.dilation_rate);
+    write_estimate(direct, "dilatancy_angle", d.dilatancy_angle);
+    write_estimate(direct, "skew_slope", d.skew_slope);
+
+    const io::Hdf5Object ident = file.create_group("identifiability");
+    std::vector<std::string> free;
+    for (const Parameter p : result.free) free.push_back(info(p).name);
+    ident.set_attribute("free", join(free, ","));
+    const std::size_t n = result.free.size();
+    if (!result.covariance.empty()) {
+      ident.write("covariance", result.covariance, n);
+      ident.write("correlation", result.correlation, n);
+    }
+    if (!result.singular_values.empty()) {
+      ident.write("singular_values", result.singular_values);
+      ident.write("weakest_direction", result.weakest_direction);
+    }
+
+    const io::Hdf5Object dg = file.create_group("data");
+    dg.write("mu_strain", data.mu.strain);
+    dg.write("mu", data.mu.value);
+    dg.write("mu_err", data.mu.error);
+    dg.write("dilation_strain", data.dilation.strain);
+    dg.write("dilation", data.dilation.value);
+    dg.write("dilation_err", data.dilation.error);
+    dg.set_attribute("dilation_fit_to", data.dilation_fit_to);
+    dg.set_attribute("mu_correlation_time", data.mu.correlation_time);
+    dg.set_attribute("initial_gap", data.initial_gap);
+    dg.set_attribute("pressure", data.pressure);
+    dg.set_attribute("cell_length", data.cell_length);
+    dg.set_attribute("shear_velocity", data.shear_velocity);
+    const io::Hdf5Object mg = file.create_group("model");
+    mg.set_attribute("converged", static_cast<std::int64_t>(result.model.converged));
+    mg.set_attribute("failure", result.model.failure);
+    mg.write("strain", result.model.strain);
+    mg.write("mu", result.model.mu);
+    mg.write("dilation", result.model.dilation);
+    for (std::size_t w = 0; w < data.profiles.size(); ++w) {
+      const ProfileObservation& o = data.profiles[w];
+      const io::Hdf5Object pg = dg.create_group("profile_" + std::to_string(w));
+      pg.set_attribute("strain_from", o.strain_from);
+      pg.set_attribute("strain_to", o.strain_to);
+      pg.set_attribute("mid_plane", o.mid_plane);
+      pg.set_attribute("gap", o.gap);
+      pg.write("y", o.y);
+      pg.write("velocity", o.velocity);
+      pg.write("velocity_err", o.velocity_err);
+      pg.write("spin", o.spin);
+      pg.write("spin_err", o.spin_err);
+      pg.write("cosserat_rotation", o.cosserat);
+      pg.write("cosserat_rotation_err", o.cosserat_err);
+      if (result.model.converged && w < result.model.windows.size()) {
+        const WindowProfiles& m = result.model.windows[w];
+        const io::Hdf5Object og = mg.create_group("profile_" + std::to_string(w));
+        og.write("y", o.y);
+        og.write("velocity", observe(m, m.velocity, o));
+        og.write("spin", observe(m, m.spin, o));
+        og.write("cosserat_rotation", observe(m, m.cosserat_rotation, o));
+        og.write("levels", m.y);
+        og.write("level_velocity", m.velocity);
+        og.write("level_spin", m.spin);
+        og.write("level_cosserat_rotation", m.cosserat_rotation);
+      }
+    }
+    file.write("residuals", result.residuals);
+  });
+}
+
+std::string calibrated_scene(const CalibrationData& data, const CalibrationSettings& settings,
+                             const CalibrationResult& result) {
+  const ForwardSettings f = forward_settings(data, settings);
+  const MaterialParameters& m = result.material;
+  std::ostringstream s;
+  s << std::setprecision(10);
+  s << "# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).\n"
+    << "# Run: gouge fe calibrated.prm --output DIR\n"
+
+    << "subsection Geometry\n"
+    << "  set Length            = " << data.cell_length << "\n"
+    << "  set Height            = " << data.initial_gap << "\n"
+    << "  set Cells x           = 2\n"
+    << "  set Cells y           = " << settings.cells << "\n"
+    << "  set Global refinements = 0\n"
+    << "end\n"
+    << "subsection Finite element\n"
+    << "  set Displacement degree = " << settings.degree << "\n"
+    << "  set Rotation degree     = " << settings.degree << "\n"
+    << "end\n"
+    << "subsection Loading\n"
+    << "  set Normal pressure        = " << data.pressure << "\n"
+    << "  set Final top displacement = " << f.strain_max * f.height << "\n"
+    << "  set Load steps             = " << f.steps << "\n"
+    << "  set Rotation at plates     = fixed\n"
+    << "  set Top velocity           = " << 2 * data.shear_velocity << "\n"
+    << "end\n"
+    << "subsection Material\n"
+    << "  set Shear modulus    = " << m.shear_modulus << "\n"
+    << "  set Poisson ratio    = " << m.poisson_ratio << "\n"
+    << "  set Coupling modulus = " << m.coupling_modulus << "\n"
+    << "  set Internal length  = " << m.internal_length << "\n"
+    << "end\n"
+    << "subsection Plasticity\n"
+    << "  set Enabled                    = true\n"
+    << "  set Friction angle             = " << m.friction_angle << "\n"
+    << "  set Residual friction angle    = " << m.residual_friction_angle << "\n"
+    << "  set Friction hardening modulus = " << m.friction_hardening << "\n"
+    << "  set Dilatancy angle            = " << m.dilatancy_angle << "\n"
+    << "end\n"
+    << "subsection Nonlinear solver\n"
+    << "  set Relative tolerance = 1e-09\n"
+    << "end\n"
+    << "subsection Output\n"
+    << "  set HDF5         = true\n"
+    << "  set VTU interval = 0\n"
+    << "end\n";
+  return s.str();
+}
+
+void print_calibration_table(std::ostream& out, const CalibrationResult& result) {
+  const DirectEstimates& d = result.direct;
+  out << "direct estimates:\n";
+  auto row = [&](const char* name, const Measured& e) {
+    out << "  " << std::left << std::setw(26) << name << std::setw(22) << value_with_error(e.value, e.error) << e.source
+        << "\n";
+  };
+  row("G (probe)", d.shear_modulus);
+  row("nu (probe)", d.poisson_ratio);
+  row("peak mu*", d.peak_mu);
+  row("residual mu* (mu_s)", d.residual_mu);
+  row("friction angle", d.friction_angle);
+  row("residual friction angle", d.residual_friction_angle);
+  row("friction hardening", d.friction_hardening);
+  row("max dilation rate", d.dilation_rate);
+  row("dilatancy angle", d.dilatancy_angle);
+  row("skew stress / W slope", d.skew_slope);
+  out << "joint fit (" << (result.converged ? "converged" : "NOT converged: " + result.message) << "), chi2 "
+      << std::setprecision(5) << result.chi2 << " over " << result.residual_count << " residuals, Birge ratio "
+      << std::setprecision(3) << result.birge_ratio << ":\n";
+  out << "  " << std::left << std::setw(26) << "parameter" << std::setw(24) << "value ± error" << std::setw(11)
+      << "identified"
+      << "note\n";
+  for (std::size_t i = 0; i < parameter_count; ++i) {
+    const ParameterResult& r = result.parameters[i];
+    std::string v = value_with_error(r.value, r.error);
+    if (std::isfinite(r.profile_lower) || std::isfinite(r.profile_upper)) {
+      std::ostringstream pl;
+      pl << std::setprecision(3) << " [" << r.profile_lower << ", " << r.profile_upper << "]";
+      v += pl.str();
+    }
+    out << "  " << std::left << std::setw(26) << info(static_cast<Parameter>(i)).name << std::setw(24) << v
+        << std::setw(11) << (r.identified ? "yes" : (r.fitted ? "fitted" : "held")) << r.note << "\n";
+  }
+  if (!result.singular_values.empty()) {
+    out << "  singular values of the scaled Jacobian:";
+    for (const double s : result.singular_values) out << " " << std::setprecision(3) << s;
+    out << "\n";
+  }
+}
+
+}  // namespace gouge::coupling

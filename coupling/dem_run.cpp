@@ -1,0 +1,119 @@
+#include "coupling/dem_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "coupling/compare.hpp"
+#include "homogenization/profile_noise.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/input_error.hpp"
+
+namespace gouge::coupling {
+
+namespace {
+double mean_over(const std::vector<double>& strain, const std::vector<double>& v, double a, double b) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < strain.size(); ++i)
+    if (strain[i] >= a && strain[i] <= b) {
+      sum += v[i];
+      ++n;
+    }
+  if (n == 0)
+    throw io::InputError("option", "strain window", std::to_string(a) + ":" + std::to_string(b),
+                         "a range of shear strains the run's shear stage covers");
+  return sum / static_cast<double>(n);
+}
+}  // namespace
+
+double DemRun::mid_plane(double a, double b) const {
+  std::vector<double> mid(gap.size());
+  for (std::size_t i = 0; i < gap.size(); ++i) mid[i] = bottom_y[i] + 0.5 * gap[i];
+  return mean_over(strain, mid, a, b);
+}
+
+double DemRun::mean_gap(double a, double b) const { return mean_over(strain, gap, a, b); }
+
+DemRun load_dem_run(const std::filesystem::path& path) {
+  // The time series through the comparison's reader (one reader of run.h5's series).
+  const DemRunSeries series = read_dem_series(path);
+  const std::string name = path.string();
+  DemRun run;
+  run.path = path;
+  run.cell_length = series.cell_length;
+  run.pressure = series.pressure;
+  run.shear_velocity = series.shear_velocity;
+  run.strain = series.shear_strain;
+  run.mu = series.mu_eff;
+  run.bottom_y = series.plate_bottom_y;
+  for (std::size_t i = 0; i < series.plate_top_y.size(); ++i)
+    run.gap.push_back(series.plate_top_y[i] - series.plate_bottom_y[i]);
+  try {
+    const io::Hdf5Object file = io::open_file_read(path);
+    const io::Hdf5Object ts = file.open_group("timeseries");
+    if (ts.has_attribute("mean_radius")) run.mean_radius = ts.attribute_double("mean_radius");
+    if (ts.has_attribute("rotation")) run.rotation = ts.attribute_int("rotation") != 0;
+    const io::Hdf5Object summary = file.open_group("summary");
+    run.status = summary.attribute_string("status");
+    run.mu_s = summary.attribute_double("mu_s");
+    run.mu_s_err = summary.attribute_double("mu_s_err");
+    run.critical_state_start_strain = summary.attribute_double("critical_state_start_strain");
+    if (file.exists("probe")) {
+      const io::Hdf5Object p = file.open_group("probe");
+      ElasticProbe e;
+      e.shear_modulus = p.attribute_double("shear_modulus");
+      e.shear_modulus_err = p.attribute_double("shear_modulus_err");
+      e.constrained_modulus = p.attribute_double("constrained_modulus");
+      e.constrained_modulus_err = p.attribute_double("constrained_modulus_err");
+      e.poisson_ratio = p.attribute_double("poisson_ratio");
+      e.poisson_ratio_err = p.attribute_double("poisson_ratio_err");
+      run.probe = e;
+    }
+  } catch (const std::exception& e) {
+    throw io::InputError("file", "RUN.h5", name, std::string("a complete run file of `gouge dem` (") + e.what() + ")");
+  }
+  if (run.strain.size() < 20)
+    throw io::InputError("file", "RUN.h5", name, "a run with a shear stage of at least 20 samples");
+  return run;
+}
+
+BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<double>& value, double bin_width,
+                      double strain_max, double stationary_from) {
+  BinnedCurve out;
+  std::vector<double> stationary;
+  for (std::size_t i = 0; i < strain.size(); ++i)
+    if (strain[i] >= stationary_from) stationary.push_back(value[i]);
+  if (stationary.size() < 10) stationary = value;
+  const double tau = homogenization::integrated_correlation_time(stationary);
+  out.correlation_time = std::isfinite(tau) ? std::max(1.0, tau) : 1.0;
+  double m = 0, m2 = 0;
+  for (const double v : stationary) {
+    m += v;
+    m2 += v * v;
+  }
+  m /= stationary.size();
+  out.fluctuation = std::sqrt(std::max(0.0, m2 / stationary.size() - m * m));
+  const auto bins = static_cast<std::size_t>(std::floor(strain_max / bin_width + 1e-9));
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double lo = b * bin_width, hi = lo + bin_width;
+    double s = 0, g = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < strain.size(); ++i)
+      if (strain[i] > lo && strain[i] <= hi) {
+        s += value[i];
+        g += strain[i];
+        ++n;
+      }
+    if (n < 3) continue;
+    out.strain.push_back(g / n);
+    out.value.push_back(s / n);
+    // A bin of n samples holds about n/τ independent ones, at most the whole
+    // fluctuation when it is shorter than τ. The bin's own scatter would understate it
+    // there (it sees a fraction of one fluctuation).
+    out.error.push_back(out.fluctuation * std::sqrt(std::min(1.0, out.correlation_time / n)));
+  }
+  return out;
+}
+
+}  // namespace gouge::coupling

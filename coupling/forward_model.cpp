@@ -1,0 +1,129 @@
+#include "coupling/forward_model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "continuum/cosserat_column.hpp"
+
+namespace gouge::coupling {
+
+namespace {
+double sin_degrees(const double angle) { return std::sin(angle * std::numbers::pi / 180.0); }
+
+// Profiles needed for the rates, at the Gauss levels.
+struct State {
+  std::vector<double> ux, w, cosserat;
+  double top = 0, height = 0;
+};
+
+State state_of(const continuum::CosseratColumn& column, const double height0) {
+  const continuum::Profiles p = column.profiles();
+  State s;
+  s.ux = p[continuum::Profile::displacement_x];
+  s.w = p[continuum::Profile::rotation];
+  s.cosserat = p[continuum::Profile::cosserat_rotation];
+  s.top = column.top_displacement();
+  s.height = height0 + column.top_displacement_y();
+  return s;
+}
+}  // namespace
+
+continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
+  continuum::CosseratElasticity e;
+  e.shear_modulus = m.shear_modulus;
+  e.poisson_ratio = m.poisson_ratio;
+  e.coupling_modulus = m.coupling_modulus;
+  e.internal_length = m.internal_length;
+  continuum::DruckerPragerCosserat p;  // a1, a2, a3 and the cohesion: FE defaults
+  p.friction_coefficient = sin_degrees(m.friction_angle);
+  p.residual_friction_coefficient = sin_degrees(m.residual_friction_angle);
+  p.friction_hardening = m.friction_hardening;
+  p.dilatancy_coefficient = sin_degrees(m.dilatancy_angle);
+  return continuum::ConstitutiveLaw(e, p);
+}
+
+ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings) {
+  ForwardResult out;
+  continuum::ColumnSettings cs;
+  cs.height = settings.height;
+  cs.cells = settings.cells;
+  cs.displacement_degree = cs.rotation_degree = settings.degree;
+  cs.normal_pressure = settings.pressure;
+  cs.rotation_fixed = true;
+  cs.relative_tolerance = 1e-11;
+  continuum::CosseratColumn column(constitutive_law(material), cs);
+  unsigned int iterations = 0;
+  if (!column.solve_step(0.0, continuum::Response::elastic, iterations)) {
+    out.failure = "the pressure step did not converge";
+    return out;
+  }
+  const double y0 = column.top_displacement_y();
+  const double du = settings.strain_max * settings.height / settings.steps;
+  std::vector<std::vector<State>> in_window(settings.windows.size());
+  std::vector<std::vector<State>> before(settings.windows.size());
+  State previous = state_of(column, cs.height);
+  for (unsigned int k = 1; k <= settings.steps; ++k) {
+    // A step Newton cannot take is cut in halves (up to max_cuts times), as `gouge fe` does.
+    const double target = k * du;
+    double reached = column.top_displacement();
+    unsigned int cuts = 0;
+    while (reached < target - 1e-12 * du) {
+      const double next = std::min(target, reached + du / (1u << cuts));
+      if (column.solve_step(next, continuum::Response::elastoplastic, iterations)) {
+        reached = next;
+      } else if (++cuts > settings.max_cuts) {
+        std::ostringstream why;
+        why << "Newton failed at shear strain " << next / settings.height << " after " << settings.max_cuts
+            << " step cuts";
+        out.failure = why.str();
+        return out;
+      }
+    }
+    const State now = state_of(column, cs.height);
+    const double strain = target / settings.height;
+    out.strain.push_back(strain);
+    out.mu.push_back(column.force_x() / settings.pressure);
+    out.dilation.push_back(column.top_displacement_y() - y0);
+    for (std::size_t w = 0; w < settings.windows.size(); ++w) {
+      const double from = settings.windows[w].from, to = settings.windows[w].to;
+      if (strain - du / settings.height < from - 1e-12 || strain > to + 1e-12) continue;
+      if (before[w].empty()) before[w].push_back(previous);
+      in_window[w].push_back(now);
+    }
+    previous = now;
+  }
+  const continuum::Profiles levels = column.profiles();
+  for (std::size_t w = 0; w < settings.windows.size(); ++w) {
+    WindowProfiles p;
+    p.y = levels.y;
+    p.reference_height = cs.height;
+    if (in_window[w].empty()) {
+      std::ostringstream why;
+      why << "no load step lies in the strain window " << settings.windows[w].from << ":" << settings.windows[w].to;
+      out.failure = why.str();
+      return out;
+    }
+    // Rates over the window: the increments from its start to its end per unit of the
+    // plate's displacement, i.e. the window's mean rates (the DEM averages its rates
+    // over the snapshots of the window likewise).
+    const State& a = before[w].front();
+    const State& b = in_window[w].back();
+    const double dU = b.top - a.top;
+    double height = 0;
+    for (const State& s : in_window[w]) height += s.height;
+    p.height = height / in_window[w].size();
+    const double dgamma = dU / p.height;  // the DEM's γ̇ dt = 2 v0 dt / h
+    for (std::size_t q = 0; q < p.y.size(); ++q) {
+      p.velocity.push_back(2.0 * (b.ux[q] - a.ux[q]) / dU - 1.0);
+      p.spin.push_back((b.w[q] - a.w[q]) / dgamma);
+      p.cosserat_rotation.push_back((b.cosserat[q] - a.cosserat[q]) / dgamma);
+    }
+    out.windows.push_back(std::move(p));
+  }
+  out.converged = true;
+  return out;
+}
+
+}  // namespace gouge::coupling

@@ -1,0 +1,157 @@
+// `gouge calibrate` end to end on a small DEM run (400 disks, L = 40, shear strain 0.6,
+// 50 snapshots per unit strain) and its fields: the outputs are written and consistent,
+// and each bad input is refused by name with nothing written (docs/coupling.md,
+// "gouge calibrate"). Registered WHOLE: the run is made once for all cases.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "apps/calibrate_command.hpp"
+#include "apps/cg_command.hpp"
+#include "cli_helpers.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace gouge::testing {
+namespace {
+namespace fs = std::filesystem;
+
+CommandResult run(int (*main)(int, char**), const std::string& name, const std::vector<std::string>& args) {
+  std::vector<std::string> storage{name};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int code = main(static_cast<int>(storage.size()), argv.data());
+  return {code, ::testing::internal::GetCapturedStdout(), ::testing::internal::GetCapturedStderr()};
+}
+
+CommandResult calibrate(const std::vector<std::string>& args) { return run(apps::calibrate_main, "calibrate", args); }
+
+// Replaces a string or double attribute of an HDF5 object in place.
+void set_attribute(const fs::path& file, const std::string& object, const std::string& name, const std::string& value) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t o = H5Oopen(f, object.c_str(), H5P_DEFAULT);
+  H5Adelete(o, name.c_str());
+  H5Oclose(o);
+  H5Fclose(f);
+  const io::Hdf5Object file_object = io::Hdf5Object(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "");
+  const io::Hdf5Object target = object == "/" ? io::Hdf5Object() : file_object.open_group(object);
+  const io::Hdf5Object& where = object == "/" ? file_object : target;
+  char* end = nullptr;
+  const double number = std::strtod(value.c_str(), &end);
+  if (end && *end == '\0' && !value.empty())
+    where.set_attribute(name, number);
+  else
+    where.set_attribute(name, value);
+}
+
+class Calibrate : public ::testing::Test {
+ protected:
+  static fs::path dir, run_file, fields, fields_no_noise;
+  static void SetUpTestSuite() {
+    dir = fresh_directory("calibrate");
+    const CommandResult dem = run_dem(
+        {(source_dir() / "examples" / "shear_cell_quick.prm").string(), "--output", (dir / "dem").string(), "--set",
+         "Cell/Number of disks=400", "--set", "Cell/Cell length=40", "--set", "Protocol/Shear strain=0.6", "--set",
+         "Output/Snapshots per unit strain=50", "--set", "Output/VTK=false", "--set", "Output/Progress interval=0"});
+    ASSERT_EQ(dem.code, 0) << dem.err;
+    run_file = dir / "dem" / "run.h5";
+    const CommandResult cg = run(apps::cg_main, "cg",
+                                 {run_file.string(), "--strain-window", "0.3:1", "--no-vtk", "--no-snapshots",
+                                  "--bootstrap", "100", "--quiet", "--output", (dir / "cg").string()});
+    ASSERT_EQ(cg.code, 0) << cg.err;
+    fields = dir / "cg" / "fields.h5";
+    const CommandResult bare = run(apps::cg_main, "cg",
+                                   {run_file.string(), "--strain-window", "0.3:1", "--no-vtk", "--no-snapshots",
+                                    "--bootstrap", "0", "--quiet", "--output", (dir / "cg0").string()});
+    ASSERT_EQ(bare.code, 0) << bare.err;
+    fields_no_noise = dir / "cg0" / "fields.h5";
+  }
+  // A bad input: exit 2, the message names `what`, and no output folder appears.
+  static void refused(const std::vector<std::string>& args, const std::string& what, const std::string& name) {
+    const fs::path out = dir / ("refused_" + name);
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--output", out.string(), "--profile-points", "0"});
+    const CommandResult r = calibrate(a);
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << name;
+  }
+};
+fs::path Calibrate::dir, Calibrate::run_file, Calibrate::fields, Calibrate::fields_no_noise;
+
+TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
+  const fs::path out = dir / "calibration";
+  const CommandResult r = calibrate(
+      {run_file.string(), fields.string(), "--output", out.string(), "--profile-points", "3", "--cells", "8"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("joint fit (converged)"), std::string::npos) << r.out;
+  const io::Hdf5Object f = io::open_file_read(out / "calibration.h5");
+  EXPECT_EQ(f.attribute_string("format"), "gouge-calibration 1");
+  EXPECT_EQ(f.attribute_int("converged"), 1);
+  EXPECT_EQ(f.attribute_string("run_hash").size(), 16u);
+  // Every parameter is either fitted with an error or held with its reason; the
+  // calibrated column's μ* lies near the run's μ_s.
+  for (const char* name : {"shear_modulus", "poisson_ratio", "coupling_modulus", "internal_length", "friction_angle",
+                           "residual_friction_angle", "friction_hardening", "dilatancy_angle"}) {
+    const io::Hdf5Object p = f.open_group(std::string("parameters/") + name);
+    if (p.attribute_int("fitted"))
+      EXPECT_TRUE(std::isfinite(p.attribute_double("error"))) << name;
+    else
+      EXPECT_NE(p.attribute_string("note").find("held"), std::string::npos)
+          << name << ": " << p.attribute_string("note");
+  }
+  const double angle = f.open_group("parameters/friction_angle").attribute_double("value");
+  EXPECT_GT(angle, 5);
+  EXPECT_LT(angle, 45);
+  const auto model_mu = f.open_group("model").read<double>("mu");
+  const double mu_s = io::open_file_read(run_file).open_group("summary").attribute_double("mu_s");
+  EXPECT_NEAR(model_mu.back(), mu_s, 0.15 * mu_s) << "the calibrated column's μ* at the end against μ_s";
+  // The profile likelihood was computed for the internal length.
+  EXPECT_EQ(f.open_group("parameters/internal_length").read<double>("profile_chi2").size(), 3u);
+  // calibrated.prm names the cell and the calibrated angle.
+  std::ifstream prm(out / "calibrated.prm");
+  const std::string text((std::istreambuf_iterator<char>(prm)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("set Length            = 40"), std::string::npos) << text;
+  EXPECT_NE(text.find("set Friction angle"), std::string::npos) << text;
+}
+
+TEST_F(Calibrate, AFitThatDoesNotConvergeStopsWithTheLastIterate) {
+  const fs::path out = dir / "stopped";
+  const CommandResult r = calibrate({run_file.string(), fields.string(), "--output", out.string(), "--max-iterations",
+                                     "1", "--profile-points", "0", "--cells", "8"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(out / "calibration.h5"));
+  EXPECT_EQ(io::open_file_read(out / "calibration.h5").attribute_int("converged"), 0);
+  EXPECT_TRUE(fs::exists(out / "calibrated.prm"));
+}
+
+TEST_F(Calibrate, RefusesBadInputByName) {
+  refused({(dir / "missing.h5").string()}, "missing.h5", "missing");
+  refused({fields.string()}, "gouge-dem-run", "not_a_run");
+  refused({run_file.string(), fields_no_noise.string()}, "--bootstrap", "no_noise");
+  refused({run_file.string(), (dir / "nothing.h5").string()}, "nothing.h5", "missing_fields");
+  refused({run_file.string(), "--bounds", "friction_angle=30:10"}, "LO < HI", "reversed_bounds");
+  refused({run_file.string(), "--hold", "friction_angle=95"}, "friction_angle", "held_outside");
+  refused({run_file.string(), "--hold", "angle=30"}, "a parameter name", "unknown_name");
+  refused({run_file.string(), "--bounds", "friction_angle=70:80"}, "exclude", "bounds_exclude");
+  // Fields of another cell.
+  const fs::path other = dir / "other_cell.h5";
+  fs::copy_file(fields, other);
+  set_attribute(other, "/", "cell_length", "30");
+  refused({run_file.string(), other.string()}, "L = 40", "other_cell");
+  // An unfinished run.
+  const fs::path unfinished = dir / "unfinished.h5";
+  fs::copy_file(run_file, unfinished);
+  set_attribute(unfinished, "summary", "status", "running");
+  refused({unfinished.string()}, "finished", "unfinished");
+}
+
+}  // namespace
+}  // namespace gouge::testing

@@ -1,0 +1,89 @@
+// The calibration's building blocks on closed forms: York's errors-in-variables line,
+// the binned curves' errors, and the forward model's elastic limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "coupling/calibration.hpp"
+
+namespace gouge::coupling {
+namespace {
+
+TEST(YorkSlope, WithoutXErrorsIsTheWeightedLeastSquaresSlope) {
+  const std::vector<double> x{0, 1, 2, 3, 4}, y{1.1, 2.9, 5.2, 6.8, 9.1}, sy{0.1, 0.2, 0.1, 0.3, 0.1};
+  const std::vector<double> sx(5, 0.0);
+  double sw = 0, swx = 0, swy = 0, swxx = 0, swxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double w = 1 / (sy[i] * sy[i]);
+    sw += w, swx += w * x[i], swy += w * y[i], swxx += w * x[i] * x[i], swxy += w * x[i] * y[i];
+  }
+  const double det = sw * swxx - swx * swx;
+  const Measured m = york_slope(x, sx, y, sy);
+  EXPECT_NEAR(m.value, (sw * swxy - swx * swy) / det, 1e-12);
+  EXPECT_NEAR(m.error, std::sqrt(sw / det), 1e-12);
+}
+
+TEST(YorkSlope, IsSymmetricInItsVariablesAndRecoversANoisyLine) {
+  // Errors on both: fitting x against y gives 1/b (York's line is symmetric), and a line
+  // of slope 2 with noise on both coordinates is recovered within 3 standard errors.
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal;
+  std::vector<double> x, sx, y, sy;
+  for (int i = 0; i < 200; ++i) {
+    const double t = i / 20.0;
+    x.push_back(t + 0.2 * normal(random));
+    sx.push_back(0.2);
+    y.push_back(1 + 2 * t + 0.3 * normal(random));
+    sy.push_back(0.3);
+  }
+  const Measured forward = york_slope(x, sx, y, sy), backward = york_slope(y, sy, x, sx);
+  EXPECT_NEAR(forward.value * backward.value, 1.0, 1e-9);
+  EXPECT_NEAR(forward.value, 2.0, 3 * forward.error);
+  EXPECT_LT(forward.error, 0.05);
+  EXPECT_GT(forward.error, 0.005);
+}
+
+TEST(BinnedCurve, WhiteNoiseBinsHaveErrorSigmaOverRootN) {
+  // Independent samples (τ = 1): the bin mean's error is σ/√n with σ the stationary scatter.
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> normal;
+  std::vector<double> strain, value;
+  for (int k = 1; k <= 4000; ++k) {
+    strain.push_back(k / 1000.0);
+    value.push_back(0.5 + 0.1 * normal(random));
+  }
+  const BinnedCurve c = bin_curve(strain, value, 0.04, 4.0, 1.0);
+  ASSERT_EQ(c.strain.size(), 100u);
+  EXPECT_NEAR(c.correlation_time, 1.0, 0.3);
+  EXPECT_NEAR(c.fluctuation, 0.1, 0.005);
+  for (const double e : c.error) EXPECT_NEAR(e, 0.1 * std::sqrt(std::max(1.0, c.correlation_time) / 40), 0.003);
+  // The bins' scatter about 0.5 is their error (χ² per bin near 1).
+  double chi2 = 0;
+  for (std::size_t i = 0; i < c.value.size(); ++i) chi2 += std::pow((c.value[i] - 0.5) / c.error[i], 2);
+  EXPECT_NEAR(chi2 / c.value.size(), 1.0, 0.35);
+}
+
+TEST(ForwardModel, ElasticLimitIsTheShearModulusOverThePressure) {
+  // Far below yield (φ = 80°) the column is elastic: μ*(γ) = τ/p0 grows as G_eff γ / p0,
+  // G_eff ≥ G from the rotation boundary layers (ω = 0 at the plates), and → G when the
+  // layer is much thicker than the length.
+  MaterialParameters m;
+  m.shear_modulus = 1;
+  m.coupling_modulus = 1;
+  m.internal_length = 0.1;
+  m.friction_angle = m.residual_friction_angle = 80;
+  ForwardSettings s;
+  s.height = 100;
+  s.pressure = 1e-3;
+  s.strain_max = 1e-5;
+  s.steps = 10;
+  s.cells = 40;
+  const ForwardResult r = simulate(m, s);
+  ASSERT_TRUE(r.converged) << r.failure;
+  const double g_eff = r.mu.back() * s.pressure / r.strain.back();
+  EXPECT_NEAR(g_eff, m.shear_modulus, 0.01 * m.shear_modulus);
+}
+
+}  // namespace
+}  // namespace gouge::coupling
