@@ -10,7 +10,7 @@ namespace gouge::dem {
 
 struct Sample {
   double time = 0;              // model time since the start of the run
-  double stage = 0;             // 0 compression, 1 relaxation, 2 shear
+  double stage = 0;             // 0 compression, 1 relaxation, 2 shear, 4 elastic probe
   double shear_strain = 0;      // ∫ 2 v0 / gap dt since the start of the shear stage
   double mu_eff = 0;            // μ* = F_t / F_n
   double force_tangential = 0;  // F_t on the top plate, mean over the sample interval
