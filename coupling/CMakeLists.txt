@@ -6,7 +6,7 @@ target_include_directories(gouge_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gouge_coupling PUBLIC gouge_continuum_core PRIVATE gouge_warnings)
 # The observation operator and `gouge compare` read fields.h5: with the DEM stages only.
 if(TARGET gouge_homogenization)
-  target_sources(gouge_coupling PRIVATE observation.cpp compare.cpp)
+  target_sources(gouge_coupling PRIVATE observation.cpp compare.cpp dem_run.cpp)
   target_link_libraries(gouge_coupling PUBLIC gouge_homogenization)
 endif()
 
@@ -14,7 +14,7 @@ endif()
 # "gouge calibrate"). A library of its own so that the comparison does not link Ceres.
 if(TARGET gouge_homogenization)
   find_package(Ceres REQUIRED)
-  add_library(gouge_calibration dem_run.cpp forward_model.cpp calibration.cpp calibration_output.cpp)
+  add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp)
   target_link_libraries(gouge_calibration PUBLIC gouge_coupling gouge_homogenization gouge_hdf5 Ceres::ceres
                         PRIVATE gouge_warnings)
 endif()

@@ -224,6 +224,15 @@ std::size_t residual_count(const CalibrationData& data) {
   return n;
 }
 
+// χ² of one material; NaN where the column fails.
+double chi2_of(const CalibrationData& data, const ForwardSettings& forward, const MaterialParameters& m) {
+  std::vector<double> r(residual_count(data));
+  if (!weighted_residuals(data, simulate(m, forward), r.data())) return nan;
+  double chi2 = 0;
+  for (const double x : r) chi2 += x * x;
+  return chi2;
+}
+
 struct Residuals {
   const CalibrationData* data;
   ForwardSettings forward;
@@ -261,8 +270,8 @@ Fit fit(const CalibrationData& data, const ForwardSettings& forward, const Layou
   ceres::NumericDiffOptions diff;
   diff.relative_step_size = 1e-4;
   auto* functor = new Residuals{&data, forward, layout, &solves, {}, {}};
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<Residuals, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP,
-                                                                                   diff);
+  auto* cost =
+      new ceres::DynamicNumericDiffCostFunction<Residuals, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP, diff);
   cost->AddParameterBlock(static_cast<int>(std::max<std::size_t>(n, 1)));
   cost->SetNumResiduals(static_cast<int>(m));
   std::vector<double> x = out.x;
@@ -368,30 +377,32 @@ std::optional<Parameter> parameter_named(const std::string& name) {
   return std::nullopt;
 }
 
-double& value_of(MaterialParameters& m, const Parameter p) {
+namespace {
+double MaterialParameters::*member(const Parameter p) {
   switch (p) {
     case Parameter::shear_modulus:
-      return m.shear_modulus;
+      return &MaterialParameters::shear_modulus;
     case Parameter::poisson_ratio:
-      return m.poisson_ratio;
+      return &MaterialParameters::poisson_ratio;
     case Parameter::coupling_modulus:
-      return m.coupling_modulus;
+      return &MaterialParameters::coupling_modulus;
     case Parameter::internal_length:
-      return m.internal_length;
+      return &MaterialParameters::internal_length;
     case Parameter::friction_angle:
-      return m.friction_angle;
+      return &MaterialParameters::friction_angle;
     case Parameter::residual_friction_angle:
-      return m.residual_friction_angle;
+      return &MaterialParameters::residual_friction_angle;
     case Parameter::friction_hardening:
-      return m.friction_hardening;
+      return &MaterialParameters::friction_hardening;
     case Parameter::dilatancy_angle:
-      return m.dilatancy_angle;
+      return &MaterialParameters::dilatancy_angle;
   }
-  return m.shear_modulus;
+  return &MaterialParameters::shear_modulus;
 }
-double value_of(const MaterialParameters& m, const Parameter p) {
-  return value_of(const_cast<MaterialParameters&>(m), p);
-}
+}  // namespace
+
+double& value_of(MaterialParameters& m, const Parameter p) { return m.*member(p); }
+double value_of(const MaterialParameters& m, const Parameter p) { return m.*member(p); }
 
 std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
                             const ProfileObservation& where) {
@@ -516,20 +527,17 @@ DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& s
   e.residual_mu = {d.mu_s, d.mu_s_err, "critical-state mean μ_s of the run (/summary)"};
   // Dilation rate of the critical state: the weighted least-squares slope of h(γ)/h0
   // over the bins from the start of the critical state.
-  double sw = 0, swx = 0, swy = 0, swxx = 0, swxy = 0;
+  // York's line without x errors is the weighted least-squares slope (tested).
+  std::vector<double> gx, gsx, gy, gsy;
   for (std::size_t i = 0; i < d.dilation.strain.size(); ++i) {
     if (d.dilation.strain[i] < d.critical_state_from) continue;
-    const double w = 1 / (d.dilation.error[i] * d.dilation.error[i]), x = d.dilation.strain[i];
-    const double y = d.dilation.value[i] / d.initial_gap;
-    sw += w;
-    swx += w * x;
-    swy += w * y;
-    swxx += w * x * x;
-    swxy += w * x * y;
+    gx.push_back(d.dilation.strain[i]);
+    gsx.push_back(0.0);
+    gy.push_back(d.dilation.value[i] / d.initial_gap);
+    gsy.push_back(d.dilation.error[i] / d.initial_gap);
   }
-  const double det = sw * swxx - swx * swx;
-  const double best = det > 0 ? (sw * swxy - swx * swy) / det : 0.0;
-  const double best_err = det > 0 ? std::sqrt(sw / det) : nan;
+  const Measured slope = york_slope(gx, gsx, gy, gsy);
+  const double best = std::isfinite(slope.value) ? slope.value : 0.0, best_err = slope.error;
   e.dilation_rate = {best, best_err, "weighted slope of h(γ)/h0 over the critical state (bins from its start)"};
 
   // Through the model's own relation: the column in homogeneous simple shear.
@@ -707,7 +715,6 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
   if (!held[index(Parameter::internal_length)]) {
     const Bound& b = bound[index(Parameter::internal_length)];
     double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
-    std::vector<double> r(result.residual_count);
     for (int k = 0; k < 7; ++k) {
       MaterialParameters m = start;
       // From a quarter radius: below it a softening column localises into one element.
@@ -715,9 +722,7 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
       if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
       ++result.forward_solves;
-      if (!weighted_residuals(data, simulate(m, forward), r.data())) continue;
-      double chi2 = 0;
-      for (const double x : r) chi2 += x * x;
+      const double chi2 = chi2_of(data, forward, m);
       if (chi2 < best_chi2) best_chi2 = chi2, best_length = m.internal_length;
     }
     start.internal_length = best_length;
@@ -882,12 +887,9 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
       MaterialParameters m = result.material;
       value_of(m, i.id) = moved;
-      std::vector<double> r(result.residual_count);
       ++result.forward_solves;
-      if (!weighted_residuals(data, simulate(m, forward), r.data())) continue;
-      double chi2 = 0;
-      for (const double x : r) chi2 += x * x;
-      worst = std::max(worst, chi2 - result.chi2);
+      const double chi2 = chi2_of(data, forward, m);
+      if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2);
     }
     std::ostringstream w;
     w << "; moving it by " << number(step) << " changes χ² by " << number(worst);

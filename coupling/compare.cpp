@@ -1,5 +1,7 @@
 #include "compare.hpp"
 
+#include "coupling/dem_run.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -107,14 +109,10 @@ void binned_series(const std::vector<double>& strain, const std::vector<double>&
     if (strain[i] >= stationary_lo && strain[i] <= stationary_hi && std::isfinite(value[i]))
       stationary.push_back(value[i]);
   if (stationary.size() < 3) return;
-  const double m = std::accumulate(stationary.begin(), stationary.end(), 0.0) / static_cast<double>(stationary.size());
-  double s2 = 0;
-  for (const double v : stationary) s2 += (v - m) * (v - m);
-  const double s = std::sqrt(s2 / static_cast<double>(stationary.size() - 1));
-  tau = homogenization::integrated_correlation_time(stationary);
-  if (!std::isfinite(tau) || tau < 1) tau = 1;
+  const StationaryNoise noise = stationary_noise(stationary);
+  tau = noise.tau;
   for (std::size_t k = 0; k < n; ++k)
-    if (count[k] > 0) error[k] = s * std::sqrt(std::min(1.0, tau / count[k]));
+    if (count[k] > 0) error[k] = noise.error_of_mean(count[k]);
 }
 
 }  // namespace

@@ -78,6 +78,20 @@ DemRun load_dem_run(const std::filesystem::path& path) {
   return run;
 }
 
+StationaryNoise stationary_noise(const std::vector<double>& stationary) {
+  StationaryNoise noise;
+  if (stationary.size() < 2) return noise;
+  double m = 0;
+  for (const double v : stationary) m += v;
+  m /= static_cast<double>(stationary.size());
+  double s2 = 0;
+  for (const double v : stationary) s2 += (v - m) * (v - m);
+  noise.sigma = std::sqrt(s2 / static_cast<double>(stationary.size() - 1));
+  const double tau = homogenization::integrated_correlation_time(stationary);
+  noise.tau = std::isfinite(tau) ? std::max(1.0, tau) : 1.0;
+  return noise;
+}
+
 BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<double>& value, double bin_width,
                       double strain_max, double stationary_from) {
   BinnedCurve out;
@@ -85,15 +99,9 @@ BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<doubl
   for (std::size_t i = 0; i < strain.size(); ++i)
     if (strain[i] >= stationary_from) stationary.push_back(value[i]);
   if (stationary.size() < 10) stationary = value;
-  const double tau = homogenization::integrated_correlation_time(stationary);
-  out.correlation_time = std::isfinite(tau) ? std::max(1.0, tau) : 1.0;
-  double m = 0, m2 = 0;
-  for (const double v : stationary) {
-    m += v;
-    m2 += v * v;
-  }
-  m /= stationary.size();
-  out.fluctuation = std::sqrt(std::max(0.0, m2 / stationary.size() - m * m));
+  const StationaryNoise noise = stationary_noise(stationary);
+  out.correlation_time = noise.tau;
+  out.fluctuation = noise.sigma;
   const auto bins = static_cast<std::size_t>(std::floor(strain_max / bin_width + 1e-9));
   for (std::size_t b = 0; b < bins; ++b) {
     const double lo = b * bin_width, hi = lo + bin_width;
@@ -108,10 +116,7 @@ BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<doubl
     if (n < 3) continue;
     out.strain.push_back(g / n);
     out.value.push_back(s / n);
-    // A bin of n samples holds about n/τ independent ones, at most the whole
-    // fluctuation when it is shorter than τ. The bin's own scatter would understate it
-    // there (it sees a fraction of one fluctuation).
-    out.error.push_back(out.fluctuation * std::sqrt(std::min(1.0, out.correlation_time / n)));
+    out.error.push_back(noise.error_of_mean(static_cast<double>(n)));
   }
   return out;
 }

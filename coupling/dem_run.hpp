@@ -3,6 +3,8 @@
 // the cell, the load, the shear stage's μ*(γ) and gap h(γ), the critical-state summary
 // and, when the run had one, the elastic probe. Read through the project's HDF5 layer
 // only: coupling/ sees the DEM through its file, not its code.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -34,6 +36,17 @@ struct DemRun {
 // Throws io::InputError naming the file and what is missing (not a run file, no shear
 // stage, a series absent).
 DemRun load_dem_run(const std::filesystem::path& path);
+
+// The noise of a stationary series: its standard deviation σ (n − 1) and integrated
+// correlation time τ in samples (1 where undefined). A mean of n of its samples has the
+// error σ √(min(1, τ/n)): about n/τ independent samples, at most one fluctuation when
+// n < τ (the samples' own scatter would understate it there). Used by the calibration's
+// binned curves and by the comparison's per-step means.
+struct StationaryNoise {
+  double sigma = 0, tau = 1;
+  double error_of_mean(double n) const { return sigma * std::sqrt(std::min(1.0, tau / n)); }
+};
+StationaryNoise stationary_noise(const std::vector<double>& stationary);
 
 // A curve of the run averaged over strain bins of `bin_width` up to `strain_max`, each
 // with a standard error that accounts for the correlation of successive samples:
