@@ -2,7 +2,7 @@
 // the column → the observation operator → noise with the DEM's correlation →
 // `calibrate()` recovers them within their reported intervals. Over 20 noise draws the
 // 68 % intervals of the identified parameters must cover the truth in roughly 68 % of
-// the cases; the count is printed (measured: 79 of 120, 66 %; 113 within 3σ).
+// the cases; the count is printed (measured: 80 of 116, 69 %; 112 within 3σ).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -138,7 +138,7 @@ TEST(CalibrationRoundTrip, IntervalsCoverTheTruth) {
   EXPECT_GT(fraction, 0.53);
   EXPECT_LT(fraction, 0.83);
   // The tails are heavier than a Gaussian's (the peak and the softening trade against each
-  // other nonlinearly): measured 113 of 120 within 3σ.
+  // other nonlinearly): measured 112 of 116 within 3σ.
   EXPECT_GE(within_three, 0.9 * cases);
 }
 
