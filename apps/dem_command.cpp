@@ -113,6 +113,7 @@ class DemRun {
                 p.size() - p.free_count, parsed_.scene.cell.length, parsed_.scene.material.contact.friction,
                 parsed_.scene.material.rotation ? "on" : "off", parsed_.scene.loading.shear_velocity);
     write_pending_snapshots(run);
+    for (const std::string& w : dem::scene_warnings(parsed_.scene)) std::printf("gouge dem: warning: %s\n", w.c_str());
 
     const auto& out = parsed_.scene.output;
     auto last_checkpoint = Clock::now(), last_progress = Clock::now();
@@ -159,8 +160,7 @@ class DemRun {
                   static_cast<long long>(steps_done), static_cast<long long>(run.cell().state().totals.steps));
       return exit_done;
     }
-    report(run);
-    return exit_done;
+    return report(run);
   }
 
  private:
@@ -244,10 +244,13 @@ class DemRun {
     std::fflush(stdout);
   }
 
-  void report(const dem::Protocol& run) {
+  // The final summary; exit_stopped when the energy audit finds the run unreliable.
+  int report(const dem::Protocol& run) {
     const io::RunSummary sum = io::summarize(run, "finished");
     const auto& cs = sum.critical;
-    std::printf("gouge dem: finished after %lld steps\n", static_cast<long long>(sum.steps));
+    const bool reliable = sum.status == "finished";
+    std::printf("gouge dem: %s after %lld steps\n", reliable ? "finished" : "unreliable",
+                static_cast<long long>(sum.steps));
     if (run.state().probe.measured) {
       const dem::ProbeResult& r = run.state().probe;
       std::printf("  elastic probe: G = %.5g +- %.2g, M = %.5g +- %.2g, nu = %.4f +- %.2g\n", r.shear_modulus,
@@ -267,6 +270,11 @@ class DemRun {
       std::printf("  the shear stage is too short for critical-state averages\n");
     }
     std::printf("  output: %s\n", (options_.output / "run.h5").c_str());
+    if (reliable) return exit_done;
+    std::fflush(stdout);
+    std::cerr << "gouge dem: " << sum.status << "\n"
+              << "gouge dem: the figures above are kept in run.h5, whose status is 'unreliable'; do not use them\n";
+    return exit_stopped;
   }
 
   Options options_;

@@ -36,7 +36,8 @@ void print_usage(std::FILE* out) {
   for (const Command& c : commands)
     std::fprintf(out, "  %-9.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data(), static_cast<int>(c.name.size()), c.name.data());
-  std::fputs("exit codes: 0 done, 1 failed, 2 bad input, 3 unstable or stopped (last good state kept)\n", out);
+  std::fputs("exit codes: 0 done, 1 failed, 2 bad input, 3 unstable, unreliable or stopped (last good state kept)\n",
+             out);
 }
 
 }  // namespace

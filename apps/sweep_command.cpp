@@ -138,6 +138,10 @@ std::string run_status(const fs::path& dir) {
   }
 }
 
+// A run that ended with figures: finished, or finished with its energy audit open
+// ("unreliable: ...", kept in the summary with its status so that a user sees both).
+bool has_figures(const std::string& status) { return status == "finished" || status.starts_with("unreliable"); }
+
 // Starts `gouge dem` for one run with its output in DIR/log.txt; returns the pid.
 pid_t start(const RunSpec& run, const fs::path& scene, const fs::path& dir) {
   fs::create_directories(dir);
@@ -180,7 +184,7 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
     csv << ",\"" << status << "\"";
     std::vector<double> values(std::size(figures), std::nan(""));
     double steps = 0;
-    if (status == "finished") {
+    if (has_figures(status)) {
       const auto s = io::open_file_read(dir / "run.h5").open_group("summary");
       for (std::size_t k = 0; k < std::size(figures); ++k) values[k] = s.attribute_double(figures[k]);
       steps = static_cast<double>(s.attribute_int("steps"));
@@ -226,7 +230,8 @@ CommandLine command_line(fs::path& output, int& jobs, bool& print_parameters) {
       "in DIR/run_NNNN (default DIR: the sweep file's name without .prm), N at a time\n"
       "(default: the sweep's Jobs, 0 = all cores). Finished runs are skipped, unfinished\n"
       "ones resume from their checkpoint. Under `mpirun -np K` run k goes to rank k mod K.\n"
-      "Writes DIR/summary.csv and DIR/summary.h5 (mu_s, mu_h and their errors per run).";
+      "Writes DIR/summary.csv and DIR/summary.h5 (mu_s, mu_h and their errors per run; a run\n"
+      "whose energy audit failed keeps its figures beside its status 'unreliable: ...').";
   c.positional = "sweep file";
   c.options = {
       {"--output", "DIR", "output folder", [&output](const std::string& v) { output = v; }},
@@ -287,7 +292,7 @@ int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv
               mine.size(), rank, size, jobs);
 
   std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, failed = 0;
+  std::size_t next = 0, failed = 0, stopped = 0;
   auto reap = [&] {
     int status = 0;
     const pid_t pid = wait(&status);
@@ -295,8 +300,16 @@ int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv
     const std::size_t k = running.at(pid);
     running.erase(pid);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok) ++failed;
-    std::printf("gouge sweep: %s %s (%s)\n", runs[k].name.c_str(), ok ? "done" : "FAILED",
+    // exit_stopped: unstable or unreliable, with the diagnosis in its status.
+    const bool halted = WIFEXITED(status) && WEXITSTATUS(status) == exit_stopped;
+    if (halted)
+      ++stopped;
+    else if (!ok)
+      ++failed;
+    std::printf("gouge sweep: %s %s (%s)\n", runs[k].name.c_str(),
+                ok       ? "done"
+                : halted ? "stopped"
+                         : "FAILED",
                 run_status(output / runs[k].name).c_str());
     std::fflush(stdout);
   };
@@ -304,8 +317,9 @@ int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv
     while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
       const std::size_t k = mine[next++];
       const fs::path dir = output / runs[k].name;
-      if (run_status(dir) == "finished") {
-        std::printf("gouge sweep: %s already finished\n", runs[k].name.c_str());
+      if (has_figures(run_status(dir))) {
+        std::printf("gouge sweep: %s already %s\n", runs[k].name.c_str(),
+                    run_status(dir) == "finished" ? "finished" : "ended unreliable");
         continue;
       }
       running[start(runs[k], fs::absolute(sweep.scene), dir)] = k;
@@ -323,7 +337,7 @@ int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv
                 (output / "summary.h5").c_str());
   }
   if (parallel) MPI_Finalize();
-  return failed > 0 ? exit_failed : exit_done;
+  return failed > 0 ? exit_failed : stopped > 0 ? exit_stopped : exit_done;
 }
 
 }  // namespace

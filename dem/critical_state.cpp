@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <limits>
+#include <utility>
 
 namespace gouge::dem {
 namespace {
@@ -107,12 +110,56 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   // Energy audit over the whole shear stage: plate work = dissipation + Δ(stored).
   const Sample& a = series[first];
   const Sample& b = series.back();
-  cs.plate_work = (b.drive_work - a.drive_work) + (b.load_work - a.load_work);
-  const double dissipated = (b.heat - a.heat) + (b.viscous_dissipation - a.viscous_dissipation) +
-                            (b.rolling_dissipation - a.rolling_dissipation);
-  const double stored = (b.elastic_energy - a.elastic_energy) + (b.kinetic_energy - a.kinetic_energy);
+  EnergyTerms& t = cs.terms;
+  t.drive_work = b.drive_work - a.drive_work;
+  t.load_work = b.load_work - a.load_work;
+  t.friction_heat = b.heat - a.heat;
+  t.viscous_dissipation = b.viscous_dissipation - a.viscous_dissipation;
+  t.rolling_dissipation = b.rolling_dissipation - a.rolling_dissipation;
+  t.elastic_energy = b.elastic_energy - a.elastic_energy;
+  t.kinetic_energy = b.kinetic_energy - a.kinetic_energy;
+  cs.plate_work = t.drive_work + t.load_work;
+  const double dissipated = t.friction_heat + t.viscous_dissipation + t.rolling_dissipation;
+  const double stored = t.elastic_energy + t.kinetic_energy;
   cs.energy_residual = cs.plate_work != 0 ? (cs.plate_work - dissipated - stored) / cs.plate_work : 0;
   return cs;
+}
+
+std::string energy_audit_failure(const CriticalState& cs, double time_step, double contact_duration) {
+  if (cs.samples == 0 || std::abs(cs.energy_residual) <= energy_audit_bound) return {};
+  const EnergyTerms& t = cs.terms;
+  const double w = cs.plate_work;
+  // The balance cannot tell which term is wrong, only which side is too large: the
+  // terms are listed, and the largest on that side is named.
+  const std::pair<const char*, double> out[] = {{"the friction heat", t.friction_heat},
+                                                {"the viscous dissipation", t.viscous_dissipation},
+                                                {"the rolling dissipation", t.rolling_dissipation},
+                                                {"the change of elastic energy", t.elastic_energy},
+                                                {"the change of kinetic energy", t.kinetic_energy}};
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < std::size(out); ++k)
+    if (out[k].second / w > out[largest].second / w) largest = k;
+  char text[900];
+  std::snprintf(text, sizeof text,
+                "the energy audit does not close: over the shear stage the plates put in %.4g (drive %.3g, load %.3g); "
+                "per unit of it the friction heat is %.4f, the viscous dissipation %.4f, the rolling dissipation "
+                "%.4f, the change of elastic energy %.4f and of kinetic energy %.4f, leaving a residual of %.3g, "
+                "beyond the bound %.2g. ",
+                w, t.drive_work, t.load_work, t.friction_heat / w, t.viscous_dissipation / w, t.rolling_dissipation / w,
+                t.elastic_energy / w, t.kinetic_energy / w, cs.energy_residual, energy_audit_bound);
+  std::string message = text;
+  if (cs.energy_residual < 0) {
+    std::snprintf(text, sizeof text,
+                  "More energy went out than the plates put in: the integration created energy, most of it seen in %s. "
+                  "The time step is 1/%.3g of a contact duration; accurate runs use 1/10 or less (docs/accuracy.md).",
+                  out[largest].first, contact_duration / time_step);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "Energy went missing that no dissipation term accounts for (largest term: %s): a force without "
+                  "its work in the audit.",
+                  out[largest].first);
+  }
+  return message + text;
 }
 
 }  // namespace gouge::dem

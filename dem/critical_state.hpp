@@ -3,6 +3,7 @@
 // <P> / (F_n 2 v0)) with error bars that account for correlation in time, and the
 // start of the critical state chosen by the marginal standard error rule.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "time_series.hpp"
@@ -26,6 +27,13 @@ MeanWithError block_average(const std::vector<double>& x, std::size_t min_blocks
 // minimises the squared standard error of the mean of x[d..] per remaining sample.
 std::size_t mser_truncation(const std::vector<double>& x);
 
+// The energy audit's terms over the shear stage: plate work = dissipation + Δ(stored).
+struct EnergyTerms {
+  double drive_work = 0, load_work = 0;                                        // put in by the plates
+  double friction_heat = 0, viscous_dissipation = 0, rolling_dissipation = 0;  // dissipated
+  double elastic_energy = 0, kinetic_energy = 0;                               // change of the stored energy
+};
+
 struct CriticalState {
   std::size_t first_sample = 0;  // index into the series
   std::size_t samples = 0;
@@ -37,10 +45,21 @@ struct CriticalState {
   MeanWithError antithetic_fraction;
   double energy_residual = 0;  // (W_plates - D - ΔE) / W_plates over the shear stage
   double plate_work = 0;
+  EnergyTerms terms;  // the audit's terms over the shear stage
 };
 
 // Over the shear-stage rows of `series` (stage == 2, after any others). Returns samples == 0 when the
 // shear stage has fewer than 20 samples.
 CriticalState critical_state(const TimeSeries& series, double shear_velocity);
+
+// The largest |energy residual| (of the plate work) at which a run's figures are
+// trusted. Measured on the 400-disk quick cell (docs/accuracy.md): 1e-5 to 1e-3 at time
+// steps of 1/80 to 1/10 of a contact duration, -10 at 1/3 (that run never came to rest).
+inline constexpr double energy_audit_bound = 0.01;
+
+// Empty when the audit closes within `energy_audit_bound`, otherwise the diagnosis:
+// the residual, the bound, and the term that moved most against the plate work (the
+// one that failed), with the likely cause.
+std::string energy_audit_failure(const CriticalState& cs, double time_step, double contact_duration);
 
 }  // namespace gouge::dem

@@ -116,12 +116,32 @@ void SceneParameters::validate() const {
   }
 }
 
-double probe_phase_time(const SceneParameters& scene) {
-  if (scene.protocol.probe_time > 0) return scene.protocol.probe_time;
+double contact_duration(const SceneParameters& scene) {
   const auto& law = scene.material.contact;
   const double m0 = disk_mass(scene.material.density, law.mean_radius);
-  const double contact_duration = pi * std::sqrt(0.5 * m0 / law.normal_stiffness);
-  return probe_contact_durations * contact_duration;
+  return pi * std::sqrt(0.5 * m0 / law.normal_stiffness);
+}
+
+std::vector<std::string> scene_warnings(const SceneParameters& scene) {
+  std::vector<std::string> out;
+  // Measured on the 400-disk quick cell (docs/accuracy.md, "Time step"): the energy
+  // residual is 1e-3 of the plate work at 1/10 of a contact duration and μ_s within its
+  // error of the 1/80 run; coarser steps lose the audit before they lose stability.
+  constexpr double steps_per_contact = 10;
+  const double t_n = contact_duration(scene), dt = scene.integration.time_step;
+  if (dt > t_n / steps_per_contact) {
+    std::ostringstream w;
+    w << "'Time step' = " << dt << " is 1/" << t_n / dt << " of a contact duration (" << t_n
+      << "): runs were measured accurate up to 1/" << steps_per_contact << " (" << t_n / steps_per_contact
+      << "); the energy audit at the end will say whether this one is";
+    out.push_back(w.str());
+  }
+  return out;
+}
+
+double probe_phase_time(const SceneParameters& scene) {
+  if (scene.protocol.probe_time > 0) return scene.protocol.probe_time;
+  return probe_contact_durations * contact_duration(scene);
 }
 
 }  // namespace gouge::dem

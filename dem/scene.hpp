@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "contact_law.hpp"
 #include "rolling_resistance_law.hpp"
@@ -100,9 +101,16 @@ struct SceneParameters {
   void validate() const;
 };
 
+// The duration t_n = π sqrt(m0 / (2 kn)) of a contact between two mean disks.
+double contact_duration(const SceneParameters& scene);
+
+// What a valid scene should be told at start: settings that run, but outside the range
+// where the runs were measured to be accurate (docs/accuracy.md).
+std::vector<std::string> scene_warnings(const SceneParameters& scene);
+
 // The model time of one phase (ramp or hold) of the elastic probe: the scene's 'Probe
 // time', or with 0 automatically probe_contact_durations contact durations
-// t_n = π sqrt(m0 / (2 kn)) of two mean disks (docs/physics.md, "Elastic probe").
+// (docs/physics.md, "Elastic probe").
 inline constexpr double probe_contact_durations = 400;
 double probe_phase_time(const SceneParameters& scene);
 

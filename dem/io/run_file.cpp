@@ -205,6 +205,13 @@ RunSummary summarize(const dem::Protocol& run, std::string status) {
   RunSummary s;
   s.critical = dem::critical_state(run.series(), run.scene().loading.shear_velocity);
   s.status = std::move(status);
+  // A finished run whose energy audit does not close is not trusted (docs/physics.md,
+  // "Energy audit"): its figures stay in the file, its status says why not to use them.
+  if (s.status == "finished") {
+    const std::string failure =
+        dem::energy_audit_failure(s.critical, run.scene().integration.time_step, dem::contact_duration(run.scene()));
+    if (!failure.empty()) s.status = "unreliable: " + failure;
+  }
   s.relaxed = run.state().relaxed;
   s.steps = run.cell().state().totals.steps;
   return s;

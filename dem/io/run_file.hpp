@@ -14,11 +14,14 @@ namespace gouge::io {
 
 struct RunSummary {
   dem::CriticalState critical;
-  std::string status = "running";  // running, finished, or unstable: <diagnosis>
+  // running, finished, unreliable: <why> (finished, energy audit open), or unstable: <diagnosis>
+  std::string status = "running";
   bool relaxed = true;
   std::int64_t steps = 0;
 };
 
+// With status "finished", the energy audit decides: beyond dem::energy_audit_bound the
+// status becomes "unreliable: <diagnosis>".
 RunSummary summarize(const dem::Protocol& run, std::string status);
 
 // Everything the run has produced so far: parameters, time series, summary, snapshots.

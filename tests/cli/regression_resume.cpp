@@ -211,5 +211,36 @@ TEST(Unstable, OverloadedCellStopsWithADiagnosisAndKeepsItsData) {
   EXPECT_NO_THROW(io::read_checkpoint(out / "checkpoint_unstable.h5"));
 }
 
+// A time step of 1/4 of a contact duration runs (validation allows up to 1/3.1 here) but
+// creates 8 % of the plate work (measured: docs/accuracy.md); the audit must not let
+// that pass as finished. At 1/10 the same cell closes the audit to 1e-3.
+TEST(Unreliable, OpenEnergyAuditEndsUnreliableWithExit3) {
+  const auto dir = fresh_directory("unreliable");
+  const auto scene = write_scene(dir, "");
+  const std::vector<std::string> cell = {"--set", "Cell/Number of disks=400",
+                                         "--set", "Cell/Cell length=40",
+                                         "--set", "Protocol/Shear strain=0.5",
+                                         "--set", "Output/Progress interval=0",
+                                         "--set", "Output/Snapshots per unit strain=0.001"};
+  const auto coarse = dir / "coarse", fine = dir / "fine";
+  const auto r =
+      run_dem(with({scene.string(), "--output", coarse.string(), "--set", "Integration/Time step=0.98"}, cell));
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("warning: 'Time step' = 0.98 is 1/4.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("the energy audit does not close"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("created energy"), std::string::npos) << r.err;
+  const auto s = io::open_file_read(coarse / "run.h5").open_group("summary");
+  EXPECT_EQ(s.attribute_string("status").rfind("unreliable: ", 0), 0u);
+  EXPECT_LT(s.attribute_double("energy_residual"), -0.01);
+  EXPECT_TRUE(std::isfinite(s.attribute_double("mu_s")));  // kept, for the user to see
+  EXPECT_NO_THROW(io::read_checkpoint(coarse / "checkpoint.h5"));
+
+  const auto ok =
+      run_dem(with({scene.string(), "--output", fine.string(), "--set", "Integration/Time step=0.39"}, cell));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.out.find("warning: 'Time step'"), std::string::npos) << ok.out;
+  EXPECT_EQ(io::open_file_read(fine / "run.h5").open_group("summary").attribute_string("status"), "finished");
+}
+
 }  // namespace
 }  // namespace gouge::testing

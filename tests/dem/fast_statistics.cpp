@@ -145,4 +145,46 @@ TEST(ProbeResult, ModuliAndErrorsFromTheHolds) {
   EXPECT_NEAR(r.coordination_change, -0.1, 1e-12);
 }
 
+// The energy audit's gate on a series built from known terms: the residual is
+// computed from the shear stage only, and the diagnosis lists every term.
+TimeSeries audited_series(double drive_work, double heat, double kinetic) {
+  TimeSeries s;
+  for (int i = 0; i < 40; ++i) {
+    Sample x;
+    x.stage = i < 10 ? 1 : 2;  // ten relaxation rows: their work must not count
+    const double f = i < 10 ? 0.0 : (i - 10) / 29.0;
+    x.drive_work = 5 + f * drive_work;
+    x.heat = 2 + f * heat;
+    x.kinetic_energy = f * kinetic;
+    x.mu_eff = 0.3;
+    x.force_normal = 1;
+    s.push_back(x);
+  }
+  return s;
+}
+
+TEST(EnergyAudit, ClosedAuditPassesAndOpenOneNamesItsSide) {
+  const CriticalState closed = critical_state(audited_series(1.0, 0.995, 0.0), 1e-3);
+  EXPECT_NEAR(closed.energy_residual, 0.005, 1e-12);
+  EXPECT_EQ(energy_audit_failure(closed, 0.1, 4.0), "");
+
+  // 8 % more heat than work: energy created, the time step named with its fraction.
+  const CriticalState created = critical_state(audited_series(1.0, 1.08, 0.0), 1e-3);
+  EXPECT_NEAR(created.energy_residual, -0.08, 1e-12);
+  EXPECT_NEAR(created.terms.friction_heat, 1.08, 1e-12);
+  const std::string c = energy_audit_failure(created, 1.0, 4.0);
+  EXPECT_NE(c.find("residual of -0.08"), std::string::npos) << c;
+  EXPECT_NE(c.find("friction heat is 1.0800"), std::string::npos) << c;
+  EXPECT_NE(c.find("created energy, most of it seen in the friction heat"), std::string::npos) << c;
+  EXPECT_NE(c.find("1/4 of a contact duration"), std::string::npos) << c;
+
+  // Kinetic energy that grows without work: the largest term on the outflow side.
+  const CriticalState heated = critical_state(audited_series(1.0, 0.5, 0.9), 1e-3);
+  EXPECT_NE(energy_audit_failure(heated, 1.0, 4.0).find("seen in the change of kinetic energy"), std::string::npos);
+
+  // Work that vanishes: the other side.
+  const CriticalState lost = critical_state(audited_series(1.0, 0.9, 0.0), 1e-3);
+  EXPECT_NE(energy_audit_failure(lost, 1.0, 4.0).find("went missing"), std::string::npos);
+}
+
 }  // namespace
