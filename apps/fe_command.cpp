@@ -33,7 +33,11 @@ CommandLine command_line(FeOptions& o) {
   c.synopsis = {"SCENE.prm [--output DIR] [--set 'Section/Entry=value']...", "--print-parameters"};
   c.description =
       "Runs the Cosserat finite-element shear layer of SCENE.prm (docs/continuum.md) and writes\n"
-      "DIR/fe.h5, DIR/used_parameters.prm and the .pvd/.vtu fields.";
+      "DIR/fe.h5, DIR/used_parameters.prm and the .pvd/.vtu fields.\n"
+      "Exit codes: 0 completed; 2 bad arguments or parameters, nothing run (the message names the\n"
+      "entry, its value and the allowed range); 3 stopped: a load step did not converge after\n"
+      "'Loading/Maximum step cuts' cuts (the message names the shear step, the cut level, why and\n"
+      "the residual), fe.h5 holds the last converged state; 1 any other failure.";
   c.positional = "scene file";
   c.options = {{"--output", "DIR", "output folder (overrides 'Output/Directory')",
                 [&o](const std::string& v) { o.output = v; }}};

@@ -43,8 +43,14 @@ void add_scaled(GeneralisedMatrix& a, double s, const GeneralisedMatrix& b) {
 
 void validate(const CosseratElasticity& e) {
   if (!(e.shear_modulus > 0.0)) out_of_range("Shear modulus", e.shear_modulus, "(0, inf)");
-  if (!(e.poisson_ratio > -1.0 && e.poisson_ratio < 0.5))
-    out_of_range("Poisson ratio", e.poisson_ratio, "(-1, 0.5) (0.5 is incompressible, not supported)");
+  // Pure displacement elements and a residual tolerance relative to the
+  // load: measured on the plastic shear layer, nu = 0.4999 (K/G = 5000) gives
+  // the friction of nu = 0.49 to 1e-5, nu = 0.499999 exhausts the step cuts
+  // (the residual cannot fall below the round-off of K tr(eps)).
+  if (!(e.poisson_ratio > -1.0 && e.poisson_ratio <= max_poisson_ratio))
+    out_of_range("Poisson ratio", e.poisson_ratio,
+                 "(-1, 0.4999] (K/G <= 5000: nearer 0.5 the volumetric stiffness swamps the round-off of the "
+                 "residual; 0.5 is incompressible, not supported)");
   if (!(e.coupling_modulus >= 0.0)) out_of_range("Coupling modulus", e.coupling_modulus, "[0, inf)");
   if (!(e.internal_length > 0.0)) out_of_range("Internal length", e.internal_length, "(0, inf)");
 }

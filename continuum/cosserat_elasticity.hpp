@@ -58,6 +58,8 @@ struct CosseratElasticity {
 // Throws gouge::io::InputError (kind "parameter", the entry name of the
 // parameter file without its section, the value and the allowed range) when a
 // constant is outside its physical range.
+// Largest accepted Poisson ratio (docs/continuum.md, "Stability at the extremes").
+inline constexpr double max_poisson_ratio = 0.4999;
 void validate(const CosseratElasticity& elasticity);
 
 // Orthogonal projectors (Euclidean inner product on the 7-vectors) that

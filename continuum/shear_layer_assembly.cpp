@@ -55,6 +55,9 @@ void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Mat
         grad_omega[i] = gradients[q][dim][i];
       }
       const GeneralisedVector E = generalised_strain(grad_u, values[q][dim], grad_omega, l);
+      // A non-finite iterate can still give a finite stress (the return map
+      // sends NaN to the apex, stress 0): the strain is checked as well.
+      for (double e : E) finite = finite && std::isfinite(e);
       const ReturnMappingResult r = material.evaluate(E, states[qp], strength[qp], response);
       if (commit) {
         states[qp] = r.state;
@@ -122,7 +125,8 @@ void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Mat
     forces->x = Utilities::MPI::sum(local_forces.x, comm);
     forces->y = Utilities::MPI::sum(local_forces.y, comm);
   }
-  if (Utilities::MPI::min(finite ? 1 : 0, comm) == 0) throw std::runtime_error("non-finite stress in the return map");
+  if (Utilities::MPI::min(finite ? 1 : 0, comm) == 0)
+    throw std::runtime_error("non-finite strain or stress at a quadrature point");
 }
 
 void ShearLayer::Implementation::residual_at(const Vector& owned_u, Vector& residual, const Response response) {

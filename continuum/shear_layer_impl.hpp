@@ -51,6 +51,10 @@ struct ShearLayer::Implementation {
 
   // solve (shear_layer_solve.cpp)
   bool solve_step(double top_displacement, unsigned int& iterations, Response response = Response::elastoplastic);
+  // Why the last failed solve_step failed and the residual it ended at: the
+  // stop message names them (a cut that is exhausted must say why).
+  std::string failure_reason;
+  double failure_residual = 0.0;
 
   // output (fe_output.cpp)
   Profiles compute_profiles() const;

@@ -129,6 +129,11 @@ void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Nonlinear solver");
   prm.add_parameter("Maximum iterations", max_newton_iterations, "KINSOL Newton iterations per load step.",
                     Patterns::Integer(1, 10000));
+  prm.add_parameter("Maximum line search steps", max_line_search_steps,
+                    "Residual evaluations allowed per Newton iteration after the first (KINSOL's backtracking "
+                    "has no cap of its own). Each backtrack shortens the step by 0.1 to 0.5: 60 reach 2^-60 "
+                    "(below the round-off of u); more fail the load step, which is then cut.",
+                    Patterns::Integer(1, 1000));
   prm.add_parameter("Relative tolerance", relative_tolerance, "||F||_inf <= rel * max(||F(guess)||_inf, ||F_p0||_inf).",
                     Patterns::Double(0));
   prm.add_parameter("Absolute tolerance", absolute_tolerance, "Lower bound of the residual tolerance.",
@@ -185,6 +190,25 @@ void ShearLayerParameters::validate() const {
       throw io::InputError("parameter", "Material/Coupling modulus", text(elasticity.coupling_modulus),
                            "allowed range (0, inf) when plasticity is enabled");
   }
+  if (plasticity_enabled) {
+    // The strength mu0 p0 + c0 must stand above the Newton tolerance of the
+    // elastic trial force (relative 1e-9): measured on the shear layer (G =
+    // 100, phi = 30 deg), strength/G = 5e-9 converged, 5e-11 exhausted the
+    // step cuts; at p0 = 0 without cohesion nothing carries shear and the
+    // displacement is undetermined.
+    const double strength = plasticity.friction_coefficient * normal_pressure + plasticity.cohesion;
+    if (!(strength >= min_strength_ratio * elasticity.shear_modulus)) {
+      std::ostringstream os;
+      os << "outside the allowed range ";
+      if (plasticity.friction_coefficient > 0.0)
+        os << "[" << min_strength_ratio * elasticity.shear_modulus / plasticity.friction_coefficient << ", inf)";
+      else
+        os << "none (friction angle 0)";
+      os << " for a plastic layer: the strength sin(phi) p0 + c0 = " << strength << " must be at least "
+         << min_strength_ratio << " G (raise p0 or 'Plasticity/Cohesion')";
+      throw io::InputError("parameter", "Loading/Normal pressure", text(normal_pressure), os.str());
+    }
+  }
   if (!rotation_fixed && !(elasticity.coupling_modulus > 0.0))
     throw io::InputError("parameter", "Material/Coupling modulus", text(elasticity.coupling_modulus),
                          "allowed range (0, inf) with 'Loading/Rotation at plates' = free, which otherwise leaves "
@@ -209,6 +233,14 @@ std::vector<std::string> ShearLayerParameters::warnings() const {
   // same for the elastic boundary-layer length 1/k of Eq. (S5)).
   const double spacing = cell_height() / std::min(displacement_degree, rotation_degree);
   const double lc = std::min(elasticity.internal_length, elasticity.boundary_layer_length());
+  // Below the element size the length cannot set a band width at all: the
+  // band is one element wide whatever l, and changes with the mesh.
+  if (elasticity.internal_length < cell_height()) {
+    std::ostringstream os;
+    os << "internal length l = " << elasticity.internal_length << " is below the element size h = " << cell_height()
+       << ": a shear band will be mesh dependent (its width set by h, not by l)";
+    w.push_back(os.str());
+  }
   if (spacing > 0.5 * lc) {
     std::ostringstream os;
     os << "mesh too coarse to resolve the internal length: nodal spacing h/p = " << spacing << " > l_c/2 = " << 0.5 * lc

@@ -15,6 +15,9 @@
 #include <vector>
 
 namespace gouge::continuum {
+// Smallest accepted plastic strength (sin(phi) p0 + c0) / G (validate()).
+inline constexpr double min_strength_ratio = 1e-8;
+
 struct ShearLayerParameters {
   // Geometry and mesh
   double length = 80.0, height = 80.0;
@@ -40,6 +43,7 @@ struct ShearLayerParameters {
 
   // Nonlinear and linear solvers
   unsigned int max_newton_iterations = 30;
+  unsigned int max_line_search_steps = 60;
   double relative_tolerance = 1e-9, absolute_tolerance = 1e-14;
   unsigned int maximum_setup_calls = 1;
   std::string linear_solver = "automatic";  // direct | iterative | automatic

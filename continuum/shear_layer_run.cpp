@@ -133,7 +133,10 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     return summary;
   };
   if (!pressure_ok || !m.solve_step(0.0, its, Response::elastoplastic)) {
-    summary.message = "the pressure step (p0 alone, no shear) did not converge within the allowed Newton iterations";
+    std::ostringstream os;
+    os << "the pressure step (p0 alone, no shear) did not converge: " << m.failure_reason << "; residual "
+       << m.failure_residual;
+    summary.message = os.str();
     checkpoint("stopped: " + summary.message, false);
     return finish();
   }
@@ -165,13 +168,15 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     } else {
       ++summary.total_cuts;
       successes = 0;
-      log << "  load step from top displacement " << previous << " by " << increment << " did not converge: step cut"
-          << std::endl;
+      log << "  shear step " << n + 1 << " at cut level " << level << " (from top displacement " << previous << " by "
+          << increment << ") did not converge: " << m.failure_reason << "; residual " << m.failure_residual
+          << "; step cut" << std::endl;
       if (++level > p.max_cuts) {
         std::ostringstream os;
         os << "load step from top displacement " << previous << " by " << increment << " did not converge after "
-           << p.max_cuts << " step cuts (parameter 'Maximum step cuts'); the last converged state (top displacement "
-           << previous << ", shear step " << n << ") is written";
+           << p.max_cuts << " step cuts (parameter 'Maximum step cuts'): shear step " << n + 1 << ", cut level "
+           << level - 1 << ", " << m.failure_reason << ", residual " << m.failure_residual
+           << "; the last converged state (top displacement " << previous << ", shear step " << n << ") is written";
         summary.message = os.str();
         summary.converged_shear_steps = n;
         checkpoint("stopped: " + summary.message, false);

@@ -12,7 +12,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace gouge::continuum {
 using namespace dealii;
@@ -59,17 +62,43 @@ Vector ShearLayer::Implementation::predictor(const double top_displacement) cons
 bool ShearLayer::Implementation::solve_step(const double top_displacement, unsigned int& iterations,
                                             const Response response) {
   iterations = 0;
+  failure_reason.clear();
+  failure_residual = 0.0;
   make_constraints(top_displacement, step_constraints);
   Vector u = predictor(top_displacement);
   step_constraints.distribute(u);
 
   Vector F(owned, comm);
-  residual_at(u, F, response);
-  const double f0 = F.linfty_norm();
-  const double tol = std::max(prm.absolute_tolerance, prm.relative_tolerance * std::max(f0, pressure_load_norm));
+  double f0 = 0.0;
+  try {
+    residual_at(u, F, response);
+    f0 = F.linfty_norm();
+  } catch (const std::exception& e) {
+    f0 = std::numeric_limits<double>::infinity();
+    failure_reason = std::string("the residual of the initial guess could not be evaluated (") + e.what() + ")";
+  }
+  // When the predictor is (nearly) exact, as in a linear step, ||F(guess)||
+  // is round-off and would set an unreachable tolerance (measured: an elastic
+  // layer under p0 = 0 cut its steps): the load of the step itself, the
+  // residual of the last converged state with the new plate position, is
+  // part of the scale.
+  double step_load = 0.0;
+  if (has_previous && f0 < std::numeric_limits<double>::infinity()) {
+    Vector u_last(solution);
+    step_constraints.distribute(u_last);
+    Vector F_last(owned, comm);
+    try {
+      residual_at(u_last, F_last, response);
+      step_load = F_last.linfty_norm();
+    } catch (const std::exception&) {
+      step_load = 0.0;  // the scale then falls back to the other two
+    }
+  }
+  const double tol =
+      std::max(prm.absolute_tolerance, prm.relative_tolerance * std::max({f0, pressure_load_norm, step_load}));
 
-  bool ok = true;
-  if (f0 > tol) {
+  bool ok = failure_reason.empty();
+  if (ok && f0 > tol) {
     using KINSOL = SUNDIALS::KINSOL<Vector>;
     KINSOL::AdditionalData data(KINSOL::AdditionalData::linesearch, prm.max_newton_iterations,
                                 /*function_tolerance=*/tol,
@@ -82,53 +111,85 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
                                 // hundreds of 7 % steps. The line search guards the step.
                                 /*maximum_newton_step=*/1e12);
     KINSOL solver(data, comm);
+    // KINSOL's backtracking stops only when the step falls below
+    // step_tolerance / |Newton step|: with the step tolerance above and an
+    // infinite Newton step (singular tangent) that bound is 0 and the line
+    // search never ends (the measured 1-hour hang). Every KINSOL callback is
+    // therefore bounded and checked here, and a failure says why.
+    unsigned int evaluations_since_solve = 0;
+    double last_norm = f0;
+    auto fail = [&](const std::string& why) {
+      if (failure_reason.empty()) failure_reason = why;
+      return -1;  // unrecoverable: KINSOL returns, the load step is cut
+    };
     solver.reinit_vector = [&](Vector& v) { v.reinit(owned, comm); };
     solver.residual = [&](const Vector& src, Vector& dst) -> int {
+      if (++evaluations_since_solve > prm.max_line_search_steps + 1) {
+        std::ostringstream os;
+        os << "the line search did not reduce the residual in " << prm.max_line_search_steps
+           << " steps (parameter 'Nonlinear solver/Maximum line search steps')";
+        return fail(os.str());
+      }
+      if (!std::isfinite(src.linfty_norm())) return fail("a Newton iterate is not finite");
       try {
         residual_at(src, dst, response);
-        if (debugging)  // the norm is collective: every rank computes it
-          debug << "    residual " << dst.linfty_norm() << " (tol " << tol << ")\n";
-      } catch (const std::exception&) {
-        return 1;  // recoverable: KINSOL shortens the step
+      } catch (const std::exception& e) {
+        return fail(std::string("the residual could not be evaluated (") + e.what() + ")");
       }
+      const double norm = dst.linfty_norm();  // collective: every rank computes it
+      if (!std::isfinite(norm)) return fail("the residual is not finite");
+      last_norm = norm;
+      debug << "    residual " << norm << " (tol " << tol << ")\n";
       return 0;
     };
     solver.setup_jacobian = [&](const Vector& current_u, const Vector&) -> int {
       try {
         jacobian_at(current_u, response);
         debug << "    setup_jacobian\n";
-      } catch (const std::exception&) {
-        return 1;
+      } catch (const std::exception& e) {
+        return fail(std::string("the tangent could not be assembled (") + e.what() + ")");
       }
       return 0;
     };
     solver.solve_with_jacobian = [&](const Vector& rhs, Vector& dst, const double tolerance) -> int {
+      evaluations_since_solve = 0;
       try {
         solve_linear(rhs, dst, tolerance);
-        if (debugging) debug << "    solve |rhs| " << rhs.linfty_norm() << " |dst| " << dst.linfty_norm() << "\n";
-      } catch (const std::exception&) {
-        return -1;
+      } catch (const std::exception& e) {
+        return fail(std::string("the linear solver failed (") + e.what() + ")");
       }
+      const double step = dst.linfty_norm();
+      if (debugging) debug << "    solve |rhs| " << rhs.linfty_norm() << " |dst| " << step << "\n";
+      // MUMPS returns inf/NaN rather than an error for a singular tangent.
+      if (!std::isfinite(step)) return fail("the Newton step is not finite (singular tangent)");
       return 0;
     };
     try {
       iterations = solver.solve(u);
-    } catch (const std::exception&) {
-      ok = false;
+    } catch (const std::exception& e) {
+      fail(std::string("KINSOL failed (") + e.what() + ")");
     }
+    failure_residual = last_norm;
     // deal.II 9.4 checks KINSOL's return code only in debug builds, so the
     // convergence is decided here on the residual itself.
-    if (ok) {
+    if (failure_reason.empty()) {
       try {
         residual_at(u, F, response);
-        const double f = F.linfty_norm();
-        ok = std::isfinite(f) && f <= tol * (1.0 + 1e-6);
-      } catch (const std::exception&) {
-        ok = false;
+        failure_residual = F.linfty_norm();
+      } catch (const std::exception& e) {
+        fail(std::string("the residual could not be evaluated (") + e.what() + ")");
       }
     }
+    if (failure_reason.empty() && !(failure_residual <= tol * (1.0 + 1e-6))) {
+      std::ostringstream os;
+      os << "the residual did not reach the tolerance " << tol << " within " << prm.max_newton_iterations
+         << " Newton iterations (parameter 'Nonlinear solver/Maximum iterations')";
+      failure_reason = os.str();
+    }
+    ok = failure_reason.empty();
   }
   if (!ok) {
+    if (failure_residual == 0.0) failure_residual = f0;
     ghosted = solution;  // scratch back to the last converged state
     return false;
   }

@@ -64,7 +64,7 @@ TEST(CosseratElasticity, ValidationNamesParameterValueAndRange) {
     FAIL() << "nu = 0.5 accepted";
   } catch (const gouge::io::InputError& x) {
     EXPECT_NE(std::string(x.what()).find("Poisson ratio"), std::string::npos);
-    EXPECT_NE(std::string(x.what()).find("(-1, 0.5)"), std::string::npos);
+    EXPECT_NE(std::string(x.what()).find("(-1, 0.4999]"), std::string::npos);
   }
   e = material;
   e.shear_modulus = 0.0;

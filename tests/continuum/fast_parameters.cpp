@@ -45,7 +45,7 @@ TEST(ShearLayerParameters, DefaultsMatchTheDemCell) {
 TEST(ShearLayerParameters, BadMaterialIsRejectedWithNameValueAndRange) {
   auto m = validation_message("subsection Material\n set Poisson ratio = 0.5\nend\n");
   EXPECT_NE(m.find("'Material/Poisson ratio' = 0.5"), std::string::npos) << m;
-  EXPECT_NE(m.find("(-1, 0.5)"), std::string::npos) << m;
+  EXPECT_NE(m.find("(-1, 0.4999]"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Poisson ratio = 0.7\nend\n");
   EXPECT_NE(m.find("Poisson ratio"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Shear modulus = 0\nend\n");
@@ -72,8 +72,10 @@ TEST(ShearLayerParameters, PatternViolationCarriesTheEntry) {
 TEST(ShearLayerParameters, CoarseMeshWarns) {
   // h/p = 80/4/2 = 10 > l/2 = 0.5
   const auto coarse = parse("subsection Geometry\n set Cells y = 4\nend\n");
-  ASSERT_EQ(coarse.warnings().size(), 1u);
-  EXPECT_NE(coarse.warnings()[0].find("mesh too coarse"), std::string::npos);
+  // l = 1 is also below the element size h = 20: the mesh-dependence warning first.
+  ASSERT_EQ(coarse.warnings().size(), 2u);
+  EXPECT_NE(coarse.warnings()[0].find("mesh dependent"), std::string::npos);
+  EXPECT_NE(coarse.warnings()[1].find("mesh too coarse"), std::string::npos);
   // 160 Q2 cells over 80: h/p = 0.25 <= min(l, 1/k)/2 with l = 1, 1/k = l sqrt((G+Gc)/(2Gc)) > l
   const auto fine = parse("subsection Geometry\n set Cells y = 160\nend\n");
   EXPECT_TRUE(fine.warnings().empty());
@@ -107,7 +109,7 @@ TEST(ShearLayerParameters, ErrorsNameTheEntryWithItsSection) {
     EXPECT_EQ(e.kind(), "parameter");
     EXPECT_EQ(e.name(), "Material/Poisson ratio");
     EXPECT_EQ(e.value(), "0.5");
-    EXPECT_NE(e.allowed().find("(-1, 0.5)"), std::string::npos) << e.allowed();
+    EXPECT_NE(e.allowed().find("(-1, 0.4999]"), std::string::npos) << e.allowed();
   }
   p = ShearLayerParameters{};
   p.plasticity_enabled = true;

@@ -2,6 +2,7 @@
 // message and fe.h5 holds the last converged state.
 #include "continuum/fe_hdf5.hpp"
 #include "continuum/shear_layer.hpp"
+#include "plastic_layer.hpp"
 
 #include <deal.II/base/mpi.h>
 
@@ -11,24 +12,6 @@
 #include <filesystem>
 
 using namespace gouge::continuum;
-
-namespace {
-ShearLayerParameters plastic_layer() {
-  ShearLayerParameters p;
-  p.length = 0.25;
-  p.height = 1.0;
-  p.cells_x = 2;
-  p.cells_y = 8;
-  p.elasticity = {100.0, 0.4, 50.0, 0.1};  // nu = 0.4: the K0 pressure step is elastic
-  p.plasticity_enabled = true;
-  p.plasticity.friction_coefficient = 0.5;
-  p.normal_pressure = 1.0;
-  p.final_top_displacement = 0.05;  // elastic limit is near 0.005
-  p.load_steps = 2;
-  p.vtu_interval = 0;
-  return p;
-}
-}  // namespace
 
 TEST(LoadStepFailure, StopsWithLastConvergedStateWritten) {
   auto p = plastic_layer();
