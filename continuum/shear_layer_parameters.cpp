@@ -234,8 +234,9 @@ std::vector<std::string> ShearLayerParameters::warnings() const {
   const double spacing = cell_height() / std::min(displacement_degree, rotation_degree);
   const double lc = std::min(elasticity.internal_length, elasticity.boundary_layer_length());
   // Below the element size the length cannot set a band width at all: the
-  // band is one element wide whatever l, and changes with the mesh.
-  if (elasticity.internal_length < cell_height()) {
+  // band is one element wide whatever l, and changes with the mesh. Only a
+  // plastic layer forms a band.
+  if (plasticity_enabled && elasticity.internal_length < cell_height()) {
     std::ostringstream os;
     os << "internal length l = " << elasticity.internal_length << " is below the element size h = " << cell_height()
        << ": a shear band will be mesh dependent (its width set by h, not by l)";

@@ -72,10 +72,15 @@ TEST(ShearLayerParameters, PatternViolationCarriesTheEntry) {
 TEST(ShearLayerParameters, CoarseMeshWarns) {
   // h/p = 80/4/2 = 10 > l/2 = 0.5
   const auto coarse = parse("subsection Geometry\n set Cells y = 4\nend\n");
-  // l = 1 is also below the element size h = 20: the mesh-dependence warning first.
-  ASSERT_EQ(coarse.warnings().size(), 2u);
-  EXPECT_NE(coarse.warnings()[0].find("mesh dependent"), std::string::npos);
-  EXPECT_NE(coarse.warnings()[1].find("mesh too coarse"), std::string::npos);
+  ASSERT_EQ(coarse.warnings().size(), 1u);
+  EXPECT_NE(coarse.warnings()[0].find("mesh too coarse"), std::string::npos);
+  // l = 1 is also below the element size h = 20: a plastic layer is told first that
+  // its band would be mesh dependent (an elastic one forms no band).
+  const auto plastic =
+      parse("subsection Geometry\n set Cells y = 4\nend\nsubsection Plasticity\n set Enabled = true\nend\n");
+  ASSERT_EQ(plastic.warnings().size(), 2u);
+  EXPECT_NE(plastic.warnings()[0].find("mesh dependent"), std::string::npos);
+  EXPECT_NE(plastic.warnings()[1].find("mesh too coarse"), std::string::npos);
   // 160 Q2 cells over 80: h/p = 0.25 <= min(l, 1/k)/2 with l = 1, 1/k = l sqrt((G+Gc)/(2Gc)) > l
   const auto fine = parse("subsection Geometry\n set Cells y = 160\nend\n");
   EXPECT_TRUE(fine.warnings().empty());
