@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -34,7 +35,19 @@ void NeighborList::start_build(const Particles& p, const PeriodicCell& cell) {
       throw std::logic_error("disk " + std::to_string(i) + " has a negative or non-finite extra skin");
     largest_extra_skin = std::max(largest_extra_skin, extra_skin[i]);
   }
-  grid_.build(p.x, p.y, n, cell.length, y_min, y_max, 2 * r_max + skin + largest_extra_skin);
+  const double cell_size = 2 * r_max + skin + largest_extra_skin;
+  // A valid packing needs at most about 80 cells per disk (the loosest start, solid
+  // fraction 0.01, with the widest radii); disks spread much further apart than that
+  // have been thrown out by a blow-up, and the grid over their spread would not fit in
+  // memory (or an int): stop here, before allocating it.
+  const double cells = std::floor(cell.length / cell_size) * std::floor((y_max - y_min) / cell_size);
+  if (!(cells <= max_cells_per_disk * static_cast<double>(n) + 4096)) {
+    std::ostringstream msg;
+    msg << "the disks are spread over y from " << y_min << " to " << y_max << ", " << cells / static_cast<double>(n)
+        << " cells of the neighbour grid per disk, beyond the " << max_cells_per_disk << " of the loosest packing";
+    throw std::runtime_error(msg.str());
+  }
+  grid_.build(p.x, p.y, n, cell.length, y_min, y_max, cell_size);
   blocks_.resize((n + row_block - 1) / row_block);
 }
 

@@ -47,6 +47,10 @@ struct NeighborList {
   std::int64_t built_at_step = -1;
   double displacement_rate = 0;
 
+  // The largest neighbour grid start_build() accepts, in cells per disk (plus 4096): a
+  // packing of 'Initial solid fraction' 0.01 needs at most pi / (4 x 0.01) = 79.
+  static constexpr double max_cells_per_disk = 128;
+
   std::size_t pair_count() const { return partner.size(); }
   // The pairs per disk with a gap in [δ/2, δ) at the build, per unit of skin: how many
   // pairs a larger skin adds (the slope s of adaptive_skin.hpp).
@@ -57,7 +61,8 @@ struct NeighborList {
 
   // Rebuilds from the current positions, keeping the history of pairs still listed.
   // Pairs of two plate disks are never listed. Throws std::runtime_error if a
-  // position is not finite.
+  // position is not finite, or if the disks are spread too far apart for a packing
+  // (max_cells_per_disk): a blow-up, whose grid would not fit in memory.
   void build(const Particles& p, const PeriodicCell& cell);
   // build() in three parts, so that the threads of a parallel region can share the
   // rows: start_build() and finish_build() on one thread, build_rows() on every thread

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "disk.hpp"
+#include "explicit_stability.hpp"
 #include "packing.hpp"
 
 namespace gouge::dem {
@@ -205,6 +206,25 @@ void Protocol::end_probe_phase(std::int64_t phase) {
 
 void Protocol::start_shear(const Sample& s) {
   begin_stage(Stage::shear);
+  // Pairs of two plate disks exert no force on each other (neighbor_list.hpp): a layer
+  // too thin to keep the plates' disks apart is not a granular layer, and its mu* is
+  // that of a plate resting on a few disks.
+  const Particles& p = cell_.state().particles;
+  double bottom_reach = -1e300, top_reach = 1e300;
+  for (std::size_t k = p.bottom_begin(); k < p.top_begin(); ++k)
+    bottom_reach = std::max(bottom_reach, p.y[k] + p.radius[k]);
+  for (std::size_t k = p.top_begin(); k < p.size(); ++k) top_reach = std::min(top_reach, p.y[k] - p.radius[k]);
+  const double diameter = 2 * scene_.material.contact.mean_radius;
+  constexpr double fewest_diameters = 2;
+  if (p.top_begin() > p.bottom_begin() && p.size() > p.top_begin() &&
+      top_reach - bottom_reach < fewest_diameters * diameter) {
+    std::ostringstream msg;
+    msg << "the layer between the plates' disks is " << (top_reach - bottom_reach) / diameter << " mean diameters ("
+        << p.free_count << " free disks): thinner than " << fewest_diameters
+        << ", it is not a granular layer (the plates' disks exert no force on each other), and mu* is that of a "
+           "plate resting on a few disks";
+    warnings.push_back(msg.str());
+  }
   // The shear stage's first row: the same instant with the plates now driven,
   // the reference of the energy audit.
   Sample start = s;
@@ -215,6 +235,37 @@ void Protocol::start_shear(const Sample& s) {
 }
 
 std::int64_t Protocol::advance(std::int64_t max_steps) {
+  try {
+    return advance_steps(max_steps);
+  } catch (const InstabilityError& e) {
+    const std::string cause = likely_cause();
+    if (cause.empty()) throw;
+    throw InstabilityError(std::string(e.what()) + " " + cause);
+  }
+}
+
+// What the engine's diagnosis (an overlap, a speed, a blow-up) cannot see: the explicit
+// terms beyond their stable time step (explicit_stability.hpp), and a shear started
+// from a packing that never came to rest.
+std::string Protocol::likely_cause() const {
+  const bool shearing = state_.stage == Stage::shear || state_.stage == Stage::finished;
+  const Particles& p = cell_.state().particles;
+  std::string cause = explicit_limits_diagnosis(
+      explicit_limits_exceeded(scene_, cell_.state().body_viscosity,
+                               shearing ? "Body viscosity" : "Preparation viscosity", p.size() - p.top_begin()),
+      scene_.integration.time_step);
+  if (cause.empty() && shearing && !state_.relaxed) {
+    std::ostringstream msg;
+    msg << "Likely cause: the shear started from a packing that had not come to rest (the relaxation reached "
+           "'Relaxation maximum time' = "
+        << scene_.protocol.relaxation_max_time << ", at a void ratio of " << series_.back().void_ratio
+        << "); lengthen 'Compression time' or 'Relaxation maximum time', or raise 'Initial solid fraction'.";
+    cause = msg.str();
+  }
+  return cause;
+}
+
+std::int64_t Protocol::advance_steps(std::int64_t max_steps) {
   std::int64_t done = 0;
   while (done < max_steps && !finished()) {
     // The steps before the next sample at once (ShearCell::advance), then the sample step;

@@ -109,6 +109,9 @@ class Protocol {
   std::vector<std::string> warnings;        // for the user, not yet shown
 
  private:
+  std::int64_t advance_steps(std::int64_t max_steps);
+  // The cause of an instability that its diagnosis may not name ("" when none is seen).
+  std::string likely_cause() const;
   void on_sample();
   // In the probe: sets the plate drive and the load for the next step from the step
   // count; true in a ramp, where they change every step.

@@ -59,6 +59,7 @@ void SceneParameters::validate() const {
   const double dt_limit = 2.0 / std::sqrt(law.normal_stiffness / (0.5 * m_min));
   if (!(integration.time_step > 0 && integration.time_step < dt_limit)) {
     std::ostringstream allowed;
+    allowed.precision(17);  // the printed limit itself is refused: it must read as refused
     allowed << "must be in (0, " << dt_limit
             << "): beyond, velocity Verlet is unstable for a contact between two of the smallest "
                "disks (accurate runs use about 1/40 of a contact duration)";
@@ -120,23 +121,6 @@ double contact_duration(const SceneParameters& scene) {
   const auto& law = scene.material.contact;
   const double m0 = disk_mass(scene.material.density, law.mean_radius);
   return pi * std::sqrt(0.5 * m0 / law.normal_stiffness);
-}
-
-std::vector<std::string> scene_warnings(const SceneParameters& scene) {
-  std::vector<std::string> out;
-  // Measured on the 400-disk quick cell (docs/accuracy.md, "Time step"): the energy
-  // residual is 1e-3 of the plate work at 1/10 of a contact duration and μ_s within its
-  // error of the 1/80 run; coarser steps lose the audit before they lose stability.
-  constexpr double steps_per_contact = 10;
-  const double t_n = contact_duration(scene), dt = scene.integration.time_step;
-  if (dt > t_n / steps_per_contact) {
-    std::ostringstream w;
-    w << "'Time step' = " << dt << " is 1/" << t_n / dt << " of a contact duration (" << t_n
-      << "): runs were measured accurate up to 1/" << steps_per_contact << " (" << t_n / steps_per_contact
-      << "); the energy audit at the end will say whether this one is";
-    out.push_back(w.str());
-  }
-  return out;
 }
 
 double probe_phase_time(const SceneParameters& scene) {

@@ -104,10 +104,6 @@ struct SceneParameters {
 // The duration t_n = π sqrt(m0 / (2 kn)) of a contact between two mean disks.
 double contact_duration(const SceneParameters& scene);
 
-// What a valid scene should be told at start: settings that run, but outside the range
-// where the runs were measured to be accurate (docs/accuracy.md).
-std::vector<std::string> scene_warnings(const SceneParameters& scene);
-
 // The model time of one phase (ramp or hold) of the elastic probe: the scene's 'Probe
 // time', or with 0 automatically probe_contact_durations contact durations
 // (docs/physics.md, "Elastic probe").

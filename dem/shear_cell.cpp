@@ -256,7 +256,7 @@ void ShearCell::start_rebuild() {
   try {
     list.start_build(state_.particles, cell_);
   } catch (const std::runtime_error& e) {
-    throw InstabilityError(std::string("the state became non-finite: ") + e.what() + " at time " +
+    throw InstabilityError(std::string("the state blew up: ") + e.what() + " at time " +
                            std::to_string(state_.totals.time) + "; reduce 'Time step'.");
   }
 }
