@@ -23,12 +23,24 @@ if(GOUGE_WITH_DEM)
   list(APPEND gouge_commands gouge_cli_calibrate)
 endif()
 if(GOUGE_WITH_DEM AND GOUGE_WITH_DEALII)
+  # The measured error models, compiled in from the table scripts/accuracy_tables.py
+  # writes; editing the table reconfigures.
+  set(error_model_csv ${PROJECT_SOURCE_DIR}/docs/accuracy/error_model.csv)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${error_model_csv})
+  file(READ ${error_model_csv} GOUGE_ERROR_MODEL_CSV)
+  configure_file(error_model_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/error_model_data.cpp @ONLY)
+  add_library(gouge_error_model error_model.cpp ${CMAKE_CURRENT_BINARY_DIR}/error_model_data.cpp)
+  target_include_directories(gouge_error_model PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(gouge_error_model PUBLIC gouge_dem PRIVATE gouge_warnings)
+  add_library(gouge_cli_advise advise_command.cpp)
+  target_link_libraries(gouge_cli_advise PUBLIC gouge_error_model gouge_dem_prm PRIVATE gouge_command_line gouge_warnings)
   add_library(gouge_cli_dem dem_command.cpp)
-  target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm PRIVATE gouge_command_line gouge_warnings)
+  target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm gouge_error_model
+    PRIVATE gouge_command_line gouge_warnings)
   add_library(gouge_cli_sweep sweep_command.cpp)
   target_link_libraries(gouge_cli_sweep PUBLIC gouge_dem_io gouge_dem_prm
     PRIVATE gouge_command_line gouge_dealii MPI::MPI_C gouge_warnings)
-  list(APPEND gouge_commands gouge_cli_dem gouge_cli_sweep)
+  list(APPEND gouge_commands gouge_cli_dem gouge_cli_sweep gouge_cli_advise)
 endif()
 if(GOUGE_WITH_CONTINUUM)
   # deal_ii_setup_target takes the plain target_link_libraries signature.

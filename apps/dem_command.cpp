@@ -13,6 +13,7 @@
 
 #include "command_line.hpp"
 #include "dem/io/run_file.hpp"
+#include "error_model.hpp"
 #include "dem/io/scene_prm.hpp"
 #ifdef GOUGE_WITH_VTK
 #include "dem/io/vtk_snapshot.hpp"
@@ -113,7 +114,8 @@ class DemRun {
                 p.size() - p.free_count, parsed_.scene.cell.length, parsed_.scene.material.contact.friction,
                 parsed_.scene.material.rotation ? "on" : "off", parsed_.scene.loading.shear_velocity);
     write_pending_snapshots(run);
-    for (const std::string& w : dem::scene_warnings(parsed_.scene)) std::printf("gouge dem: warning: %s\n", w.c_str());
+    for (const std::string& w : measured_range_warnings(measured_error_model(), parsed_.scene))
+      std::printf("gouge dem: warning: %s\n", w.c_str());
 
     const auto& out = parsed_.scene.output;
     auto last_checkpoint = Clock::now(), last_progress = Clock::now();
@@ -127,6 +129,9 @@ class DemRun {
         const dem::Stage stage_before = run.stage();
         steps_done += run.advance(chunk);
         if (stage_before == dem::Stage::probe && run.stage() != dem::Stage::probe) print_probe(run);
+        // A checkpoint at each new stage, so that a failure early in a stage (before the
+        // first timed checkpoint) still leaves the state it started from.
+        const bool new_stage = run.stage() != stage_before && !run.finished();
         write_pending_snapshots(run);
         for (const std::string& w : run.warnings) std::printf("gouge dem: warning: %s\n", w.c_str());
         run.warnings.clear();
@@ -138,7 +143,8 @@ class DemRun {
           progress_steps = steps;
           last_progress = now;
         }
-        if (std::chrono::duration<double>(now - last_checkpoint).count() >= out.checkpoint_interval_seconds) {
+        if (new_stage ||
+            std::chrono::duration<double>(now - last_checkpoint).count() >= out.checkpoint_interval_seconds) {
           save(run, "running");
           last_checkpoint = now;
         }
@@ -148,9 +154,10 @@ class DemRun {
                          snapshots_);
       io::write_checkpoint(options_.output / "checkpoint_unstable.h5", parsed_.used_text, run);
       std::cerr << "gouge dem: the run became unstable and was stopped: " << e.what() << "\n"
-                << "gouge dem: " << run_file.string() << " holds the series up to here; the last good "
-                << "checkpoint is " << checkpoint.string() << ", the state at the failure "
-                << (options_.output / "checkpoint_unstable.h5").string() << "\n";
+                << "gouge dem: " << run_file.string() << " holds the series up to here; "
+                << (fs::exists(checkpoint) ? "the last good checkpoint is " + checkpoint.string()
+                                           : std::string("no checkpoint was written before the failure"))
+                << ", the state at the failure " << (options_.output / "checkpoint_unstable.h5").string() << "\n";
       return exit_stopped;
     }
     const bool finished = run.finished();

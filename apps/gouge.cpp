@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "advise_command.hpp"
 #include "calibrate_command.hpp"
 #include "cg_command.hpp"
 #include "command_line.hpp"
@@ -23,6 +24,7 @@ struct Command {
 constexpr Command commands[] = {
     {"dem", "run the DEM shear cell of a scene file", gouge::apps::dem_main},
     {"sweep", "run a parameter study of DEM runs on all cores", gouge::apps::sweep_main},
+    {"advise", "the cheapest DEM settings for a tolerance, from measured errors", gouge::apps::advise_main},
     {"cg", "coarse-grain a DEM run into continuum fields", gouge::apps::cg_main},
     {"calibrate", "identify the FE model's parameters from a DEM run", gouge::apps::calibrate_main},
 #ifdef GOUGE_WITH_CONTINUUM

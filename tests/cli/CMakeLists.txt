@@ -2,8 +2,13 @@
 gouge_add_test(NAME cli_fast_tests LABELS fast
   SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp cli_helpers.cpp
   LIBS gouge_cli_dem gouge_cli_cg gouge_command_line)
+gouge_add_test(NAME cli_advise_tests LABELS fast SOURCES fast_advise.cpp LIBS gouge_cli_advise)
 gouge_add_test(NAME cli_resume_tests LABELS regression
   SOURCES regression_resume.cpp regression_paper_scene.cpp regression_rolling_resistance.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)
+# The DEM at the edges of its parameter space (docs/stability.md), fast versions of
+# scripts/stability_matrix.py.
+gouge_add_test(NAME cli_extremes_tests LABELS regression
+  SOURCES regression_extremes.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)
 # The quick scene runs once for all its checks.
 gouge_add_test(NAME cli_quick_scene_test WHOLE LABELS regression
   SOURCES regression_quick_scene.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg)

@@ -1,0 +1,224 @@
+#!/usr/bin/python3
+"""The speed-accuracy study of the DEM's knobs (docs/accuracy.md).
+
+    /usr/bin/python3 scripts/accuracy_study.py [--gouge BIN] [--runs DIR] [--jobs N]
+                                               [--only STUDY[,STUDY...]] [--list]
+
+Each study is a set of `gouge dem` runs of the quick scene on a reduced cell, one
+knob changed at a time. Every run keeps its own folder under DIR/STUDY/CASE (run.h5,
+log.txt, cpu_seconds.txt), so the study resumes where it was interrupted: a run whose
+run.h5 holds a final status and whose CPU time is recorded is not run again. The
+tables docs/accuracy/STUDY.csv are written from whatever has finished (one row per
+run); scripts/accuracy_tables.py turns them into the error models and plots.
+"""
+import argparse
+import csv
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENE = ROOT / "examples" / "shear_cell_quick.prm"
+# The reduced cell of every study: 400 disks in a cell of length 40 keep the quick
+# scene's aspect ratio (gap about 45 at p0 = 1e-3); its cost is 1/8 of the quick cell's.
+SMALL = ["Cell/Number of disks=400", "Cell/Cell length=40"]
+COMMON = ["Output/Progress interval=0", "Output/VTK=false", "Output/Snapshots per unit strain=0.001"]
+CONTACT_DURATION = math.pi * math.sqrt(0.5 * math.pi)  # π sqrt(m_eff / kn), R0 = ρ = kn = 1
+
+
+def v0_cases():
+    for mu in ("0.05", "0.5", "4"):
+        for rotation in ("true", "false"):
+            # Slower still only where the rate dependence is expected largest (sticking,
+            # non-rotating disks at μ = 4) and for the quick scene's μ, one seed: they
+            # cost 16 and 32 times the 5e-4 run.
+            slow = ("6.25e-5", "3.125e-5") if (mu, rotation) in (("4", "false"), ("0.5", "true")) else ()
+            for v0 in ("4e-3", "2e-3", "1e-3", "5e-4", "2.5e-4", "1.25e-4") + slow:
+                for seed in ("1", "2") if v0 not in slow else ("1",):
+                    yield (f"mu{mu}_rot{rotation[0]}_v{v0}_s{seed}",
+                           {"mu": mu, "rotation": rotation, "v0": v0, "seed": seed},
+                           SMALL + [f"Material/Friction coefficient={mu}", f"Material/Rotation={rotation}",
+                                    f"Loading/Shear velocity={v0}", f"Cell/Seed={seed}"])
+
+
+def time_step_cases():
+    for fraction in ("3.3", "5", "7", "10", "20", "40", "80"):
+        dt = CONTACT_DURATION / float(fraction)
+        for seed in ("1", "2", "3", "4") if fraction in ("10", "20", "40", "80") else ("1", "2"):
+            yield (f"dt{fraction}_s{seed}",
+                   {"mu": "0.5", "rotation": "true", "contact_duration_over_dt": fraction, "dt": f"{dt:.6g}",
+                    "seed": seed},
+                   SMALL + [f"Integration/Time step={dt:.6g}", f"Cell/Seed={seed}"])
+    # Sticking contacts of non-rotating disks at large μ carry the largest forces.
+    for fraction in ("5", "10", "20", "40", "80"):
+        dt = CONTACT_DURATION / float(fraction)
+        for seed in ("1", "2"):
+            yield (f"dt{fraction}_mu4_rotf_s{seed}",
+                   {"mu": "4", "rotation": "false", "contact_duration_over_dt": fraction, "dt": f"{dt:.6g}",
+                    "seed": seed},
+                   SMALL + [f"Integration/Time step={dt:.6g}", f"Cell/Seed={seed}", "Material/Friction coefficient=4",
+                            "Material/Rotation=false"])
+
+
+def cell_size_cases():
+    for disks, seeds in ((400, ("1", "2", "3")), (800, ("1", "2")), (1600, ("1",)), (3200, ("1",))):
+        length = 40 * math.sqrt(disks / 400)
+        for seed in seeds:
+            yield (f"n{disks}_s{seed}", {"disks": str(disks), "length": f"{length:.6g}", "seed": seed},
+                   [f"Cell/Number of disks={disks}", f"Cell/Cell length={length:.6g}", f"Cell/Seed={seed}"])
+
+
+def strain_length_cases():
+    for seed in ("1", "2"):
+        yield (f"long_s{seed}", {"shear_strain": "10", "seed": seed},
+               SMALL + ["Protocol/Shear strain=10", f"Cell/Seed={seed}"])
+
+
+def preparation_cases():
+    for viscosity, energy in (("0.01", "1e-10"), ("0.001", "1e-10"), ("0.01", "1e-12")):
+        for seed in ("1", "2"):
+            yield (f"eta{viscosity}_ke{energy}_s{seed}",
+                   {"preparation_viscosity": viscosity, "relaxation_kinetic_energy": energy, "seed": seed},
+                   SMALL + [f"Protocol/Preparation viscosity={viscosity}",
+                            f"Protocol/Relaxation kinetic energy={energy}", f"Cell/Seed={seed}"])
+
+
+STUDIES = {"v0": v0_cases, "time_step": time_step_cases, "cell_size": cell_size_cases,
+           "strain_length": strain_length_cases, "preparation": preparation_cases}
+FINAL = ("finished", "unreliable", "unstable")
+SUMMARY = ("mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual", "critical_state_start_strain",
+           "mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")
+
+
+def status_of(folder):
+    try:
+        with h5py.File(folder / "run.h5", "r") as f:
+            status = f["summary"].attrs["status"]
+            return status.decode() if isinstance(status, bytes) else str(status)
+    except (OSError, KeyError):
+        return "not started"
+
+
+def done(folder):
+    return status_of(folder).startswith(FINAL) and (folder / "cpu_seconds.txt").exists()
+
+
+def row_of(study, name, knobs, folder):
+    row = {"study": study, "case": name, **knobs, "status": status_of(folder)}
+    if not done(folder):  # a run that has just ended has no CPU time yet
+        return None
+    with h5py.File(folder / "run.h5", "r") as f:
+        s = f["summary"].attrs
+        for key in SUMMARY:
+            row[key] = float(s[key]) if key in s else math.nan
+        row["steps"] = int(s["steps"])
+        row["disks"] = int(s["disks"])
+        ts = f["timeseries"]
+        stage = ts["stage"][:]
+        top, bottom = ts["plate_top_y"][:], ts["plate_bottom_y"][:]
+        shear = stage == 2
+        gap = float((top[shear] - bottom[shear]).mean()) if shear.any() else math.nan
+        prm = f.attrs["parameters"]
+    prm = prm.decode() if isinstance(prm, bytes) else str(prm)
+    v0 = p0 = None
+    for line in prm.splitlines():
+        words = line.split("#")[0].split("=")
+        if len(words) == 2 and "Shear velocity" in words[0]:
+            v0 = float(words[1])
+        if len(words) == 2 and words[0].strip() == "set Pressure":
+            p0 = float(words[1])
+    row["gap"] = gap
+    # I = γ̇ d sqrt(ρ / p0) with γ̇ = 2 v0 / gap, d = 2 R0 = 2, ρ = 1 (the quick scene's units).
+    row["inertial_number"] = 2 * v0 / gap * 2 * math.sqrt(1 / p0) if v0 and p0 and gap == gap else math.nan
+    row["cpu_seconds"] = float((folder / "cpu_seconds.txt").read_text().split()[0])
+    return row
+
+
+def write_table(study, cases, runs):
+    rows = [r for r in (row_of(study, n, k, runs / study / n) for n, k, _ in cases) if r]
+    if not rows:
+        return 0
+    out = ROOT / "docs" / "accuracy" / f"{study}.csv"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    keys = list(rows[0].keys())
+    tmp = out.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        f.write(f"# made by: /usr/bin/python3 scripts/accuracy_study.py --only {study}\n")
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    os.replace(tmp, out)
+    return len(rows)
+
+
+def main():
+    a = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    a.add_argument("--gouge", default=str(ROOT / "build" / "apps" / "gouge"))
+    a.add_argument("--runs", default=str(ROOT / "runs" / "accuracy"))
+    a.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a.add_argument("--only", default=",".join(STUDIES))
+    a.add_argument("--list", action="store_true", help="print the cases and their state, run nothing")
+    o = a.parse_args()
+    runs = Path(o.runs)
+    chosen = o.only.split(",")
+    for s in chosen:
+        if s not in STUDIES:
+            sys.exit(f"accuracy_study: --only: unknown study '{s}' (allowed: {', '.join(STUDIES)})")
+    todo = []
+    for s in chosen:
+        for name, knobs, overrides in STUDIES[s]():
+            folder = runs / s / name
+            if o.list:
+                print(f"{s:14s} {name:28s} {status_of(folder)}")
+            elif not done(folder):
+                if status_of(folder).startswith(FINAL):
+                    # Ended while no study watched it: its CPU time is unknown, so it runs again.
+                    for f in folder.iterdir():
+                        f.unlink() if f.is_file() else None
+                todo.append((s, name, folder, overrides))
+    if o.list:
+        return
+    print(f"accuracy_study: {len(todo)} runs to do on {o.jobs} jobs", flush=True)
+    running = {}
+    while todo or running:
+        while todo and len(running) < o.jobs:
+            s, name, folder, overrides = todo.pop(0)
+            folder.mkdir(parents=True, exist_ok=True)
+            args = [o.gouge, "dem", str(SCENE), "--output", str(folder)]
+            if (folder / "checkpoint.h5").exists():
+                args.append("--resume")
+            for x in COMMON + overrides:
+                args += ["--set", x]
+            log = open(folder / "log.txt", "a")
+            p = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT)
+            running[p.pid] = (s, name, folder, log)
+        pid, status, usage = os.wait4(-1, 0)
+        if pid not in running:
+            continue
+        s, name, folder, log = running.pop(pid)
+        log.close()
+        code = os.waitstatus_to_exitcode(status)
+        cpu = usage.ru_utime + usage.ru_stime
+        if status_of(folder).startswith(FINAL):
+            # A resumed run adds its CPU time to what the interrupted part used.
+            before = folder / "cpu_partial.txt"
+            total = cpu + (float(before.read_text()) if before.exists() else 0.0)
+            (folder / "cpu_seconds.txt").write_text(f"{total:.3f} exit {code}\n")
+        else:
+            before = folder / "cpu_partial.txt"
+            total = cpu + (float(before.read_text()) if before.exists() else 0.0)
+            before.write_text(f"{total:.3f}")
+        print(f"accuracy_study: {s}/{name}: {status_of(folder)} (exit {code}, {cpu:.0f} s CPU)", flush=True)
+        write_table(s, list(STUDIES[s]()), runs)
+    for s in chosen:
+        n = write_table(s, list(STUDIES[s]()), runs)
+        print(f"accuracy_study: docs/accuracy/{s}.csv: {n} runs", flush=True)
+
+
+if __name__ == "__main__":
+    main()
