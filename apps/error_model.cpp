@@ -14,6 +14,10 @@ extern const char* const error_model_csv;  // generated from docs/accuracy/error
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+// The energy residual grows as dt²: a step 10 % coarser than the accurate one measured
+// has a residual 21 % larger, still well inside the audit's bound where that one was
+// measured accurate (|residual| < 0.002, a fifth of the bound).
+constexpr double coarsest_accurate_step = 1.1;
 
 double number(const std::string& text) {
   if (text.empty() || text == "nan") return nan;
@@ -136,6 +140,10 @@ ErrorBudget predict(const ErrorModel& model, const dem::SceneParameters& scene, 
   };
   if (plateau->outside)
     b.notes.push_back("mu = " + format(mu) + " lies outside the measured mu; the nearest measured mu's model is used");
+  if (const auto fit = model.at(quantity, mu, rot, "plateau_fit_chi2_per_dof"); fit && fit->value > 2) {
+    b.notes.push_back("the line mu_s(I) fits this mu and rotation poorly (chi2/dof " + format(fit->value) +
+                      "): mu_s depends on I more than linearly (docs/accuracy.md), the rate bias may be larger");
+  }
   // The slope's upper 1σ bound: a slope the runs did not resolve still costs its error.
   b.rate = (std::abs(slope->value) + slope->error) * inertial / plateau->value;
   const double start = model.global("critical_state_start_strain").value_or(0.2);
@@ -150,11 +158,10 @@ ErrorBudget predict(const ErrorModel& model, const dem::SceneParameters& scene, 
   }
   const double t_n = dem::contact_duration(scene);
   const double accurate = accurate_steps_per_contact(model, scene);
-  if (scene.integration.time_step > t_n / accurate * (1 + 1e-9)) {
+  if (scene.integration.time_step > coarsest_accurate_step * t_n / accurate) {
     b.notes.push_back("the time step is 1/" + format(t_n / scene.integration.time_step) +
                       " of a contact duration, coarser than the measured accurate 1/" + format(accurate) +
-                      " (its error is not modelled)");
-    b.time_step = nan;
+                      " (its error is not in the total)");
   }
   b.total = std::sqrt(b.rate * b.rate + b.statistics * b.statistics + b.time_step * b.time_step);
   b.dominant = b.rate > b.statistics ? "the shear velocity (rate bias)" : "the strain averaged (statistics)";
@@ -251,7 +258,7 @@ std::vector<std::string> measured_range_warnings(const ErrorModel& model, const 
   const bool rot = scene.material.rotation;
   const double t_n = dem::contact_duration(scene), dt = scene.integration.time_step;
   const double accurate = accurate_steps_per_contact(model, scene);
-  if (dt > t_n / accurate * (1 + 1e-9)) {
+  if (dt > coarsest_accurate_step * t_n / accurate) {
     std::ostringstream w;
     w.precision(4);
     w << "'Time step' = " << dt << " is 1/" << t_n / dt << " of a contact duration (" << t_n

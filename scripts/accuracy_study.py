@@ -87,8 +87,31 @@ def preparation_cases():
                             f"Protocol/Relaxation kinetic energy={energy}", f"Cell/Seed={seed}"])
 
 
+def output_cost_cases():
+    # What a run pays for observables and files it may not need (docs/accuracy.md,
+    # "What a scene pays for"); the trajectories do not depend on any of them.
+    settings = (("baseline", []), ("no_kinematics", ["Output/Contact kinematics=false"]),
+                ("snapshots_50", ["Output/Snapshots per unit strain=50"]),
+                ("snapshots_50_vtk", ["Output/Snapshots per unit strain=50", "Output/VTK=true"]),
+                ("samples_100", ["Output/Samples per unit strain=100"]))
+    for name, extra in settings:
+        for seed in ("1", "2"):
+            yield (f"{name}_s{seed}", {"output": name, "seed": seed}, SMALL + [f"Cell/Seed={seed}"] + extra)
+
+
+def mode_floor_cases():
+    # The contact-motion modes' floor that does not scale with v0: if it is the
+    # undamped vibration of the network, a heavier body viscosity in the shear stage
+    # lowers it and leaves the shear-driven part (docs/accuracy.md, "Mode means").
+    for viscosity in ("1e-2",):
+        for v0 in ("5e-4", "1.25e-4"):
+            yield (f"eta{viscosity}_v{v0}_s1", {"body_viscosity": viscosity, "v0": v0, "seed": "1"},
+                   SMALL + [f"Material/Body viscosity={viscosity}", f"Loading/Shear velocity={v0}", "Cell/Seed=1"])
+
+
 STUDIES = {"v0": v0_cases, "time_step": time_step_cases, "cell_size": cell_size_cases,
-           "strain_length": strain_length_cases, "preparation": preparation_cases}
+           "strain_length": strain_length_cases, "preparation": preparation_cases, "output_cost": output_cost_cases,
+           "mode_floor": mode_floor_cases}
 FINAL = ("finished", "unreliable", "unstable")
 SUMMARY = ("mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual", "critical_state_start_strain",
            "mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")

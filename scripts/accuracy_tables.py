@@ -23,6 +23,7 @@ DOCS = ROOT / "docs" / "accuracy"
 QUANTITIES = ("mu_s", "mu_h")
 MODES = ("mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")
 CRITERION = 0.05  # the paper's: halving v0 changes mu_s by less than 5 %
+PARETO = {}  # knob -> [(series, CPU s, |relative error|, its 1σ)]
 
 
 def load(study):
@@ -84,8 +85,8 @@ def v0_models(model, md):
         return
     md.append("### Shear velocity: the quasi-static plateau\n")
     md.append("μ_s(I) fitted as μ_qs + c·I over all runs of a (μ, rotation) (weighted by their errors, "
-              "Birge-scaled). *I*₅ % is where halving v0 changes μ_s by 5 % in that line (c·I/2 = 0.05 μ(I), "
-              "I = μ_qs / (9c)); *halving* lists the measured change of μ_s when v0 is halved, from the "
+              "Birge-scaled). *I*₅ % is where halving v0 changes μ_s by 5 % in that line (|c|·I/2 = 0.05 μ(I): "
+              "I = μ_qs / (9c) for c > 0, μ_qs / (11|c|) for c < 0, with |c| + σ_c: the slope's upper bound); *halving* lists the measured change of μ_s when v0 is halved, from the "
               "fastest pair to the slowest (seed means, ±1σ).\n")
     md.append("| μ | rotation | μ_qs | c = dμ_s/dI | χ²/dof | I₅ % | v0 at I₅ % | halving v0: Δμ_s/μ_s (I of the faster) |")
     md.append("|---|---|---|---|---|---|---|---|")
@@ -98,8 +99,11 @@ def v0_models(model, md):
                                                     [r[q + "_err"] for r in g])
             model.append((q, mu, rot, "plateau", a, ea))
             model.append((q, mu, rot, "slope_per_inertial_number", b, eb))
+            model.append((q, mu, rot, "plateau_fit_chi2_per_dof", chi2 / max(dof, 1), math.nan))
             if q == "mu_s":
-                i5 = a / (9 * b) if b > 0 else math.inf
+                # |c| I / 2 = 0.05 (μ_qs + c I): μ_qs / (9c) for a rising line, μ_qs / (11|c|) for a
+                # falling one; with the slope's upper 1σ bound |c| + σ_c, as `gouge advise` uses it.
+                i5 = a / ((9 if b >= 0 else 11) * (abs(b) + eb))
                 model.append((q, mu, rot, "inertial_number_5pct", i5, math.nan))
                 per_v0 = sorted({r["v0"] for r in g}, reverse=True)
                 means = {v: mean_over_seeds([r for r in g if r["v0"] == v], q) for v in per_v0}
@@ -115,23 +119,37 @@ def v0_models(model, md):
                 md.append(f"| {mu:g} | {rot} | {a:.4f}±{ea:.4f} | {b:.2f}±{eb:.2f} | {chi2 / max(dof, 1):.2f} | "
                           f"{i5:.2g} | {v5:.2g} | {'; '.join(halving)} |")
                 fig_data.append((mu, rot, [inertial[v] for v in per_v0], [means[v] for v in per_v0], a, b))
+                cpu = {v: np.mean([r["cpu_seconds"] for r in g if r["v0"] == v]) for v in per_v0}
+                PARETO.setdefault("shear velocity", []).extend(
+                    (f"μ = {mu:g} {'rot.' if rot == 'true' else 'non-rot.'}", cpu[v], abs(means[v][0] - a) / a,
+                     means[v][1] / a) for v in per_v0)
         # The modes: |V| = A v0^p; p = 1 if the contact motion were all driven by the shear.
         for m in MODES:
             ok = [r for r in g if r[m] > 0]
             if len(ok) >= 3:
                 p = np.polyfit(np.log([r["v0"] for r in ok]), np.log([r[m] for r in ok]), 1)
                 model.append((m, mu, rot, "velocity_exponent", p[0], math.nan))
+                # |V| = a v0 + b: the floor b that does not scale with the shear.
+                a, b = np.polyfit([r["v0"] for r in ok], [r[m] for r in ok], 1)
+                model.append((m, mu, rot, "floor_over_driven_at_5e-4", b / (a * 5e-4), math.nan))
     md.append("")
-    # Mode scaling table.
-    md.append("Contact-motion modes against v0: the exponent p of |V| ∝ v0^p (1 if the motion at the "
-              "contacts were all driven by the shear):\n")
+    mode_table(md, model, groups, "velocity_exponent",
+               "Contact-motion modes against v0: the exponent p of |V| ∝ v0^p (1 if the motion at the "
+               "contacts were all driven by the shear):\n")
+    mode_table(md, model, groups, "floor_over_driven_at_5e-4",
+               "The same fitted as |V| = a·v0 + b: the floor b against the shear-driven part a·v0 at the quick "
+               "scene's v0 = 5e-4 (0 if all of the motion scaled with v0):\n")
+    plot_v0(fig_data)
+
+
+def mode_table(md, model, groups, term, caption):
+    md.append(caption)
     md.append("| μ | rotation | " + " | ".join(m.replace("mean_abs_", "|V_") + "|" for m in MODES) + " |")
     md.append("|---|---|" + "---|" * len(MODES))
     for mu, rot in groups:
-        ps = {t[0]: t[4] for t in model if t[1] == mu and t[2] == rot and t[3] == "velocity_exponent"}
-        md.append(f"| {mu:g} | {rot} | " + " | ".join(f"{ps.get(m, math.nan):.2f}" for m in MODES) + " |")
+        values = {t[0]: t[4] for t in model if t[1] == mu and t[2] == rot and t[3] == term}
+        md.append(f"| {mu:g} | {rot} | " + " | ".join(f"{values.get(m, math.nan):.2f}" for m in MODES) + " |")
     md.append("")
-    plot_v0(fig_data)
 
 
 def plot_v0(data):
@@ -158,6 +176,32 @@ def plot_v0(data):
     plt.close(fig)
 
 
+def plot_pareto():
+    """Error against CPU time, one panel per knob (docs/accuracy.md)."""
+    if not PARETO:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(PARETO), figsize=(5 * len(PARETO), 4))
+    axes = np.atleast_1d(axes)
+    for ax, (knob, points) in zip(axes, sorted(PARETO.items())):
+        for series in sorted({p[0] for p in points}):
+            sel = [p for p in points if p[0] == series]
+            ax.errorbar([p[1] for p in sel], [p[2] for p in sel], yerr=[p[3] for p in sel], marker="o", ls="",
+                        capsize=2, label=series)
+        ax.set_xscale("log")
+        ax.axhline(0.05, color="0.5", ls="--", lw=0.8)
+        ax.axhline(0.02, color="0.5", ls=":", lw=0.8)
+        ax.set_xlabel("CPU seconds per run (400 disks, strain 2)")
+        ax.set_ylabel("|Δμ_s| / μ_s against the reference")
+        ax.set_title(knob + (" (reference: μ_qs of the fit)" if knob == "shear velocity" else " (reference: finest)"))
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(DOCS / "pareto.png", dpi=110)
+    plt.close(fig)
+
+
 def time_step_models(model, md):
     rows = with_defaults(load("time_step"))
     if not rows:
@@ -167,7 +211,7 @@ def time_step_models(model, md):
               "the CPU time is the whole run's (preparation included).\n")
     md.append("| μ | rotation | t_n/dt | status | energy residual | μ_s | Δμ_s/μ_s vs finest | CPU s |")
     md.append("|---|---|---|---|---|---|---|---|")
-    pareto, coarsest = [], []
+    coarsest = []
     for mu, rot in sorted({(r["mu"], r["rotation"]) for r in rows}):
         g = [r for r in rows if r["mu"] == mu and r["rotation"] == rot]
         fractions = sorted({r["contact_duration_over_dt"] for r in g})
@@ -189,7 +233,8 @@ def time_step_models(model, md):
                 de = math.hypot(e, ref_err) / ref
                 md.append(f"| {mu:g} | {rot} | {f:g} | {statuses} | {res:.2e} | {m:.4f}±{e:.4f} | "
                           f"{d:+.3f}±{de:.3f} | {cpu:.1f} |")
-                pareto.append((mu, rot, f, abs(d), de, cpu))
+                PARETO.setdefault("time step", []).append(
+                    (f"μ = {mu:g} {'rot.' if rot == 'true' else 'non-rot.'}", cpu, abs(d), de))
                 # Accurate: the audit well inside its bound, μ_s within 2σ of the finest.
                 if abs(res) < 0.002 and abs(d) < 2 * de and f < accurate:
                     accurate = f
@@ -377,6 +422,28 @@ def global_terms(model):
         model.append(("all", math.nan, "", "solid_fraction", float(np.median(phi)), float(np.std(phi))))
 
 
+def output_cost_models(model, md):
+    rows = [r for r in load("output_cost") if reliable(r)]
+    if not rows:
+        return
+    md.append("### What a scene pays for\n")
+    md.append("The 400-disk cell at the quick scene's settings (shear strain 2, two seeds), with one output "
+              "switched; the trajectory does not depend on any of them (μ_s is compared with the baseline's "
+              "of the same seed: 'same' means equal to the last digit stored).\n")
+    md.append("| output | CPU s (mean) | against the baseline | μ_s as the baseline's |")
+    md.append("|---|---|---|---|")
+    base = {r["seed"]: r for r in rows if r["output"] == "baseline"}
+    base_cpu = np.mean([r["cpu_seconds"] for r in base.values()]) if base else math.nan
+    for name in ("baseline", "no_kinematics", "samples_100", "snapshots_50", "snapshots_50_vtk"):
+        g = [r for r in rows if r["output"] == name]
+        if not g:
+            continue
+        cpu = np.mean([r["cpu_seconds"] for r in g])
+        same = all(r["seed"] in base and r["mu_s"] == base[r["seed"]]["mu_s"] for r in g)
+        md.append(f"| {name} | {cpu:.2f} | {cpu / base_cpu:.3f} | {'same' if same else 'differs'} |")
+    md.append("")
+
+
 def main():
     a = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     a.add_argument("--runs", default=str(ROOT / "runs" / "accuracy"))
@@ -388,8 +455,10 @@ def main():
     strain_length_models(model, md, Path(o.runs))
     size_models(model, md)
     preparation_models(model, md)
+    output_cost_models(model, md)
     cost_models(model, md)
     global_terms(model)
+    plot_pareto()
     out = DOCS / "error_model.csv"
     with open(out, "w") as f:
         f.write("# made by: /usr/bin/python3 scripts/accuracy_tables.py (from docs/accuracy/*.csv)\n")

@@ -103,14 +103,16 @@ TEST(ErrorModel, WarningsAboveTheMeasuredPlateauAndTimeStep) {
   const auto w = measured_range_warnings(m, s);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("above the quasi-static plateau"), std::string::npos) << w[0];
-  // t_n = π sqrt(m0 / (2 kn)) = 3.937 with R0 = ρ = kn = 1; accurate up to t_n/10.
+  // t_n = π sqrt(m0 / (2 kn)) = 3.937 with R0 = ρ = kn = 1; accurate up to t_n/10, and
+  // 10 % beyond it (the residual grows as dt²): 0.433.
   s.loading.shear_velocity = 5e-4;
-  s.integration.time_step = 0.39;
+  s.integration.time_step = 0.43;
   EXPECT_TRUE(measured_range_warnings(m, s).empty());
-  s.integration.time_step = 0.4;
+  s.integration.time_step = 0.45;
   const auto coarse = measured_range_warnings(m, s);
   ASSERT_EQ(coarse.size(), 1u);
-  EXPECT_NE(coarse[0].find("'Time step' = 0.4 is 1/9.844 of a contact duration"), std::string::npos) << coarse[0];
+  EXPECT_NE(coarse[0].find("'Time step' = 0.45 is 1/8.75 of a contact duration"), std::string::npos) << coarse[0];
+  EXPECT_FALSE(predict(m, s, "mu_s").notes.empty());
 }
 
 TEST(ErrorModel, CompiledTableParsesAndCoversTheQuickScene) {
