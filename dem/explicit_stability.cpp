@@ -50,20 +50,25 @@ std::vector<ExplicitLimit> explicit_limits_exceeded(const SceneParameters& scene
   return out;
 }
 
+std::string stable_alternative(const ExplicitLimit& e, double time_step) {
+  const double ratio = e.rate_dt / e.limit;  // >= 1
+  // The rate is proportional to the parameter, except the wall's: 1 / sqrt(M).
+  const bool mass = e.parameter == "Plate mass";
+  std::ostringstream msg;
+  msg << (mass ? "raise" : "lower") << " '" << e.parameter << "' to " << (mass ? "above " : "below ")
+      << (mass ? e.value * ratio * ratio : e.value / ratio) << ", or 'Time step' below " << time_step / ratio;
+  return msg.str();
+}
+
 std::string explicit_limits_diagnosis(const std::vector<ExplicitLimit>& exceeded, double time_step) {
   if (exceeded.empty()) return {};
   std::ostringstream msg;
   msg << "Likely cause (docs/stability.md): ";
   for (std::size_t k = 0; k < exceeded.size(); ++k) {
     const ExplicitLimit& e = exceeded[k];
-    const double ratio = e.rate_dt / e.limit;  // >= 1
-    // The rate is proportional to the parameter, except the wall's: 1 / sqrt(M).
-    const bool mass = e.parameter == "Plate mass";
     msg << (k == 0 ? "" : "; ") << "'" << e.parameter << "' = " << e.value << " sets " << e.term
         << ", which velocity Verlet integrates explicitly: its rate x 'Time step' is " << e.rate_dt
-        << ", beyond the stable " << e.limit << " (" << (mass ? "raise" : "lower") << " '" << e.parameter << "' to "
-        << (mass ? "above " : "below ") << (mass ? e.value * ratio * ratio : e.value / ratio)
-        << ", or 'Time step' below " << time_step / ratio << ")";
+        << ", beyond the stable " << e.limit << " (" << stable_alternative(e, time_step) << ")";
   }
   msg << ".";
   return msg.str();

@@ -37,6 +37,10 @@ std::vector<ExplicitLimit> explicit_limits_exceeded(const SceneParameters& scene
                                                     const std::string& viscosity_parameter,
                                                     std::size_t top_plate_disks);
 
+// What would be stable instead: "lower 'P' below v, or 'Time step' below t" (for the
+// wall's mass: raise it).
+std::string stable_alternative(const ExplicitLimit& e, double time_step);
+
 // The same, as one sentence for a diagnosis, with the value of each parameter and of
 // 'Time step' (= time_step now) that would be stable ("" when none is exceeded).
 std::string explicit_limits_diagnosis(const std::vector<ExplicitLimit>& exceeded, double time_step);

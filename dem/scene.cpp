@@ -1,9 +1,12 @@
 #include "scene.hpp"
 
 #include "disk.hpp"
+#include "explicit_stability.hpp"
 
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace gouge::dem {
 namespace {
@@ -87,6 +90,22 @@ void SceneParameters::validate() const {
               << ": beyond, velocity Verlet is unstable for the rolling springs of the smallest disks";
       fail("Rolling stiffness", rolling.stiffness_factor, allowed.str());
     }
+  }
+  // The explicit terms besides the contact spring (explicit_stability.hpp: dashpots, the
+  // viscosities of the shear and of the preparation, a light top wall) beyond their
+  // stable step blow a run up in its first steps (docs/stability.md): refused here. The
+  // top row holds at least L / (2 r_max) plate disks.
+  const auto top_plate_disks = static_cast<std::size_t>(c.length / (2 * r_max));
+  for (const auto& [viscosity, name] : {std::pair<double, const char*>{material.body_viscosity, "Body viscosity"},
+                                        {protocol.preparation_viscosity, "Preparation viscosity"}}) {
+    const std::vector<ExplicitLimit> exceeded = explicit_limits_exceeded(*this, viscosity, name, top_plate_disks);
+    if (exceeded.empty()) continue;
+    const ExplicitLimit& e = exceeded.front();
+    std::ostringstream allowed;
+    allowed << "must keep its rate x 'Time step' below " << e.limit << ": it sets " << e.term
+            << ", which velocity Verlet integrates explicitly, and its rate x 'Time step' is " << e.rate_dt << " ("
+            << stable_alternative(e, integration.time_step) << ")";
+    fail(e.parameter, e.value, allowed.str());
   }
   const auto& in = integration;
   if (!(in.verlet_skin > 0)) fail("Verlet skin", in.verlet_skin, "must be > 0");

@@ -220,16 +220,16 @@ TEST(Extremes, TimeStepsJustBelowTheLimitEndUnreliableOrUnstable) {
   }
 }
 
-// γn = 1e5: the plate coupling's dashpot throws the disks apart in a few steps. The
+// γn = 1e5: the plate coupling's dashpot threw the disks apart in a few steps, and the
 // neighbour grid over their spread once took all the memory (std::bad_alloc, exit 1;
-// with 'Plate mass' = 1e-6, 7 GB before the positions overflowed); now the run stops
-// at the first list build and names the dashpot.
-TEST(Extremes, RunawayDashpotStopsBeforeTheNeighbourGridExhaustsMemory) {
+// with 'Plate mass' = 1e-6, 7 GB before the positions overflowed). Validation now
+// refuses the dashpot beyond its stable step; the grid's own guard is tested below.
+TEST(Extremes, RunawayDashpotIsRefusedBeforeItRuns) {
   const CaseRun r = run_case("runaway", {"Material/Normal damping=1e5", "Material/Tangential damping=1e5"});
-  expect_unstable(r);
-  EXPECT_TRUE(has(r.err, "the state blew up: the disks are spread over y")) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(has(r.err, "'Normal damping' = 100000")) << r.err;
-  EXPECT_FALSE(has(r.err, "bad_alloc")) << r.err;
+  EXPECT_TRUE(has(r.err, "must keep its rate x 'Time step' below")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(r.dir / "run.h5"));
 }
 
 // The guard itself, without a scene (validation may one day refuse the scenes above): a
@@ -254,21 +254,25 @@ TEST(Extremes, NeighbourGridRefusesASpreadThatNoPackingHas) {
   }
 }
 
-// The diagnosis names the explicit term beyond its stable time step, not only the
-// contacts' softness.
-TEST(Extremes, ExplicitTermsBeyondTheirLimitAreNamed) {
+// Validation names the explicit term beyond its stable time step, and the value that
+// would be stable, instead of a run that blows up blaming the contacts' softness.
+TEST(Extremes, ExplicitTermsBeyondTheirLimitAreRefusedByName) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"Material/Normal damping=100"}, "'Normal damping' = 100 sets the dashpot gamma_n m v_n holding each plate"},
+      {{"Material/Normal damping=100"}, "'Normal damping' = 100"},
       {{"Loading/Plate mass=1e-6"}, "raise 'Plate mass' to above"},
-      {{"Protocol/Preparation viscosity=30"}, "'Preparation viscosity' = 30 sets the viscous torque"},
-      {{"Material/Body viscosity=100"}, "'Body viscosity' = 100 sets the viscous torque"}};
+      {{"Protocol/Preparation viscosity=30"}, "'Preparation viscosity' = 30"},
+      {{"Material/Body viscosity=100"}, "'Body viscosity' = 100"}};
   for (const auto& [settings, named] : cases) {
     SCOPED_TRACE(settings.front());
     const CaseRun r = run_case("explicit", settings);
-    expect_unstable(r);
-    EXPECT_TRUE(has(r.err, "Likely cause (docs/stability.md)")) << r.err;
+    EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_TRUE(has(r.err, named)) << r.err;
+    EXPECT_TRUE(has(r.err, "which velocity Verlet integrates explicitly")) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(r.dir / "run.h5"));
   }
+  // The heaviest viscosity that stays below its limit still runs (2 γ dt < 2 at dt = 0.05).
+  const CaseRun heavy = run_case("explicit_ok", {"Material/Body viscosity=1"});
+  EXPECT_NE(heavy.code, 2) << heavy.err;
 }
 
 // Soft contacts under a large load: the overlap check stops the run in the compression,
