@@ -70,6 +70,13 @@ std::string as_declared_today(const std::string& checkpoint_text) {
   }
 }
 
+bool state_is_finite(const dem::Particles& p) {
+  for (const std::vector<double>* v : {&p.x, &p.y, &p.vx, &p.vy, &p.spin})
+    for (const double x : *v)
+      if (!std::isfinite(x)) return false;
+  return true;
+}
+
 class DemRun {
  public:
   DemRun(const Options& o, io::ParsedScene parsed) : options_(o), parsed_(std::move(parsed)) {}
@@ -152,12 +159,18 @@ class DemRun {
     } catch (const dem::InstabilityError& e) {
       io::write_run_file(run_file, parsed_.used_text, run, io::summarize(run, std::string("unstable: ") + e.what()),
                          snapshots_);
-      io::write_checkpoint(options_.output / "checkpoint_unstable.h5", parsed_.used_text, run);
+      // The failed state for inspection, unless it already holds NaN or Inf: no output
+      // file carries a non-finite number (docs/stability.md, item B).
+      const fs::path failed = options_.output / "checkpoint_unstable.h5";
+      const bool finite_state = state_is_finite(run.cell().state().particles);
+      if (finite_state) io::write_checkpoint(failed, parsed_.used_text, run);
       std::cerr << "gouge dem: the run became unstable and was stopped: " << e.what() << "\n"
                 << "gouge dem: " << run_file.string() << " holds the series up to here; "
                 << (fs::exists(checkpoint) ? "the last good checkpoint is " + checkpoint.string()
                                            : std::string("no checkpoint was written before the failure"))
-                << ", the state at the failure " << (options_.output / "checkpoint_unstable.h5").string() << "\n";
+                << (finite_state ? ", the state at the failure " + failed.string()
+                                 : std::string(", the state at the failure is not finite and was not written"))
+                << "\n";
       return exit_stopped;
     }
     const bool finished = run.finished();
