@@ -278,7 +278,12 @@ def fmt(x, spec):
     return (spec % x) if isinstance(x, float) else str(x)
 
 
-def write_csv(path, results):
+def portable(text, runs):
+    """A message as the table keeps it: no path of the machine that ran it."""
+    return text.replace(ROOT + os.sep, "").replace(os.path.abspath(runs) + os.sep, "RUNS/")
+
+
+def write_csv(path, results, runs):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w", newline="") as f:
         f.write("# made by: /usr/bin/python3 scripts/stability_matrix.py\n")
@@ -286,7 +291,7 @@ def write_csv(path, results):
         w.writerow(["case", "settings", "shear_strain", "exit_code", "outcome", "status_or_message",
                     "energy_residual", "mu_s", "cpu_seconds", "peak_rss_mb", "verdict", "problems"])
         for r in results:
-            w.writerow([r["case"], r["settings"], r["strain"], r["exit_code"], r["outcome"], r["message"][:200],
+            w.writerow([r["case"], r["settings"], r["strain"], r["exit_code"], r["outcome"], portable(r["message"], runs)[:200],
                         fmt(r["energy_residual"], "%.3e"), fmt(r["mu_s"], "%.4f"), r["cpu_seconds"],
                         r["peak_rss_mb"], r["verdict"], " | ".join(r["problems"] + r["nonfinite"][:5])])
 
@@ -334,7 +339,7 @@ def main():
     if a.table:
         print(markdown_table(results))
         return 0
-    write_csv(a.csv, results)
+    write_csv(a.csv, results, a.runs)
     bugs = [r["case"] for r in results if r["verdict"] != "ok"]
     print("%d cases, %d BUG%s" % (len(results), len(bugs), (": " + ", ".join(bugs)) if bugs else ""))
     return 1 if bugs else 0
