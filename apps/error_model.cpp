@@ -43,6 +43,15 @@ double mean_diameter(const dem::SceneParameters& s) {
   return (s.cell.min_radius_factor + s.cell.max_radius_factor) * s.material.contact.mean_radius;
 }
 
+// The relative error of `quantity` per √(strain averaged × N/400): the runs' block-average
+// errors, corrected to the scatter of independent windows (docs/accuracy.md).
+std::optional<double> statistics_coefficient(const ErrorModel& model, const std::string& quantity, double mu,
+                                             bool rotation) {
+  const auto stat = model.at(quantity, mu, rotation, "relative_error_sqrt_strain_400");
+  if (!stat) return std::nullopt;
+  return stat->value * model.global("block_error_underestimate").value_or(1.0);
+}
+
 }  // namespace
 
 ErrorModel parse_error_model(const std::string& csv) {
@@ -126,7 +135,7 @@ ErrorBudget predict(const ErrorModel& model, const dem::SceneParameters& scene, 
   const double inertial = inertial_number(scene, gap);
   const auto plateau = model.at(quantity, mu, rot, "plateau");
   const auto slope = model.at(quantity, mu, rot, "slope_per_inertial_number");
-  const auto stat = model.at(quantity, mu, rot, "relative_error_sqrt_strain_400");
+  const auto stat = statistics_coefficient(model, quantity, mu, rot);
   if (!plateau || !slope || !stat) {
     b.notes.push_back("no error model measured for " + quantity + (rot ? " with rotating disks" : " without rotation"));
     b.total = nan;
@@ -152,9 +161,7 @@ ErrorBudget predict(const ErrorModel& model, const dem::SceneParameters& scene, 
     b.notes.push_back("the shear strain is shorter than the measured start of the critical state");
     b.statistics = nan;
   } else {
-    // The runs' block-average errors, corrected to the scatter of independent windows.
-    const double underestimate = model.global("block_error_underestimate").value_or(1.0);
-    b.statistics = underestimate * stat->value / std::sqrt(averaged * scene.cell.disk_count / 400.0);
+    b.statistics = *stat / std::sqrt(averaged * scene.cell.disk_count / 400.0);
   }
   const double t_n = dem::contact_duration(scene);
   const double accurate = accurate_steps_per_contact(model, scene);
@@ -196,8 +203,7 @@ Advice advise(const ErrorModel& model, const dem::SceneParameters& scene, const 
   for (const ModelEntry& e : model.entries)
     if (e.quantity == "all" && e.term == "measured_disks") sizes.push_back(static_cast<int>(e.value));
   if (sizes.empty()) sizes = {scene.cell.disk_count};
-  const auto stat =
-      model.at(quantity, scene.material.contact.friction, scene.material.rotation, "relative_error_sqrt_strain_400");
+  const auto stat = statistics_coefficient(model, quantity, scene.material.contact.friction, scene.material.rotation);
   if (!lo || !hi || !stat) {
     best.why_not = "the error model holds no shear-velocity study for " + quantity;
     return best;
@@ -218,8 +224,7 @@ Advice advise(const ErrorModel& model, const dem::SceneParameters& scene, const 
       if (!std::isfinite(b.rate) || b.rate >= tolerance) continue;
       // The strain whose statistical error fills what the rate bias leaves.
       const double room = std::sqrt(tolerance * tolerance - b.rate * b.rate);
-      const double coefficient = stat->value * model.global("block_error_underestimate").value_or(1.0);
-      const double averaged = coefficient * coefficient / (room * room) * 400.0 / n;
+      const double averaged = *stat * *stat / (room * room) * 400.0 / n;
       s.protocol.shear_strain = std::max(1.0, std::ceil((averaged + start) * 10) / 10);
       b = predict(model, s, quantity);
       if (!(b.total <= tolerance * (1 + 1e-9))) continue;

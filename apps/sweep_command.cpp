@@ -317,9 +317,10 @@ int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv
     while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
       const std::size_t k = mine[next++];
       const fs::path dir = output / runs[k].name;
-      if (has_figures(run_status(dir))) {
+      const std::string status = run_status(dir);
+      if (has_figures(status)) {
         std::printf("gouge sweep: %s already %s\n", runs[k].name.c_str(),
-                    run_status(dir) == "finished" ? "finished" : "ended unreliable");
+                    status == "finished" ? "finished" : "ended unreliable");
         continue;
       }
       running[start(runs[k], fs::absolute(sweep.scene), dir)] = k;

@@ -53,8 +53,8 @@ struct CriticalState {
 CriticalState critical_state(const TimeSeries& series, double shear_velocity);
 
 // The largest |energy residual| (of the plate work) at which a run's figures are
-// trusted. Measured on the 400-disk quick cell (docs/accuracy.md): 1e-5 to 1e-3 at time
-// steps of 1/80 to 1/10 of a contact duration, -10 at 1/3 (that run never came to rest).
+// trusted. Measured on the 400-disk quick cell (docs/accuracy.md): 2e-5 to 1.3e-3 at time
+// steps of 1/80 to 1/10 of a contact duration, 1e-2 at 1/5, -7.9e-2 at 1/4.
 inline constexpr double energy_audit_bound = 0.01;
 
 // Empty when the audit closes within `energy_audit_bound`, otherwise the diagnosis:

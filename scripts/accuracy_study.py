@@ -227,15 +227,13 @@ def main():
         log.close()
         code = os.waitstatus_to_exitcode(status)
         cpu = usage.ru_utime + usage.ru_stime
+        # A resumed run adds its CPU time to what the interrupted part used.
+        partial = folder / "cpu_partial.txt"
+        total = cpu + (float(partial.read_text()) if partial.exists() else 0.0)
         if status_of(folder).startswith(FINAL):
-            # A resumed run adds its CPU time to what the interrupted part used.
-            before = folder / "cpu_partial.txt"
-            total = cpu + (float(before.read_text()) if before.exists() else 0.0)
             (folder / "cpu_seconds.txt").write_text(f"{total:.3f} exit {code}\n")
         else:
-            before = folder / "cpu_partial.txt"
-            total = cpu + (float(before.read_text()) if before.exists() else 0.0)
-            before.write_text(f"{total:.3f}")
+            partial.write_text(f"{total:.3f}")
         print(f"accuracy_study: {s}/{name}: {status_of(folder)} (exit {code}, {cpu:.0f} s CPU)", flush=True)
         write_table(s, list(STUDIES[s]()), runs)
     for s in chosen:

@@ -43,14 +43,6 @@ def load(study):
     return rows
 
 
-def with_defaults(rows):
-    """Rows of a table made before its μ and rotation columns: the quick scene's."""
-    for r in rows:
-        r.setdefault("mu", 0.5)
-        r.setdefault("rotation", "true")
-    return rows
-
-
 def reliable(r):
     return r["status"] == "finished"
 
@@ -203,7 +195,7 @@ def plot_pareto():
 
 
 def time_step_models(model, md):
-    rows = with_defaults(load("time_step"))
+    rows = load("time_step")
     if not rows:
         return
     md.append("### Time step\n")
@@ -300,8 +292,6 @@ def strain_length_models(model, md, runs):
               "estimate of one window (what `gouge dem` reports) is beside it.\n")
     md.append("| Δγ | windows | scatter of window means / μ_s | block estimate / μ_s | √Δγ × scatter / μ_s |")
     md.append("|---|---|---|---|---|")
-    import sys
-    sys.path.insert(0, str(ROOT / "scripts"))
     coefficients, underestimate = [], 1.0
     for width in (0.25, 0.5, 1.0, 2.0, 4.0):
         means, estimates = [], []

@@ -53,6 +53,17 @@ std::filesystem::path source_dir() {
   return s ? std::filesystem::path(s) : std::filesystem::path(".");
 }
 
+std::vector<std::string> small_cell_arguments(const std::string& snapshots_per_unit_strain) {
+  return {"--set", "Cell/Number of disks=150",
+          "--set", "Cell/Cell length=24",
+          "--set", "Protocol/Compression time=300",
+          "--set", "Protocol/Relaxation maximum time=1500",
+          "--set", "Protocol/Shear strain=0.05",
+          "--set", "Output/Samples per unit strain=2000",
+          "--set", "Output/Snapshots per unit strain=" + snapshots_per_unit_strain,
+          "--set", "Output/Progress interval=0"};
+}
+
 std::filesystem::path write_scene(const std::filesystem::path& dir, const std::string& extra) {
   const auto path = dir / "scene.prm";
   std::ifstream in(source_dir() / "examples" / "shear_cell_quick.prm");

@@ -20,6 +20,10 @@ std::filesystem::path fresh_directory(const std::string& name);
 // The project's source folder (CTest passes GOUGE_SOURCE_DIR).
 std::filesystem::path source_dir();
 
+// `--set` arguments for the 150-disk cell (L = 24, shear strain 0.05) that the resume
+// and extremes tests run, with this many snapshots per unit strain.
+std::vector<std::string> small_cell_arguments(const std::string& snapshots_per_unit_strain);
+
 // A small scene file for tests: the quick example with these overrides appended.
 std::filesystem::path write_scene(const std::filesystem::path& dir, const std::string& extra);
 

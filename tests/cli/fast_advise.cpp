@@ -120,6 +120,13 @@ TEST(ErrorModel, CompiledTableParsesAndCoversTheQuickScene) {
   ASSERT_FALSE(m.entries.empty());
   EXPECT_TRUE(m.global("particle_steps_per_cpu_second"));
   EXPECT_TRUE(m.at("mu_s", 0.5, true, "plateau"));
+  // Measured at the quick scene's μ itself, not taken from a neighbour, and a friction
+  // between the paper's limits of μ_s for rotating disks (0.1 and 0.34).
+  const auto quick = m.at("mu_s", 0.5, true, "plateau");
+  ASSERT_TRUE(quick);
+  EXPECT_FALSE(quick->outside);
+  EXPECT_GT(quick->value, 0.1);
+  EXPECT_LT(quick->value, 0.34);
 }
 
 }  // namespace

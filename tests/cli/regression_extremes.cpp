@@ -22,14 +22,7 @@ namespace gouge::testing {
 namespace {
 
 // The resume tests' small cell, with one snapshot per stage.
-const std::vector<std::string> small_cell = {"--set", "Cell/Number of disks=150",
-                                             "--set", "Cell/Cell length=24",
-                                             "--set", "Protocol/Compression time=300",
-                                             "--set", "Protocol/Relaxation maximum time=1500",
-                                             "--set", "Protocol/Shear strain=0.05",
-                                             "--set", "Output/Samples per unit strain=2000",
-                                             "--set", "Output/Snapshots per unit strain=0.001",
-                                             "--set", "Output/Progress interval=0"};
+const std::vector<std::string> small_cell = small_cell_arguments("0.001");
 
 // Velocity Verlet's limit of validate(): a contact of two of the smallest disks (r = 0.5).
 const double time_step_limit = 2.0 / std::sqrt(1.0 / (0.5 * std::acos(-1.0) * 0.25));

@@ -11,14 +11,7 @@
 namespace gouge::testing {
 namespace {
 
-const std::vector<std::string> small_cell = {"--set", "Cell/Number of disks=150",
-                                             "--set", "Cell/Cell length=24",
-                                             "--set", "Protocol/Compression time=300",
-                                             "--set", "Protocol/Relaxation maximum time=1500",
-                                             "--set", "Protocol/Shear strain=0.05",
-                                             "--set", "Output/Samples per unit strain=2000",
-                                             "--set", "Output/Snapshots per unit strain=40",
-                                             "--set", "Output/Progress interval=0"};
+const std::vector<std::string> small_cell = small_cell_arguments("40");
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
