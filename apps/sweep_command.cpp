@@ -41,9 +41,11 @@ void declare(dealii::ParameterHandler& prm) {
                     "Overrides for every run, 'Section/Entry=value' separated by ';'.");
   for (int k = 1; k <= max_parameters; ++k) {
     prm.declare_entry("Parameter " + std::to_string(k), "", Anything(),
-                      "A scene entry to vary, 'Section/Entry' (empty: unused).");
+                      "A scene entry to vary, 'Section/Entry' (empty: unused); several entries that vary "
+                      "together are separated by '|'.");
     prm.declare_entry("Values " + std::to_string(k), "", Anything(),
-                      "Its values, separated by ','; runs take every combination.");
+                      "Its values, separated by ','; runs take every combination of the axes. For linked "
+                      "entries each value is a tuple separated by '|', one item per entry.");
   }
   prm.leave_subsection();
 }
@@ -63,20 +65,49 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+// One axis of the study: entries that vary together (usually one), and the tuples
+// of their values, one item per entry.
+struct Axis {
+  std::vector<std::string> entries;
+  std::vector<std::vector<std::string>> values;
+};
+
 struct Sweep {
   fs::path scene;
   int jobs = 0;
-  std::vector<std::string> common;                                     // "Section/Entry=value"
-  std::vector<std::pair<std::string, std::vector<std::string>>> axes;  // entry, values
+  std::vector<std::string> common;  // "Section/Entry=value"
+  std::vector<Axis> axes;
 };
 
 struct RunSpec {
   std::string name;
-  std::vector<std::string> values;  // one per axis
+  std::vector<std::string> values;  // one per entry of every axis, in order
   std::vector<std::string> overrides;
 };
 
-Sweep read_sweep(const fs::path& path) {
+std::string deal_ii_message(const std::exception& e) {
+  std::string what = e.what();
+  const auto at = what.find("Additional information:");
+  return at == std::string::npos ? what : trim(what.substr(at + 23));
+}
+
+Axis read_axis(const fs::path& path, int k, const std::string& entry, const std::string& values) {
+  const std::string where = path.string() + ": 'Parameter " + std::to_string(k) + "'";
+  Axis axis;
+  axis.entries = split(entry, '|');
+  for (const std::string& tuple : split(values, ',')) {
+    std::vector<std::string> items = split(tuple, '|');
+    if (items.size() != axis.entries.size())
+      throw io::InputError(where + " links " + std::to_string(axis.entries.size()) + " entries, but the value '" +
+                           tuple + "' of 'Values " + std::to_string(k) + "' has " + std::to_string(items.size()) +
+                           " items (separate them by '|')");
+    axis.values.push_back(std::move(items));
+  }
+  return axis;
+}
+
+// `overrides` are the command line's 'Sweep/Entry=value': they replace the file's.
+Sweep read_sweep(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
   dealii::ParameterHandler prm;
   declare(prm);
   std::ifstream in(path);
@@ -84,10 +115,17 @@ Sweep read_sweep(const fs::path& path) {
   try {
     prm.parse_input(in, path.string());
   } catch (const std::exception& e) {
-    std::string what = e.what();
-    const auto at = what.find("Additional information:");
-    throw io::InputError(at == std::string::npos ? what : trim(what.substr(at + 23)));
+    throw io::InputError(deal_ii_message(e));
   }
+  prm.enter_subsection("Sweep");
+  for (const auto& [entry, value] : overrides) {
+    try {
+      prm.set(entry, value);
+    } catch (const std::exception& e) {
+      throw io::InputError("--set 'Sweep/" + entry + "=" + value + "': " + deal_ii_message(e));
+    }
+  }
+  prm.leave_subsection();
   Sweep s;
   prm.enter_subsection("Sweep");
   const std::string scene = prm.get("Scene");
@@ -97,12 +135,12 @@ Sweep read_sweep(const fs::path& path) {
   s.common = split(prm.get("Common overrides"), ';');
   for (int k = 1; k <= max_parameters; ++k) {
     const std::string entry = trim(prm.get("Parameter " + std::to_string(k)));
-    const std::vector<std::string> values = split(prm.get("Values " + std::to_string(k)), ',');
+    const std::string values = trim(prm.get("Values " + std::to_string(k)));
     if (entry.empty() && values.empty()) continue;
     if (entry.empty() || values.empty())
       throw io::InputError(path.string() + ": 'Parameter " + std::to_string(k) + "' and 'Values " + std::to_string(k) +
                            "' must be given together");
-    s.axes.push_back({entry, values});
+    s.axes.push_back(read_axis(path, k, entry, values));
   }
   prm.leave_subsection();
   return s;
@@ -110,13 +148,15 @@ Sweep read_sweep(const fs::path& path) {
 
 std::vector<RunSpec> combinations(const Sweep& s) {
   std::vector<RunSpec> runs{RunSpec{}};
-  for (const auto& [entry, values] : s.axes) {
+  for (const Axis& axis : s.axes) {
     std::vector<RunSpec> next;
     for (const RunSpec& r : runs)
-      for (const std::string& v : values) {
+      for (const std::vector<std::string>& tuple : axis.values) {
         RunSpec n = r;
-        n.values.push_back(v);
-        n.overrides.push_back(entry + "=" + v);
+        for (std::size_t e = 0; e < axis.entries.size(); ++e) {
+          n.values.push_back(tuple[e]);
+          n.overrides.push_back(axis.entries[e] + "=" + tuple[e]);
+        }
         next.push_back(n);
       }
     runs = std::move(next);
@@ -166,10 +206,22 @@ pid_t start(const RunSpec& run, const fs::path& scene, const fs::path& dir) {
 }
 
 void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<RunSpec>& runs) {
-  const char* figures[] = {"mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual"};
+  // A figure the run does not have (rolling without rotation) is written as nan.
+  const char* figures[] = {"mu_s",
+                           "mu_s_err",
+                           "mu_h",
+                           "mu_h_err",
+                           "energy_residual",
+                           "critical_state_start_strain",
+                           "mean_abs_rolling",
+                           "mean_abs_dislocation",
+                           "mean_abs_sliding",
+                           "mean_abs_rigid_body"};
   std::ostringstream csv;
   csv << "run";
-  for (const auto& axis : sweep.axes) csv << ",\"" << axis.first << "\"";
+  std::vector<std::string> entries;
+  for (const Axis& axis : sweep.axes) entries.insert(entries.end(), axis.entries.begin(), axis.entries.end());
+  for (const std::string& e : entries) csv << ",\"" << e << "\"";
   csv << ",status";
   for (const char* f : figures) csv << "," << f;
   csv << ",steps\n";
@@ -186,7 +238,8 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
     double steps = 0;
     if (has_figures(status)) {
       const auto s = io::open_file_read(dir / "run.h5").open_group("summary");
-      for (std::size_t k = 0; k < std::size(figures); ++k) values[k] = s.attribute_double(figures[k]);
+      for (std::size_t k = 0; k < std::size(figures); ++k)
+        if (s.has_attribute(figures[k])) values[k] = s.attribute_double(figures[k]);
       steps = static_cast<double>(s.attribute_int("steps"));
     }
     for (std::size_t k = 0; k < std::size(figures); ++k) {
@@ -208,7 +261,7 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const auto g = file.create_group("runs/" + runs[k].name);
       g.set_attribute("status", statuses[k]);
-      for (std::size_t a = 0; a < sweep.axes.size(); ++a) g.set_attribute(sweep.axes[a].first, runs[k].values[a]);
+      for (std::size_t e = 0; e < entries.size(); ++e) g.set_attribute(entries[e], runs[k].values[e]);
     }
   });
 }
@@ -221,36 +274,40 @@ int rank_from_environment(const char* a, const char* b) {
   return rank;
 }
 
-CommandLine command_line(fs::path& output, int& jobs, bool& print_parameters) {
+CommandLine command_line(fs::path& output, int& jobs, std::vector<std::string>& sets, bool& print_parameters) {
   CommandLine c;
   c.name = "sweep";
-  c.synopsis = {"SWEEP.prm [--output DIR] [--jobs N]", "--print-parameters"};
+  c.synopsis = {"SWEEP.prm [--output DIR] [--jobs N] [--set S/E=V ...]", "--print-parameters"};
   c.description =
       "Runs every combination of the values in SWEEP.prm as an independent `gouge dem` run\n"
       "in DIR/run_NNNN (default DIR: the sweep file's name without .prm), N at a time\n"
       "(default: the sweep's Jobs, 0 = all cores). Finished runs are skipped, unfinished\n"
       "ones resume from their checkpoint. Under `mpirun -np K` run k goes to rank k mod K.\n"
       "Writes DIR/summary.csv and DIR/summary.h5 (mu_s, mu_h and their errors per run; a run\n"
-      "whose energy audit failed keeps its figures beside its status 'unreliable: ...').";
+      "whose energy audit failed keeps its figures beside its status 'unreliable: ...').\n"
+      "--set 'Sweep/Entry=value' replaces an entry of the sweep file (e.g. 'Sweep/Values 3=1'\n"
+      "for one seed); any other --set is added to the Common overrides of every run.";
   c.positional = "sweep file";
   c.options = {
       {"--output", "DIR", "output folder", [&output](const std::string& v) { output = v; }},
       {"--jobs", "N", "runs at a time on this machine, 1 to 4096",
        [&jobs](const std::string& v) { jobs = static_cast<int>(parse_integer("--jobs", v, 1, 4096)); }},
   };
+  add_set(c, sets);
   add_print_parameters(c, print_parameters);
   return c;
 }
 
-int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv);
+int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std::string>& sets, int argc, char** argv);
 
 }  // namespace
 
 int sweep_main(int argc, char** argv) {
   fs::path output;
   int jobs = -1;
+  std::vector<std::string> sets;
   bool print_parameters = false;
-  CommandLine c = command_line(output, jobs, print_parameters);
+  CommandLine c = command_line(output, jobs, sets, print_parameters);
   return run_main(
       c, argc, argv, print_parameters,
       [] {
@@ -258,16 +315,25 @@ int sweep_main(int argc, char** argv) {
         declare(prm);
         prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       },
-      [&](const std::string& file) { return sweep(file, output, jobs, argc, argv); }, std::cout, std::cerr);
+      [&](const std::string& file) { return sweep(file, output, jobs, sets, argc, argv); }, std::cout, std::cerr);
 }
 
 namespace {
 
-int sweep(const fs::path& file, fs::path output, int jobs, int argc, char** argv) {
-  Sweep sweep;
-  std::vector<RunSpec> runs;
-  sweep = read_sweep(file);
-  runs = combinations(sweep);
+int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std::string>& sets, int argc,
+          char** argv) {
+  std::vector<std::pair<std::string, std::string>> sweep_sets;
+  std::vector<std::string> common_sets;
+  for (const std::string& set : sets) {
+    const auto eq = set.find('=');
+    if (set.starts_with("Sweep/") && eq != std::string::npos)
+      sweep_sets.emplace_back(set.substr(6, eq - 6), set.substr(eq + 1));
+    else
+      common_sets.push_back(set);
+  }
+  Sweep sweep = read_sweep(file, sweep_sets);
+  sweep.common.insert(sweep.common.end(), common_sets.begin(), common_sets.end());
+  const std::vector<RunSpec> runs = combinations(sweep);
   // Every combination must make a valid scene before any run starts.
   for (const RunSpec& r : runs) io::read_scene(sweep.scene, io::parse_overrides(r.overrides));
   if (output.empty()) output = file.parent_path() / file.stem();

@@ -37,6 +37,20 @@ grep -q '^run_0003,0.8,false,"finished",[0-9.e-]*,' "$summary" || fail "run_0003
 [ -f "$dir/tiny/summary.h5" ] || fail "no summary.h5"
 again=$("$gouge" sweep "$dir/tiny.prm")
 [ "$(echo "$again" | grep -c 'already finished')" = 4 ] || fail "finished runs were not skipped: $again"
+# Linked entries vary together, and --set 'Sweep/...' replaces the file's entries while
+# any other --set reaches every run: two runs, (0.2, 3) and (0.8, 4) for seed and mu.
+"$gouge" sweep "$dir/tiny.prm" --output "$dir/linked" \
+  --set 'Sweep/Parameter 1=Material/Friction coefficient | Cell/Seed' --set 'Sweep/Values 1=0.2 | 3, 0.8 | 4' \
+  --set 'Sweep/Values 2=true' --set 'Protocol/Shear strain=0.06' > /dev/null
+linked="$dir/linked/summary.csv"
+[ "$(grep -c '^run_' "$linked")" = 2 ] || fail "linked axis: $(cat "$linked")"
+head -1 "$linked" | grep -q '^run,"Material/Friction coefficient","Cell/Seed","Material/Rotation",status' || fail "linked columns: $(head -1 "$linked")"
+grep -q '^run_0001,0.8,4,true,"finished"' "$linked" || fail "linked run_0001: $(cat "$linked")"
+grep -q 'Shear strain *= 0.06' "$dir/linked/run_0001/used_parameters.prm" || fail "--set did not reach the run"
+grep -q 'Seed *= 4' "$dir/linked/run_0001/used_parameters.prm" || fail "the linked seed did not reach the run"
+sed 's/Values 1 = 0.2, 0.8/Values 1 = 0.2 | 1, 0.8/; s/Parameter 1 = Material\/Friction coefficient/Parameter 1 = Material\/Friction coefficient | Cell\/Seed/' "$dir/tiny.prm" > "$dir/bad_tuple.prm"
+if "$gouge" sweep "$dir/bad_tuple.prm" 2> "$dir/err"; then fail "a tuple of the wrong length was accepted"; fi
+grep -q "links 2 entries, but the value '0.8'" "$dir/err" || fail "tuple error: $(cat "$dir/err")"
 # A bad value stops the whole sweep before any run starts.
 sed -i 's/Values 1 = 0.2, 0.8/Values 1 = 0.2, -1/' "$dir/tiny.prm"
 rm -rf "$dir/tiny"
