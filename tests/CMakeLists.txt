@@ -29,3 +29,8 @@ if(GOUGE_WITH_DEM OR GOUGE_WITH_CONTINUUM)
   add_subdirectory(continuum)
   add_subdirectory(coupling)
 endif()
+
+# The paper's figure scripts on synthetic runs with known values (scripts/paper_figures.py).
+add_test(NAME paper_figures_scripts
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_paper_figures.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(paper_figures_scripts PROPERTIES LABELS fast)

@@ -24,3 +24,7 @@ if(TARGET gouge_cli_calibrate)
   gouge_add_test(NAME cli_calibrate_test WHOLE LABELS regression
     SOURCES regression_calibrate.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg gouge_cli_calibrate gouge_hdf5)
 endif()
+
+# The paper's study in its --quick mode on a reduced cell (scripts/reproduce_paper.sh).
+add_test(NAME paper_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
+set_tests_properties(paper_quick PROPERTIES LABELS regression)
