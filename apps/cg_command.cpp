@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "command_line.hpp"
 #include "homogenization/coarse_grain.hpp"
@@ -39,7 +40,7 @@ struct CgOptions {
 const std::map<std::string, std::string> flag_of_field = {
     {"width", "--width"},   {"gaussian_cutoff", "--cutoff"},      {"nx", "--grid NX"},
     {"ny", "--grid NY"},    {"profile_bins", "--profile-bins"},   {"y_range", "--y-range"},
-    {"window", "--window"}, {"strain_window", "--strain-window"},
+    {"window", "--window"}, {"strain_window", "--strain-window"}, {"fields", "--fields"},
 };
 
 // A library error in the words of the command line.
@@ -48,6 +49,26 @@ io::InputError as_flag_error(const io::InputError& e) {
   const auto flag = flag_of_field.find(e.name());
   if (flag == flag_of_field.end()) return e;
   return io::InputError("flag", flag->second, e.value(), e.allowed());
+}
+
+// The groups from field_groups, so that the help cannot miss one.
+std::string fields_help() {
+  std::string help = "only these fields, comma-separated: field names, all, or the groups";
+  std::size_t column = help.size();
+  for (const FieldGroup& g : field_groups) {
+    if (column + g.name.size() + 2 > 64) {
+      help += "\n";
+      column = 0;
+    } else {
+      help += " ";
+      ++column;
+    }
+    help += g.name;
+    help += ',';
+    column += g.name.size() + 1;
+  }
+  help.back() = ' ';
+  return help + "(docs/homogenization.md) [all]";
 }
 
 CommandLine command_line(CgOptions& o) {
@@ -130,6 +151,14 @@ CommandLine command_line(CgOptions& o) {
        [&cg](const std::string& v) {
          cg.bootstrap_replicates = static_cast<std::size_t>(parse_integer("--bootstrap", v, 0, 100000));
        }},
+      {"--fields", "LIST", fields_help(),
+       [&cg](const std::string& v) {
+         try {
+           cg.fields = parse_field_list(v);
+         } catch (const io::InputError& e) {
+           throw as_flag_error(e);
+         }
+       }},
       {"--no-snapshots", "", "only the time average (no per-snapshot fields / .vti)",
        [&cg](const std::string&) { cg.per_snapshot = false; }},
       {"--no-vtk", "", "no .vti / .pvd output", [&o](const std::string&) { o.vtk = false; }},
@@ -158,9 +187,28 @@ void print_parameters(std::ostream& out) {
          "                                when the run has no critical state)\n"
          "--y-range       auto            LO:HI, LO < HI; auto: extent of the disks over the window +- support\n"
          "--bootstrap     200             [0, 100000] replicates (0: no /profile_error); 2 or more snapshots\n"
-         "--no-snapshots  off             per-snapshot fields are written by default\n"
+         "--fields        all             comma-separated field names (the datasets of fields.h5), all, or\n"
+         "                                the groups (each the fields of field_table from .. to):\n";
+  for (const FieldGroup& g : field_groups)
+    out << "                                  " << g.name << " = " << field_name(g.first) << " .. "
+        << field_name(g.last) << "\n";
+  out << "--no-snapshots  off             per-snapshot fields are written by default\n"
          "--no-vtk        off             .vti/.pvd written by default when built with VTK\n"
          "--output        RUN_DIR/cg      any folder (created)\n";
+}
+
+// The field with the fewest bootstrap blocks among those users read first, or among
+// all computed when none of those is.
+Field fewest_blocks(const ProfileNoise& n) {
+  std::vector<Field> candidates;
+  for (const Field f : {Field::velocity_x, Field::spin, Field::cosserat_rotation, Field::stress_yx, Field::stress_yy})
+    if (n.fields[static_cast<std::size_t>(f)]) candidates.push_back(f);
+  for (std::size_t f = 0; f < field_count && candidates.empty(); ++f)
+    if (n.fields[f]) candidates.push_back(static_cast<Field>(f));
+  Field worst = candidates.front();
+  for (const Field f : candidates)
+    if (n.blocks(f) < n.blocks(worst)) worst = f;
+  return worst;
 }
 
 int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& command_text) {
@@ -168,7 +216,7 @@ int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& 
   if (!fs::exists(run_file)) throw io::InputError("no such file: " + run_file.string());
   if (!o.output_given) o.output = run_file.parent_path() / "cg";
   const auto start = Clock::now();
-  RunInput run = read_run_input(run_file);
+  RunInput run = read_run_input(run_file, needs_contacts(o.cg.fields));
   if (!run.density_recorded && !o.quiet)
     std::cerr << "gouge cg: warning: " << run_file.string()
               << " does not record the density (Material/Density, /timeseries@density); assuming the DEM default 1\n";
@@ -190,7 +238,7 @@ int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& 
   run.snapshots.clear();
   fs::create_directories(o.output);
   write_fields_file(o.output / "fields.h5", r, fs::absolute(run_file).string(), command_text);
-  write_profile_csv(o.output / "profiles.csv", r.profile, r.profile_mean);
+  write_profile_csv(o.output / "profiles.csv", r.profile, r.profile_mean, r.fields);
 #ifdef GOUGE_WITH_VTK
   if (o.vtk) write_vtk_series(o.output, r);
 #endif
@@ -201,11 +249,7 @@ int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& 
                 r.kernel.support_2d(), r.grid.nx, r.grid.ny, r.profile.n);
     if (r.has_profile_noise) {
       const ProfileNoise& n = r.profile_noise;
-      // The fewest blocks among the fields users read first.
-      Field worst = Field::velocity_x;
-      for (const Field f :
-           {Field::velocity_x, Field::spin, Field::cosserat_rotation, Field::stress_yx, Field::stress_yy})
-        if (n.blocks(f) < n.blocks(worst)) worst = f;
+      const Field worst = fewest_blocks(n);
       std::printf("  profile errors: block bootstrap, %zu replicates; %s in blocks of %zu snapshots (%zu blocks)\n",
                   n.replicates, std::string(field_name(worst)).c_str(), n.block_length[static_cast<std::size_t>(worst)],
                   n.blocks(worst));

@@ -442,6 +442,9 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
   for (const std::string& path : fields_files) {
     const homogenization::FieldsFile f = homogenization::read_fields_file(path);
     using homogenization::Field;
+    homogenization::require_fields(
+        f, {Field::velocity_x, Field::spin, Field::cosserat_rotation, Field::stress_antisymmetric}, path,
+        "gouge calibrate");
     if (std::abs(f.grid.length - run.cell_length) > 1e-9 * run.cell_length)
       throw io::InputError("file", "FIELDS.h5", path,
                            "fields of the run's cell (L = " + number(run.cell_length) +

@@ -424,6 +424,9 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
        [neg](const continuum::Profiles& p) { return neg(p[Profile::stress_xx]); }, KernelNormalisation::plain,
        r.dem_pressure, r.fe_pressure},
   };
+  std::vector<Field> compared;
+  for (const Quantity& q : quantities) compared.push_back(q.dem);
+  homogenization::require_fields(dem, compared, fields_name, "gouge compare");
   std::vector<std::vector<double>> fe_velocity_steps;  // observed, per step (u_x in FE units, mid-plane frame)
   for (const Quantity& q : quantities) {
     for (std::size_t k = 0; k < fe.profiles.size(); ++k)

@@ -30,6 +30,8 @@ void check_snapshot(const dem::Snapshot& s, std::size_t index) {
 
 }  // namespace
 
+bool needs_contacts(const FieldSet& fields) { return sum_groups(sums_needed(fields)).contacts(); }
+
 CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, const std::vector<std::size_t>& indices,
                                double cell_length, double density, const CoarseGrainOptions& o) {
   if (indices.empty()) throw std::runtime_error("the time window is empty: no snapshot to coarse-grain");
@@ -41,6 +43,7 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
 
   CoarseGrainResult r;
   r.density = density;
+  r.fields = o.fields;
   // Mean radius of the free disks of the first snapshot (all disks if none is free).
   {
     const dem::Snapshot& s = snapshots[indices.front()];
@@ -56,6 +59,7 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
     r.mean_radius = sum / static_cast<double>(count);
   }
 
+  if (o.fields.none()) throw io::InputError("option", "fields", "(none)", "empty: ask for at least one field");
   if (!(o.gaussian_cutoff >= 2 && o.gaussian_cutoff <= 6))
     throw io::InputError("option", "gaussian_cutoff", str(o.gaussian_cutoff),
                          "out of range: the Gaussian cutoff multiple must be in [2, 6]");
@@ -118,20 +122,22 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
 
   FieldSums grid_total(r.grid.size()), profile_total(r.profile.size());
   const bool noise = o.bootstrap_replicates > 0 && indices.size() >= 2;
+  const SumGroups groups = sum_groups(sums_needed(o.fields));
   std::vector<FieldSums> profile_sums;
   std::size_t done = 0;
   for (std::size_t k : indices) {
     const dem::Snapshot& s = snapshots[k];
     const DiskQuantities disks = disk_quantities(s, density);
-    const std::vector<ContactQuantities> contacts = contact_quantities(s, cell_length);
-    const FieldSums g = accumulate(r.grid, r.kernel, s, disks, contacts);
-    const FieldSums p = accumulate(r.profile, r.kernel, s, disks, contacts);
+    const std::vector<ContactQuantities> contacts =
+        groups.contacts() ? contact_quantities(s, cell_length) : std::vector<ContactQuantities>{};
+    const FieldSums g = accumulate(r.grid, r.kernel, s, disks, contacts, groups);
+    const FieldSums p = accumulate(r.profile, r.kernel, s, disks, contacts, groups);
     grid_total.add(g);
     profile_total.add(p);
     if (noise) profile_sums.push_back(p);
     if (o.per_snapshot) {
-      r.grid_snapshots.push_back(derive_fields(g, false));
-      r.profile_snapshots.push_back(derive_fields(p, true));
+      r.grid_snapshots.push_back(derive_fields(g, false, o.fields));
+      r.profile_snapshots.push_back(derive_fields(p, true, o.fields));
     }
     r.window.push_back(SnapshotInfo{k, static_cast<long long>(s.step), s.time, s.shear_strain, s.stage});
     ++done;
@@ -140,16 +146,18 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
   const double inv = 1.0 / static_cast<double>(indices.size());
   grid_total.scale(inv);
   profile_total.scale(inv);
-  r.grid_mean = derive_fields(grid_total, false);
-  r.profile_mean = derive_fields(profile_total, true);
+  r.grid_mean = derive_fields(grid_total, false, o.fields);
+  r.profile_mean = derive_fields(profile_total, true, o.fields);
   if (noise) {
-    r.profile_noise = homogenization::profile_noise(profile_sums, o.bootstrap_replicates);
+    r.profile_noise = homogenization::profile_noise(profile_sums, o.bootstrap_replicates, 1, 0, o.fields);
     r.has_profile_noise = true;
   }
   return r;
 }
 
 CoarseGrainResult coarse_grain(const RunInput& run, const CoarseGrainOptions& options) {
+  if (!run.contacts_read && needs_contacts(options.fields))
+    throw std::logic_error("coarse_grain: the fields asked for need contacts the run input was read without");
   const std::vector<std::size_t> indices =
       select_snapshots(run.snapshots, options.window, run.critical_state_start_strain);
   return coarse_grain(run.snapshots, indices, run.cell_length, run.density, options);

@@ -35,6 +35,9 @@ struct CoarseGrainOptions {
   // Moving-block bootstrap replicates for the error of the time-averaged profile
   // (profile_noise.hpp); 0: none. Needs at least 2 snapshots in the window.
   std::size_t bootstrap_replicates = 200;
+  // The fields to compute and keep: only the kernel sums these read are accumulated
+  // (fields.hpp, sums_needed); each field comes out as with all of them.
+  FieldSet fields = all_fields();
   std::function<void(std::size_t done, std::size_t total)> progress;  // after each snapshot
 };
 
@@ -47,6 +50,7 @@ struct SnapshotInfo {
 
 struct CoarseGrainResult {
   Kernel kernel{KernelType::gaussian, 1.0};
+  FieldSet fields;  // those computed; the others are empty in every Fields below
   Grid2D grid;
   Profile profile;
   std::vector<SnapshotInfo> window;
@@ -57,6 +61,10 @@ struct CoarseGrainResult {
   bool has_profile_noise = false;  // with bootstrap replicates and 2 or more snapshots
   ProfileNoise profile_noise;
 };
+
+// Whether any of `fields` reads the snapshots' contacts (else a run file's contacts
+// need not be read, read_run_input).
+bool needs_contacts(const FieldSet& fields);
 
 // Snapshots given directly (tests, in-process users): `indices` selects which ones.
 CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, const std::vector<std::size_t>& indices,

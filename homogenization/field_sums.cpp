@@ -6,33 +6,42 @@
 namespace gouge::homogenization {
 namespace {
 
-// Adds disk p with weight `phi` and separation (Δx, Δy) = x_p - r to the slots at `v`.
-inline void add_disk(double* v, double phi, double ddx, double ddy, double m, double inertia, double area, double vx,
-                     double vy, double w) {
+// Adds disk p with weight `phi` and separation (Δx, Δy) = x_p - r to the slots of the
+// groups asked for at `v`.
+inline void add_disk(double* v, const SumGroups& g, double phi, double ddx, double ddy, double m, double inertia,
+                     double area, double vx, double vy, double w) {
   const double mp = m * phi, ip = inertia * phi;
-  v[s_area] += area * phi;
-  v[s_mass] += mp;
-  v[s_px] += mp * vx;
-  v[s_py] += mp * vy;
-  v[s_mvxx] += mp * vx * vx;
-  v[s_mvxy] += mp * vx * vy;
-  v[s_mvyy] += mp * vy * vy;
-  v[s_inertia] += ip;
-  v[s_iw] += ip * w;
-  v[s_iww] += ip * w * w;
-  v[s_ivx] += ip * vx;
-  v[s_ivy] += ip * vy;
-  v[s_iwvx] += ip * w * vx;
-  v[s_iwvy] += ip * w * vy;
-  v[s_mdx] += mp * ddx;
-  v[s_mdy] += mp * ddy;
-  v[s_mdxx] += mp * ddx * ddx;
-  v[s_mdxy] += mp * ddx * ddy;
-  v[s_mdyy] += mp * ddy * ddy;
-  v[s_mdxvx] += mp * ddx * vx;
-  v[s_mdxvy] += mp * ddx * vy;
-  v[s_mdyvx] += mp * ddy * vx;
-  v[s_mdyvy] += mp * ddy * vy;
+  if (g.disk_mass) {
+    v[s_area] += area * phi;
+    v[s_mass] += mp;
+    v[s_px] += mp * vx;
+    v[s_py] += mp * vy;
+  }
+  if (g.disk_kinetic) {
+    v[s_mvxx] += mp * vx * vx;
+    v[s_mvxy] += mp * vx * vy;
+    v[s_mvyy] += mp * vy * vy;
+  }
+  if (g.disk_inertia) {
+    v[s_inertia] += ip;
+    v[s_iw] += ip * w;
+    v[s_iww] += ip * w * w;
+    v[s_ivx] += ip * vx;
+    v[s_ivy] += ip * vy;
+    v[s_iwvx] += ip * w * vx;
+    v[s_iwvy] += ip * w * vy;
+  }
+  if (g.disk_gradient) {
+    v[s_mdx] += mp * ddx;
+    v[s_mdy] += mp * ddy;
+    v[s_mdxx] += mp * ddx * ddx;
+    v[s_mdxy] += mp * ddx * ddy;
+    v[s_mdyy] += mp * ddy * ddy;
+    v[s_mdxvx] += mp * ddx * vx;
+    v[s_mdxvy] += mp * ddx * vy;
+    v[s_mdyvx] += mp * ddy * vx;
+    v[s_mdyvy] += mp * ddy * vy;
+  }
 }
 
 inline void add_ends(double* v, double phi, double count, double w, double wh, double wa) {
@@ -87,7 +96,24 @@ bool sliding_known(const std::vector<ContactQuantities>& contacts) {
                       [](const ContactQuantities& c) { return std::isnan(c.sliding_velocity); });
 }
 
+bool any_of(const SumSet& needed, Sum first, Sum last) {
+  for (std::size_t k = first; k <= last; ++k)
+    if (needed[k]) return true;
+  return false;
+}
+
 }  // namespace
+
+SumGroups sum_groups(const SumSet& needed) {
+  SumGroups g;
+  g.disk_mass = any_of(needed, s_area, s_py);
+  g.disk_kinetic = any_of(needed, s_mvxx, s_mvyy);
+  g.disk_inertia = any_of(needed, s_inertia, s_iwvy);
+  g.disk_gradient = any_of(needed, s_mdx, s_mdyvy);
+  g.contact_ends = any_of(needed, s_ends, s_wa);
+  g.contact_lines = any_of(needed, s_contacts, s_sliding);
+  return g;
+}
 
 void FieldSums::add(const FieldSums& other, double weight) {
   for (std::size_t k = 0; k < value.size(); ++k) value[k] += weight * other.value[k];
@@ -99,22 +125,24 @@ void FieldSums::scale(double factor) {
 }
 
 FieldSums accumulate(const Grid2D& grid, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
-                     const std::vector<ContactQuantities>& contacts) {
+                     const std::vector<ContactQuantities>& contacts, const SumGroups& groups) {
   FieldSums sums(grid.size());
   sums.sliding_velocity_known = sliding_known(contacts);
   const double c = kernel.support_2d();
-  const EndSums ends = end_sums(s.x.size(), contacts);
-  for (std::size_t p = 0; p < s.x.size(); ++p) {
+  const EndSums ends = groups.contact_ends ? end_sums(s.x.size(), contacts) : end_sums(s.x.size(), {});
+  const std::size_t disk_count = groups.any_disk() ? s.x.size() : 0;
+  for (std::size_t p = 0; p < disk_count; ++p) {
     const double xp = s.x[p], yp = s.y[p];
     grid.for_each_node_near(xp, xp, yp, yp, c, [&](std::size_t node, double rx, double ry) {
       const double ddx = xp - rx, ddy = yp - ry;
       const double phi = kernel.value_2d(ddx, ddy);
       if (phi == 0) return;
       double* v = sums.at(node);
-      add_disk(v, phi, ddx, ddy, disks.mass[p], disks.inertia[p], disks.area[p], s.vx[p], s.vy[p], s.spin[p]);
+      add_disk(v, groups, phi, ddx, ddy, disks.mass[p], disks.inertia[p], disks.area[p], s.vx[p], s.vy[p], s.spin[p]);
       if (ends.count[p] > 0) add_ends(v, phi, ends.count[p], ends.w[p], ends.wh[p], ends.wa[p]);
     });
   }
+  if (!groups.contact_lines) return sums;
   for (const ContactQuantities& q : contacts) {
     const double xi = s.x[q.i], yi = s.y[q.i];
     const double xj = xi + q.bx, yj = yi + q.by;  // j's image next to i
@@ -129,23 +157,25 @@ FieldSums accumulate(const Grid2D& grid, const Kernel& kernel, const dem::Snapsh
 }
 
 FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
-                     const std::vector<ContactQuantities>& contacts) {
+                     const std::vector<ContactQuantities>& contacts, const SumGroups& groups) {
   FieldSums sums(profile.size());
   sums.sliding_velocity_known = sliding_known(contacts);
   const double c = kernel.support_1d();
   const double per_length = 1.0 / profile.length;  // x-average over the periodic cell
-  const EndSums ends = end_sums(s.x.size(), contacts);
-  for (std::size_t p = 0; p < s.x.size(); ++p) {
+  const EndSums ends = groups.contact_ends ? end_sums(s.x.size(), contacts) : end_sums(s.x.size(), {});
+  const std::size_t disk_count = groups.any_disk() ? s.x.size() : 0;
+  for (std::size_t p = 0; p < disk_count; ++p) {
     const double yp = s.y[p];
     profile.for_each_node_near(yp, yp, c, [&](std::size_t node, double ry) {
       const double ddy = yp - ry;
       const double phi = kernel.value_1d(ddy) * per_length;
       if (phi == 0) return;
       double* v = sums.at(node);
-      add_disk(v, phi, 0.0, ddy, disks.mass[p], disks.inertia[p], disks.area[p], s.vx[p], s.vy[p], s.spin[p]);
+      add_disk(v, groups, phi, 0.0, ddy, disks.mass[p], disks.inertia[p], disks.area[p], s.vx[p], s.vy[p], s.spin[p]);
       if (ends.count[p] > 0) add_ends(v, phi, ends.count[p], ends.w[p], ends.wh[p], ends.wa[p]);
     });
   }
+  if (!groups.contact_lines) return sums;
   for (const ContactQuantities& q : contacts) {
     const double yi = s.y[q.i], yj = yi + q.by;
     profile.for_each_node_near(std::min(yi, yj), std::max(yi, yj), c, [&](std::size_t node, double ry) {

@@ -3,6 +3,7 @@
 // for each node, Σ_p q_p φ(r - x_p) over disks and Σ_c q_c Λ_c(r) over contacts, with
 // Λ_c the kernel's integral along the branch segment. Time averaging over a window is
 // the mean of these sums; fields are ratios of averaged sums (fields.hpp).
+#include <bitset>
 #include <cstddef>
 #include <vector>
 
@@ -58,6 +59,25 @@ enum Sum : std::size_t {
   sum_count
 };
 
+// A selection of sums (the ones some requested field reads, fields.hpp).
+using SumSet = std::bitset<sum_count>;
+inline SumSet all_sums() { return SumSet().set(); }
+
+// The sums are accumulated in groups, each with one loop's worth of work; a group none
+// of whose sums is needed is skipped (its slots stay 0). The contact line integrals are
+// the costly part: one kernel line integral per contact and node.
+struct SumGroups {
+  bool disk_mass = true;      // s_area .. s_py
+  bool disk_kinetic = true;   // m v v
+  bool disk_inertia = true;   // I, I ω, ...
+  bool disk_gradient = true;  // m Δ, m Δ Δ, m Δ v
+  bool contact_ends = true;   // s_ends .. s_wa
+  bool contact_lines = true;  // s_contacts .. s_sliding
+  bool any_disk() const { return disk_mass || disk_kinetic || disk_inertia || disk_gradient || contact_ends; }
+  bool contacts() const { return contact_ends || contact_lines; }  // contact data needed at all
+};
+SumGroups sum_groups(const SumSet& needed);
+
 struct FieldSums {
   std::vector<double> value;  // size() nodes × sum_count
   std::size_t nodes = 0;
@@ -72,10 +92,12 @@ struct FieldSums {
 };
 
 // The sums of one snapshot on a grid / a profile. `disks` and `contacts` come from
-// discrete_quantities.hpp for the same snapshot.
+// discrete_quantities.hpp for the same snapshot (`contacts` may be empty when `groups`
+// needs none). Each slot of a group accumulated holds the same value whatever the other
+// groups: the groups only decide which slots are added to.
 FieldSums accumulate(const Grid2D& grid, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
-                     const std::vector<ContactQuantities>& contacts);
+                     const std::vector<ContactQuantities>& contacts, const SumGroups& groups = {});
 FieldSums accumulate(const Profile& profile, const Kernel& kernel, const dem::Snapshot& s, const DiskQuantities& disks,
-                     const std::vector<ContactQuantities>& contacts);
+                     const std::vector<ContactQuantities>& contacts, const SumGroups& groups = {});
 
 }  // namespace gouge::homogenization

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
+
+#include "io/input_error.hpp"
 
 namespace gouge::homogenization {
 
@@ -22,7 +25,157 @@ std::string field_table_markdown() {
   return out;
 }
 
-Fields derive_fields(const FieldSums& sums, bool one_dimensional) {
+FieldSet parse_field_list(std::string_view list) {
+  FieldSet out;
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string_view name = list.substr(begin, end - begin);
+    begin = end + 1;
+    if (name == "all") {
+      out.set();
+      continue;
+    }
+    if (const std::size_t f = field_index(name); f < field_count) {
+      out.set(f);
+      continue;
+    }
+    const auto group =
+        std::find_if(field_groups.begin(), field_groups.end(), [&](const FieldGroup& g) { return g.name == name; });
+    if (group == field_groups.end())
+      throw io::InputError("option", "fields", "'" + std::string(list) + "'",
+                           (name.empty() ? std::string("an empty name") : "unknown name '" + std::string(name) + "'") +
+                               ": allowed a comma-separated list of " + field_list_names());
+    for (auto f = static_cast<std::size_t>(group->first); f <= static_cast<std::size_t>(group->last); ++f) out.set(f);
+  }
+  return out;
+}
+
+namespace {
+
+void append(std::string& list, std::string_view separator, std::string_view name) {
+  if (!list.empty()) list += separator;
+  list += name;
+}
+
+}  // namespace
+
+std::string field_list(const FieldSet& fields) {
+  std::string out;
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (fields[f]) append(out, ",", field_table[f].name);
+  return out;
+}
+
+std::string field_list_names() {
+  std::string groups, fields;
+  for (const FieldGroup& g : field_groups) append(groups, ", ", g.name);
+  for (const FieldInfo& f : field_table) append(fields, ", ", f.name);
+  return "all, the groups " + groups + ", or the fields " + fields;
+}
+
+std::string field_groups_markdown() {
+  std::string out = "| group | fields | meaning |\n|---|---|---|\n";
+  for (const FieldGroup& g : field_groups) {
+    std::string fields;
+    for (auto f = static_cast<std::size_t>(g.first); f <= static_cast<std::size_t>(g.last); ++f) {
+      append(fields, ", ", "`");
+      fields += field_table[f].name;
+      fields += '`';
+    }
+    out += "| `";
+    out += g.name;
+    out += "` | " + fields + " | ";
+    out += g.meaning;
+    out += " |\n";
+  }
+  return out;
+}
+
+namespace {
+
+// What each formula of derive_fields below reads. Velocities, stresses and rotations
+// are ratios to the density, whose threshold is the largest s_mass; the contact ratios
+// likewise divide by s_ends or s_contacts.
+const std::initializer_list<Sum> velocity = {s_mass, s_px, s_py};
+const std::initializer_list<Sum> gradient = {s_mass, s_px,   s_py,    s_mdx,   s_mdy,   s_mdxx,
+                                             s_mdxy, s_mdyy, s_mdxvx, s_mdxvy, s_mdyvx, s_mdyvy};
+const std::initializer_list<Sum> spin = {s_mass, s_inertia, s_iw};
+const std::initializer_list<Sum> kinetic = {s_mass, s_px, s_py, s_mvxx, s_mvxy, s_mvyy};
+const std::initializer_list<Sum> contact_stress = {s_sxx, s_sxy, s_syx, s_syy};
+const std::initializer_list<Sum> ends = {s_ends, s_wc, s_wh, s_wa};
+const std::initializer_list<Sum> contact_ratios = {s_contacts, s_roll, s_dis, s_slid, s_sliding};
+
+SumSet set_of(std::initializer_list<std::initializer_list<Sum>> lists) {
+  SumSet out;
+  for (const auto& list : lists)
+    for (const Sum s : list) out.set(s);
+  return out;
+}
+
+}  // namespace
+
+SumSet sums_read_by(Field f) {
+  switch (f) {
+    case Field::solid_fraction:
+      return set_of({{s_area}});
+    case Field::density:
+      return set_of({{s_mass}});
+    case Field::velocity_x:
+    case Field::velocity_y:
+      return set_of({velocity});
+    case Field::velocity_gradient_xx:
+    case Field::velocity_gradient_xy:
+    case Field::velocity_gradient_yx:
+    case Field::velocity_gradient_yy:
+    case Field::strain_rate_xx:
+    case Field::strain_rate_xy:
+    case Field::strain_rate_yy:
+    case Field::continuum_rotation:
+      return set_of({gradient});
+    case Field::spin:
+      return set_of({velocity, spin});
+    case Field::cosserat_rotation:
+      return set_of({gradient, spin});
+    case Field::cosserat_rotation_contacts:
+    case Field::cosserat_rotation_homothetic:
+    case Field::cosserat_rotation_antithetic:
+      return set_of({ends});
+    case Field::contact_density:
+    case Field::rolling_intensity:
+    case Field::dislocation_intensity:
+    case Field::sliding_intensity:
+    case Field::sliding_fraction:
+      return set_of({contact_ratios});
+    case Field::stress_xx:
+    case Field::stress_xy:
+    case Field::stress_yx:
+    case Field::stress_yy:
+    case Field::stress_antisymmetric:
+    case Field::friction_ratio:
+      return set_of({kinetic, contact_stress});
+    case Field::kinetic_stress_xx:
+    case Field::kinetic_stress_xy:
+    case Field::kinetic_stress_yy:
+    case Field::temperature_translational:
+      return set_of({kinetic});
+    case Field::couple_stress_x:
+    case Field::couple_stress_y:
+      return set_of({velocity, spin, {s_ivx, s_ivy, s_iwvx, s_iwvy, s_mx, s_my}});
+    case Field::temperature_rotational:
+      return set_of({velocity, spin, {s_iww}});
+  }
+  return all_sums();
+}
+
+SumSet sums_needed(const FieldSet& fields) {
+  SumSet out;
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (fields[f]) out |= sums_read_by(static_cast<Field>(f));
+  return out;
+}
+
+Fields derive_fields(const FieldSums& sums, bool one_dimensional, const FieldSet& fields) {
   const std::size_t n = sums.nodes;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Fields out;
@@ -129,6 +282,9 @@ Fields derive_fields(const FieldSums& sums, bool one_dimensional) {
       set(Field::sliding_fraction, k, sums(k, s_sliding) / contacts);
     }
   }
+  // Computed all, kept what was asked for: the formulas share their intermediate values.
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (!fields[f]) out[f] = {};
   return out;
 }
 

@@ -10,6 +10,7 @@
 //     reads ∂_i m_i + σ_xy - σ_yx = 0 (up to the contacts' overlap, docs).
 // Where a field's denominator vanishes (no material, no contacts) it is NaN.
 #include <array>
+#include <bitset>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -127,17 +128,59 @@ constexpr std::string_view field_name(Field f) { return field_table[static_cast<
 // Index of a field by name (a name read from a file), or field_count.
 std::size_t field_index(std::string_view name);
 
+// A selection of fields (`gouge cg --fields`), bit f for field_table[f].
+using FieldSet = std::bitset<field_count>;
+inline FieldSet all_fields() { return FieldSet().set(); }
+
+// Named groups of fields for `--fields`: each a run of consecutive fields of field_table.
+struct FieldGroup {
+  std::string_view name;
+  Field first, last;  // inclusive
+  std::string_view meaning;
+};
+inline constexpr std::array field_groups = {
+    FieldGroup{"mass", Field::solid_fraction, Field::density, "solid fraction and density"},
+    FieldGroup{"kinematics", Field::velocity_x, Field::continuum_rotation,
+               "velocity, its gradient, the strain rate and the continuum rotation"},
+    FieldGroup{"rotation", Field::spin, Field::cosserat_rotation_antithetic,
+               "spin and the Cosserat rotations (of the disks and at the contacts)"},
+    FieldGroup{"contacts", Field::contact_density, Field::sliding_fraction,
+               "contact density and the rolling, dislocation and sliding intensities"},
+    FieldGroup{"stress", Field::stress_xx, Field::friction_ratio,
+               "contact and kinetic stress, its antisymmetric part and the friction ratio"},
+    FieldGroup{"couple_stress", Field::couple_stress_x, Field::couple_stress_y, "couple stress"},
+    FieldGroup{"temperature", Field::temperature_translational, Field::temperature_rotational, "granular temperatures"},
+};
+
+// "a,b,c" of field and group names (or "all") into a selection. Throws io::InputError
+// (kind "option", name "fields") naming the unknown name and the allowed ones.
+FieldSet parse_field_list(std::string_view list);
+// The names of the selected fields, comma-separated, in field_table order.
+std::string field_list(const FieldSet& fields);
+// The allowed names of parse_field_list, for help texts and errors.
+std::string field_list_names();
+// The Markdown table of the groups (name, fields, meaning) that docs/homogenization.md
+// carries between its "field groups" markers; a test keeps the two equal.
+std::string field_groups_markdown();
+
+// The sums each field's formula in derive_fields reads (including the sums whose
+// maximum sets its threshold): the other sums may hold anything, the field comes out
+// the same (a test checks this against derive_fields with the others NaN).
+SumSet sums_read_by(Field f);
+SumSet sums_needed(const FieldSet& fields);
+
 // The Markdown table of every field (name, unit, definition) that docs/homogenization.md
 // carries between its "field table" markers; a test keeps the two equal.
 std::string field_table_markdown();
 
-// All fields at every node: fields[f][node]. `one_dimensional`: the sums are a
+// The fields at every node: fields[f][node] (empty for a field not computed). `one_dimensional`: the sums are a
 // profile (no x-dependence), so only y-derivatives exist and ∂_x = 0.
 struct Fields : std::array<std::vector<double>, field_count> {
   using std::array<std::vector<double>, field_count>::operator[];
   std::vector<double>& operator[](Field f) { return (*this)[static_cast<std::size_t>(f)]; }
   const std::vector<double>& operator[](Field f) const { return (*this)[static_cast<std::size_t>(f)]; }
 };
-Fields derive_fields(const FieldSums& sums, bool one_dimensional);
+// Only the fields in `fields` are kept; the others are left empty.
+Fields derive_fields(const FieldSums& sums, bool one_dimensional, const FieldSet& fields = all_fields());
 
 }  // namespace gouge::homogenization

@@ -8,13 +8,15 @@
 namespace gouge::homogenization {
 namespace {
 
-void write_fields(const io::Hdf5Object& group, const Fields& fields, std::size_t columns) {
-  for (std::size_t f = 0; f < field_count; ++f) group.write(std::string(field_table[f].name), fields[f], columns);
+void write_fields(const io::Hdf5Object& group, const Fields& fields, std::size_t columns, const FieldSet& selected) {
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (selected[f]) group.write(std::string(field_table[f].name), fields[f], columns);
 }
 
-Fields read_fields(const io::Hdf5Object& group, std::size_t size, const std::string& file) {
+Fields read_fields(const io::Hdf5Object& group, std::size_t size, const std::string& file, const FieldSet& selected) {
   Fields out;
   for (std::size_t f = 0; f < field_count; ++f) {
+    if (!selected[f]) continue;
     const std::string name(field_table[f].name);
     if (!group.exists(name))
       throw io::InputError(file + " has no field '" + name + "' in " + group.where() +
@@ -36,6 +38,7 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
     file.set_attribute("format", std::string("gouge-cg-fields 1"));
     file.set_attribute("source", source);
     file.set_attribute("options", options_text);
+    file.set_attribute("fields", field_list(r.fields));
     file.set_attribute("kernel", std::string(kernel_name(r.kernel.type())));
     file.set_attribute("width", r.kernel.width());
     file.set_attribute("gaussian_cutoff", r.kernel.gaussian_cutoff());
@@ -74,16 +77,16 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
     window.write("shear_strain", strain);
 
     const std::size_t columns = static_cast<std::size_t>(r.grid.nx);
-    write_fields(file.create_group("mean"), r.grid_mean, columns);
+    write_fields(file.create_group("mean"), r.grid_mean, columns, r.fields);
     const io::Hdf5Object profile = file.create_group("profile");
     std::vector<double> py(r.profile.size());
     for (int k = 0; k < r.profile.n; ++k) py[static_cast<std::size_t>(k)] = r.profile.y(k);
     profile.write("y", py);
-    write_fields(profile, r.profile_mean, 1);
+    write_fields(profile, r.profile_mean, 1, r.fields);
     if (r.has_profile_noise) {
       const ProfileNoise& noise = r.profile_noise;
       const io::Hdf5Object error = file.create_group("profile_error");
-      write_fields(error, noise.standard_error, 1);
+      write_fields(error, noise.standard_error, 1, r.fields);
       error.write("correlation_time",
                   std::vector<double>(noise.correlation_time.begin(), noise.correlation_time.end()));
       error.set_attribute("method", std::string("moving-block bootstrap over the window's snapshots"));
@@ -103,8 +106,8 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
       g.set_attribute("step", static_cast<std::int64_t>(s.step));
       g.set_attribute("time", s.time);
       g.set_attribute("shear_strain", s.shear_strain);
-      write_fields(g, r.grid_snapshots[k], columns);
-      write_fields(g.create_group("profile"), r.profile_snapshots[k], 1);
+      write_fields(g, r.grid_snapshots[k], columns, r.fields);
+      write_fields(g.create_group("profile"), r.profile_snapshots[k], 1, r.fields);
     }
   });
 }
@@ -118,6 +121,15 @@ FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapsho
   FieldsFile f;
   f.source = file.attribute_string("source");
   f.options = file.attribute_string("options");
+  // A file written before the selection was recorded holds every field.
+  f.fields = all_fields();
+  if (file.has_attribute("fields")) {
+    try {
+      f.fields = parse_field_list(file.attribute_string("fields"));
+    } catch (const io::InputError& e) {
+      throw io::InputError(name + ": root attribute fields: " + e.allowed());
+    }
+  }
   f.kernel = file.attribute_string("kernel");
   f.width = file.attribute_double("width");
   f.gaussian_cutoff = file.attribute_double("gaussian_cutoff");
@@ -139,14 +151,15 @@ FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapsho
   for (std::size_t k = 0; k < index.size(); ++k)
     f.window.push_back(
         SnapshotInfo{static_cast<std::size_t>(index[k]), static_cast<long long>(step[k]), time[k], strain[k], 0});
-  f.grid_mean = read_fields(file.open_group("mean"), f.grid.size(), name);
+  f.grid_mean = read_fields(file.open_group("mean"), f.grid.size(), name, f.fields);
   const io::Hdf5Object profile = file.open_group("profile");
   f.profile_y = profile.read<double>("y");
-  f.profile_mean = read_fields(profile, f.profile.size(), name);
+  f.profile_mean = read_fields(profile, f.profile.size(), name, f.fields);
   if (file.exists("profile_error")) {
     const io::Hdf5Object error = file.open_group("profile_error");
     ProfileNoise& noise = f.profile_noise;
-    noise.standard_error = read_fields(error, f.profile.size(), name);
+    noise.fields = f.fields;
+    noise.standard_error = read_fields(error, f.profile.size(), name, f.fields);
     const std::vector<double> tau = error.read<double>("correlation_time");
     if (tau.size() != field_count)
       throw io::InputError(name + ": /profile_error/correlation_time has " + std::to_string(tau.size()) +
@@ -164,11 +177,23 @@ FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapsho
     const io::Hdf5Object snapshots = file.open_group("snapshots");
     for (const std::string& child : snapshots.children()) {
       const io::Hdf5Object g = snapshots.open_group(child);
-      f.grid_snapshots.push_back(read_fields(g, f.grid.size(), name));
-      f.profile_snapshots.push_back(read_fields(g.open_group("profile"), f.profile.size(), name));
+      f.grid_snapshots.push_back(read_fields(g, f.grid.size(), name, f.fields));
+      f.profile_snapshots.push_back(read_fields(g.open_group("profile"), f.profile.size(), name, f.fields));
     }
   }
   return f;
+}
+
+void require_fields(const FieldsFile& file, const std::vector<Field>& needed, const std::string& path,
+                    const std::string& reader) {
+  FieldSet needed_set;
+  for (const Field f : needed) needed_set.set(static_cast<std::size_t>(f));
+  const FieldSet missing = needed_set & ~file.fields;
+  if (missing.none()) return;
+  throw io::InputError(path + " lacks the field" + (missing.count() > 1 ? "s " : " ") + field_list(missing) +
+                       " (written by gouge cg --fields " + field_list(file.fields) + "): " + reader + " needs " +
+                       field_list(needed_set) + "; rerun gouge cg with --fields " +
+                       field_list(file.fields | needed_set) + " (or without --fields: all)");
 }
 
 }  // namespace gouge::homogenization

@@ -17,6 +17,7 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
 // ny × nx, row-major, as `grid`; profiles have `profile.n` bins.
 struct FieldsFile {
   std::string source, options;  // the run file and the command line that made it
+  FieldSet fields;              // those in the file (root attribute fields; all if absent); the others are empty
   std::string kernel;           // "gaussian", "lucy", "heaviside"
   double width = 0, gaussian_cutoff = 0, support_2d = 0, support_1d = 0;
   double density = 0, mean_radius = 0;
@@ -31,7 +32,14 @@ struct FieldsFile {
 };
 
 // Throws io::InputError naming the file and what is missing or inconsistent (not a
-// fields file, a field absent, a dataset of the wrong size).
+// fields file, a field of its selection absent, a dataset of the wrong size). Only the
+// fields of the file's selection are read; the others are empty.
 FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapshots = false);
+
+// For the readers of fields.h5 (gouge calibrate, gouge compare): throws io::InputError
+// naming the fields of `needed` that `file` (read from `path`) lacks, because gouge cg
+// wrote it with --fields, and the --fields to rerun it with. `reader` names the reader.
+void require_fields(const FieldsFile& file, const std::vector<Field>& needed, const std::string& path,
+                    const std::string& reader);
 
 }  // namespace gouge::homogenization

@@ -12,13 +12,14 @@
 
 namespace gouge::homogenization {
 
-void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fields& fields) {
+void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fields& fields, const FieldSet& selected) {
   vtkNew<vtkImageData> image;
   image->SetDimensions(grid.nx, grid.ny, 1);
   image->SetOrigin(grid.x(0), grid.y(0), 0);
   image->SetSpacing(grid.dx(), grid.dy(), 1);
   const vtkIdType n = static_cast<vtkIdType>(grid.size());
   for (std::size_t f = 0; f < field_count; ++f) {
+    if (!selected[f]) continue;
     vtkNew<vtkDoubleArray> a;
     a->SetName(std::string(field_table[f].name).c_str());
     a->SetNumberOfComponents(1);
@@ -26,17 +27,19 @@ void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fiel
     for (vtkIdType k = 0; k < n; ++k) a->SetValue(k, fields[f][static_cast<std::size_t>(k)]);
     image->GetPointData()->AddArray(a);
   }
-  vtkNew<vtkDoubleArray> v;  // velocity as a vector, for glyphs and streamlines
-  v->SetName("velocity");
-  v->SetNumberOfComponents(3);
-  v->SetNumberOfTuples(n);
-  const auto& vx = fields[Field::velocity_x];
-  const auto& vy = fields[Field::velocity_y];
-  for (vtkIdType k = 0; k < n; ++k) {
-    const double t[3] = {vx[static_cast<std::size_t>(k)], vy[static_cast<std::size_t>(k)], 0};
-    v->SetTuple(k, t);
+  if (selected[static_cast<std::size_t>(Field::velocity_x)] && selected[static_cast<std::size_t>(Field::velocity_y)]) {
+    vtkNew<vtkDoubleArray> v;  // velocity as a vector, for glyphs and streamlines
+    v->SetName("velocity");
+    v->SetNumberOfComponents(3);
+    v->SetNumberOfTuples(n);
+    const auto& vx = fields[Field::velocity_x];
+    const auto& vy = fields[Field::velocity_y];
+    for (vtkIdType k = 0; k < n; ++k) {
+      const double t[3] = {vx[static_cast<std::size_t>(k)], vy[static_cast<std::size_t>(k)], 0};
+      v->SetTuple(k, t);
+    }
+    image->GetPointData()->AddArray(v);
   }
-  image->GetPointData()->AddArray(v);
   vtkNew<vtkXMLImageDataWriter> writer;
   writer->SetFileName(path.c_str());
   writer->SetInputData(image);
@@ -46,7 +49,7 @@ void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fiel
 }
 
 void write_vtk_series(const std::filesystem::path& dir, const CoarseGrainResult& r) {
-  write_vti(dir / "fields_mean.vti", r.grid, r.grid_mean);
+  write_vti(dir / "fields_mean.vti", r.grid, r.grid_mean, r.fields);
   if (r.grid_snapshots.empty()) return;
   std::filesystem::create_directories(dir / "vtk");
   std::ofstream pvd(dir / "fields.pvd");
@@ -54,7 +57,7 @@ void write_vtk_series(const std::filesystem::path& dir, const CoarseGrainResult&
   for (std::size_t k = 0; k < r.grid_snapshots.size(); ++k) {
     char name[48];
     std::snprintf(name, sizeof name, "vtk/fields_%06zu.vti", k);
-    write_vti(dir / name, r.grid, r.grid_snapshots[k]);
+    write_vti(dir / name, r.grid, r.grid_snapshots[k], r.fields);
     char line[160];
     std::snprintf(line, sizeof line, "    <DataSet timestep=\"%.12g\" part=\"0\" file=\"%s\"/>\n", r.window[k].time,
                   name);

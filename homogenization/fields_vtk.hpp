@@ -8,7 +8,9 @@
 
 namespace gouge::homogenization {
 
-void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fields& fields);
+// The fields of `selected`, and the velocity vector when both its components are.
+void write_vti(const std::filesystem::path& path, const Grid2D& grid, const Fields& fields,
+               const FieldSet& selected = all_fields());
 
 // Writes DIR/fields_mean.vti, DIR/vtk/fields_NNNNNN.vti and DIR/fields.pvd (time = model
 // time of each snapshot).

@@ -7,17 +7,20 @@
 
 namespace gouge::homogenization {
 
-void write_profile_csv(const std::filesystem::path& path, const Profile& profile, const Fields& fields) {
+void write_profile_csv(const std::filesystem::path& path, const Profile& profile, const Fields& fields,
+                       const FieldSet& selected) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());
   out << "y";
-  for (const FieldInfo& f : field_table) out << "," << f.name;
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (selected[f]) out << "," << field_table[f].name;
   out << "\n";
   char buffer[40];
   for (int k = 0; k < profile.n; ++k) {
     std::snprintf(buffer, sizeof buffer, "%.10g", profile.y(k));
     out << buffer;
     for (std::size_t f = 0; f < field_count; ++f) {
+      if (!selected[f]) continue;
       const double v = fields[f][static_cast<std::size_t>(k)];
       if (std::isnan(v))
         out << ",nan";

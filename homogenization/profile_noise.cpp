@@ -43,7 +43,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t replicates, std::uint64_t seed,
-                           std::size_t block_length) {
+                           std::size_t block_length, const FieldSet& fields) {
   const std::size_t n = sums.size();
   if (n < 2) throw std::invalid_argument("profile_noise: needs at least 2 snapshots");
   if (replicates < 2) throw std::invalid_argument("profile_noise: needs at least 2 replicates");
@@ -52,12 +52,15 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
   out.snapshots = n;
   out.replicates = replicates;
   out.seed = seed;
+  out.fields = fields;
+  out.correlation_time.fill(std::numeric_limits<double>::quiet_NaN());
 
   // Correlation times from each bin's series of per-snapshot fields.
   std::vector<Fields> per_snapshot;
   per_snapshot.reserve(n);
-  for (const FieldSums& s : sums) per_snapshot.push_back(derive_fields(s, true));
+  for (const FieldSums& s : sums) per_snapshot.push_back(derive_fields(s, true, fields));
   for (std::size_t f = 0; f < field_count; ++f) {
+    if (!fields[f]) continue;
     std::vector<double> taus;
     for (std::size_t b = 0; b < bins; ++b) {
       std::vector<double> series(n);
@@ -76,6 +79,7 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
   // fraction of a compacting layer) must not force long blocks, hence few, on the others.
   const std::size_t longest = std::max<std::size_t>(1, n / 2);
   for (std::size_t f = 0; f < field_count; ++f) {
+    if (!fields[f]) continue;
     const double tau = out.correlation_time[f];
     const std::size_t own =
         block_length > 0 ? block_length : static_cast<std::size_t>(std::ceil(2 * (std::isfinite(tau) ? tau : 1.0)));
@@ -87,14 +91,16 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
   const double weight = 1.0 / static_cast<double>(n);
   FieldSums all(bins);
   for (const FieldSums& s : sums) all.add(s, weight);
-  const Fields reference = derive_fields(all, true);
+  const Fields reference = derive_fields(all, true, fields);
   for (std::size_t f = 0; f < field_count; ++f)
-    out.standard_error[f].assign(bins, std::numeric_limits<double>::quiet_NaN());
+    if (fields[f]) out.standard_error[f].assign(bins, std::numeric_limits<double>::quiet_NaN());
 
   // One moving-block bootstrap per block length in use: ⌈n/b⌉ blocks per replicate,
   // the last one cut to n snapshots; the same seed for each, so results do not depend
   // on which fields share a length.
-  std::vector<std::size_t> lengths(out.block_length.begin(), out.block_length.end());
+  std::vector<std::size_t> lengths;
+  for (std::size_t f = 0; f < field_count; ++f)
+    if (fields[f]) lengths.push_back(out.block_length[f]);
   std::sort(lengths.begin(), lengths.end());
   lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
   FieldSums replicate(bins);
@@ -110,12 +116,12 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
         const std::size_t first = start(random);
         for (std::size_t k = first; k < first + length && taken < n; ++k, ++taken) replicate.add(sums[k], weight);
       }
-      const Fields fields = derive_fields(replicate, true);
+      const Fields values = derive_fields(replicate, true, fields);
       for (std::size_t f = 0; f < field_count; ++f) {
-        if (out.block_length[f] != length) continue;
+        if (!fields[f] || out.block_length[f] != length) continue;
         for (std::size_t b = 0; b < bins; ++b)
-          if (std::isfinite(fields[f][b])) {
-            const double d = fields[f][b] - (std::isfinite(reference[f][b]) ? reference[f][b] : 0.0);
+          if (std::isfinite(values[f][b])) {
+            const double d = values[f][b] - (std::isfinite(reference[f][b]) ? reference[f][b] : 0.0);
             sum[f][b] += d;
             square[f][b] += d * d;
             ++count[f][b];
@@ -123,7 +129,7 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
       }
     }
     for (std::size_t f = 0; f < field_count; ++f) {
-      if (out.block_length[f] != length) continue;
+      if (!fields[f] || out.block_length[f] != length) continue;
       for (std::size_t b = 0; b < bins; ++b) {
         if (count[f][b] < 2) continue;
         const double m = static_cast<double>(count[f][b]), mean = sum[f][b] / m;

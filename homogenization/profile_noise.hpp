@@ -19,6 +19,7 @@ namespace gouge::homogenization {
 
 struct ProfileNoise {
   Fields standard_error;  // per field and bin: the standard deviation of the replicates (NaN where undefined)
+  FieldSet fields;        // those with an error
   // Per field: the integrated autocorrelation time τ = 1 + 2 Σ_t ρ(t) of its bins' series,
   // in snapshots (median over the bins where it is defined; NaN where none is).
   std::array<double, field_count> correlation_time{};
@@ -43,7 +44,9 @@ double integrated_correlation_time(const std::vector<double>& series);
 // `snapshot_sums[k]`: the profile sums of the window's k-th snapshot (time order). With
 // `block_length` 0 each field's block is ⌈2 τ⌉ of its own correlation time τ (1 where τ
 // is undefined), within [1, N/2]; otherwise that block for all. At least 2 snapshots.
+// Only the fields in `fields` get an error (the others: empty, τ NaN, block 0); a
+// field's error does not depend on which others are computed with it.
 ProfileNoise profile_noise(const std::vector<FieldSums>& snapshot_sums, std::size_t replicates, std::uint64_t seed = 1,
-                           std::size_t block_length = 0);
+                           std::size_t block_length = 0, const FieldSet& fields = all_fields());
 
 }  // namespace gouge::homogenization

@@ -9,7 +9,7 @@
 
 namespace gouge::homogenization {
 
-RunInput read_run_input(const std::filesystem::path& run_file) {
+RunInput read_run_input(const std::filesystem::path& run_file, bool contacts) {
   RunInput r;
   r.path = run_file;
   {
@@ -31,7 +31,8 @@ RunInput read_run_input(const std::filesystem::path& run_file) {
   }
   if (!(r.cell_length > 0)) throw io::InputError(run_file.string() + ": /timeseries@cell_length must be positive");
   if (!(r.density > 0)) throw io::InputError(run_file.string() + ": /timeseries@density must be positive");
-  r.snapshots = io::read_snapshots(run_file, INT64_MAX);
+  r.contacts_read = contacts;
+  r.snapshots = io::read_snapshots(run_file, INT64_MAX, contacts ? io::SnapshotParts::all : io::SnapshotParts::disks);
   if (r.snapshots.empty())
     throw io::InputError(run_file.string() +
                          " has no snapshots (/snapshots is missing or empty): run gouge dem "

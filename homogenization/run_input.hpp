@@ -18,10 +18,13 @@ struct RunInput {
   bool density_recorded = false;            // false: a file older than that attribute; the DEM default 1 assumed
   double critical_state_start_strain = -1;  // < 0: the run has no critical state
   double pressure = 0, shear_velocity = 0;
+  bool contacts_read = true;  // false: the snapshots' contact arrays were left empty
 };
 
 // Throws io::InputError for a file that is not a DEM run file or holds no snapshots,
-// naming the file and what is missing.
-RunInput read_run_input(const std::filesystem::path& run_file);
+// naming the file and what is missing. Without `contacts`, only the disks of each
+// snapshot are read (for fields that need no contact, coarse_grain.hpp needs_contacts):
+// the contacts are most of a snapshot's bytes.
+RunInput read_run_input(const std::filesystem::path& run_file, bool contacts = true);
 
 }  // namespace gouge::homogenization

@@ -38,9 +38,13 @@ def main():
         kernel = kernel.decode() if isinstance(kernel, bytes) else kernel
         width = float(f.attrs["width"])
         snapshots = len(f["window/source_index"])
-        fields = {n: get(n) for n in ("velocity_x", "spin", "continuum_rotation", "cosserat_rotation",
-                                       "cosserat_rotation_homothetic", "cosserat_rotation_antithetic",
-                                       "stress_yx", "stress_yy", "solid_fraction", "density")}
+        names = ("velocity_x", "spin", "continuum_rotation", "cosserat_rotation", "cosserat_rotation_homothetic",
+                 "cosserat_rotation_antithetic", "stress_yx", "stress_yy", "solid_fraction", "density")
+        missing = [n for n in names if n not in p]
+        if missing:
+            sys.exit(f"{args.fields} lacks {', '.join(missing)} (made with gouge cg --fields); rerun gouge cg "
+                     f"with --fields {','.join(names)} or without --fields")
+        fields = {n: get(n) for n in names}
         errors = {n: f["profile_error"][n][:] for n in fields} if "profile_error" in f else {}
 
     # Only where there is material (the layer between the plates' disks, padded).

@@ -166,7 +166,7 @@ void write_snapshot(const Hdf5Object& g, const dem::Snapshot& s) {
 
 namespace {
 
-dem::Snapshot read_snapshot(const Hdf5Object& g) {
+dem::Snapshot read_snapshot(const Hdf5Object& g, SnapshotParts parts) {
   dem::Snapshot s;
   s.step = g.attribute_int("step");
   s.time = g.attribute_double("time");
@@ -177,8 +177,9 @@ dem::Snapshot read_snapshot(const Hdf5Object& g) {
   s.radius = p.read<double>("radius");
   split(p.read<double>("velocity"), s.vx, s.vy);
   s.spin = p.read<double>("spin");
-  split(p.read<double>("displacement"), s.displacement_x, s.displacement_y);
   s.kind = p.read<std::uint8_t>("kind");
+  if (parts == SnapshotParts::disks) return s;
+  split(p.read<double>("displacement"), s.displacement_x, s.displacement_y);
   const Hdf5Object c = g.open_group("contacts");
   split(c.read<std::uint32_t>("pair"), s.contact_i, s.contact_j);
   s.normal_force = c.read<double>("normal_force");
@@ -280,13 +281,14 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
   });
 }
 
-std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step) {
+std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,
+                                          SnapshotParts parts) {
   const Hdf5Object file = open_file_read(run_file);
   std::vector<dem::Snapshot> out;
   if (!file.exists("snapshots")) return out;
   const Hdf5Object snaps = file.open_group("snapshots");
   for (const std::string& name : snaps.children()) {
-    dem::Snapshot s = read_snapshot(snaps.open_group(name));
+    dem::Snapshot s = read_snapshot(snaps.open_group(name), parts);
     if (s.step <= up_to_step) out.push_back(std::move(s));
   }
   return out;

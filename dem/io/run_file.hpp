@@ -33,7 +33,11 @@ void write_snapshot(const Hdf5Object& group, const dem::Snapshot& s);
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
                     const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots);
 
-std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step);
+// What read_snapshots reads of each snapshot: everything, or the disks' positions,
+// radii, velocities, spins and kinds alone (no displacements, no contacts).
+enum class SnapshotParts { all, disks };
+std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,
+                                          SnapshotParts parts = SnapshotParts::all);
 dem::TimeSeries read_time_series(const std::filesystem::path& run_file);
 
 // The full state of a run, enough to continue it bit for bit.

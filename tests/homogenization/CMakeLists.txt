@@ -2,7 +2,7 @@
 # first use in this build folder (cg_helpers.cpp) and remade when the tests relink.
 set(cg_helpers ${CMAKE_CURRENT_SOURCE_DIR}/cg_helpers.cpp)
 gouge_add_test(NAME cg_fast_tests LABELS fast
-  SOURCES fast_kernels.cpp fast_synthetic.cpp fast_bad_input.cpp fast_docs.cpp fast_fields_file.cpp fast_profile_noise.cpp ${cg_helpers} LIBS gouge_homogenization gouge_cli_cg)
+  SOURCES fast_kernels.cpp fast_synthetic.cpp fast_bad_input.cpp fast_docs.cpp fast_fields_file.cpp fast_profile_noise.cpp fast_field_selection.cpp ${cg_helpers} LIBS gouge_homogenization gouge_cli_cg)
 gouge_add_test(NAME cg_physics_tests LABELS physics
   SOURCES physics_packing.cpp ${cg_helpers} LIBS gouge_homogenization gouge_cli_cg)
 gouge_add_test(NAME cg_regression_tests LABELS regression

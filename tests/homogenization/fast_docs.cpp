@@ -1,4 +1,5 @@
-// The field table of docs/homogenization.md is the one generated from field_table.
+// The field table and the field-group table of docs/homogenization.md are the ones generated
+// from field_table and field_groups.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -25,6 +26,24 @@ TEST(CgDocs, FieldTableIsCurrent) {
   EXPECT_EQ(doc.substr(table_start, end - table_start), homogenization::field_table_markdown())
       << "regenerate the table between the markers of docs/homogenization.md from field_table "
          "(homogenization::field_table_markdown(), e.g. print it from a test)";
+}
+
+TEST(CgDocs, FieldGroupTableIsCurrent) {
+  const char* source = std::getenv("GOUGE_SOURCE_DIR");
+  ASSERT_NE(source, nullptr) << "CTest sets GOUGE_SOURCE_DIR";
+  std::ifstream in(std::string(source) + "/docs/homogenization.md");
+  ASSERT_TRUE(in) << "cannot read docs/homogenization.md";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::string begin_marker = "<!-- field groups:", end_marker = "<!-- end of field groups -->";
+  const auto begin = doc.find(begin_marker), end = doc.find(end_marker);
+  ASSERT_NE(begin, std::string::npos) << "the field groups' opening marker is missing";
+  ASSERT_NE(end, std::string::npos) << "the field groups' closing marker is missing";
+  const auto table_start = doc.find('\n', begin) + 1;
+  EXPECT_EQ(doc.substr(table_start, end - table_start), homogenization::field_groups_markdown())
+      << "regenerate the table between the markers of docs/homogenization.md from field_groups "
+         "(homogenization::field_groups_markdown())";
 }
 
 TEST(CgFields, NamesAreTheEnumeratorsInOrder) {

@@ -8,7 +8,9 @@
 
 #include "cg_helpers.hpp"
 #include "io/hdf5_file.hpp"
+#include "homogenization/coarse_grain.hpp"
 #include "homogenization/fields.hpp"
+#include "homogenization/fields_hdf5.hpp"
 
 namespace gouge::testing {
 namespace {
@@ -86,10 +88,67 @@ TEST(CgCommand, WritesFieldsProfilesAndVtk) {
 #endif
 }
 
+// --fields end to end: the file, the CSV and the .vti hold the selection only, and
+// its values are those of the run with every field, bit for bit; with contacts read
+// (stress) and without (kinematics and spin: the run file's disks only).
+TEST(CgCommand, FieldsWritesOnlyTheSelectionWithTheFullRunsValues) {
+  const auto all_dir = fresh_directory("command_all");
+  const std::vector<std::string> common = {shared_run().file.string(), "--grid", "80x40", "--bootstrap", "50"};
+  std::vector<std::string> all = common;
+  all.insert(all.end(), {"--output", all_dir.string()});
+  const CommandResult a = run_cg(all);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const homogenization::FieldsFile fa = homogenization::read_fields_file(all_dir / "fields.h5", true);
+  EXPECT_EQ(fa.fields, homogenization::all_fields());
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y, const std::string& where) {
+    ASSERT_EQ(x.size(), y.size()) << where;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << where << " " << k;
+  };
+  for (const std::string list : {"velocity_x,strain_rate_xy,stress", "kinematics,spin"}) {
+    SCOPED_TRACE(list);
+    EXPECT_EQ(homogenization::needs_contacts(homogenization::parse_field_list(list)), list.find("stress") != list.npos);
+    const auto part_dir = fresh_directory("command_part");
+    std::vector<std::string> part = common;
+    part.insert(part.end(), {"--fields", list, "--output", part_dir.string()});
+    const CommandResult p = run_cg(part);
+    ASSERT_EQ(p.code, 0) << p.err;
+    const homogenization::FieldsFile fp = homogenization::read_fields_file(part_dir / "fields.h5", true);
+    const homogenization::FieldSet selected = homogenization::parse_field_list(list);
+    EXPECT_EQ(fp.fields, selected);
+    ASSERT_TRUE(fp.has_profile_noise);
+    ASSERT_EQ(fp.grid_snapshots.size(), fa.grid_snapshots.size());
+    for (std::size_t f = 0; f < homogenization::field_count; ++f) {
+      const std::string name(field_table[f].name);
+      if (!selected[f]) {
+        EXPECT_TRUE(fp.profile_mean[f].empty()) << name;
+        continue;
+      }
+      same(fa.grid_mean[f], fp.grid_mean[f], "mean " + name);
+      same(fa.profile_mean[f], fp.profile_mean[f], "profile " + name);
+      same(fa.profile_noise.standard_error[f], fp.profile_noise.standard_error[f], "profile_error " + name);
+      same(fa.grid_snapshots.back()[f], fp.grid_snapshots.back()[f], "last snapshot " + name);
+    }
+
+    std::ifstream csv(part_dir / "profiles.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "y," + homogenization::field_list(selected));
+#ifdef GOUGE_WITH_VTK
+    std::ifstream vti(part_dir / "fields_mean.vti");
+    std::stringstream text;
+    text << vti.rdbuf();
+    EXPECT_NE(text.str().find("Name=\"velocity_x\""), std::string::npos);
+    EXPECT_EQ(text.str().find("Name=\"cosserat_rotation\""), std::string::npos);
+#endif
+  }
+}
+
 TEST(CgCommand, PrintParametersAndHelp) {
   CommandResult r = run_cg({"--print-parameters"});
   EXPECT_EQ(r.code, 0);
-  for (const char* o : {"--kernel", "--width", "--cutoff", "--grid", "--profile-bins", "--window", "--strain-window"})
+  for (const char* o :
+       {"--kernel", "--width", "--cutoff", "--grid", "--profile-bins", "--window", "--strain-window", "--fields"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
   r = run_cg({"--help"});
   EXPECT_EQ(r.code, 0);
