@@ -10,7 +10,9 @@
 namespace gouge::testing {
 namespace {
 
-TEST(CgDocs, FieldTableIsCurrent) {
+// The text of docs/homogenization.md between `begin_marker`'s line and `end_marker`.
+void expect_table_between_markers(const std::string& begin_marker, const std::string& end_marker,
+                                  const std::string& generated, const std::string& how) {
   const char* source = std::getenv("GOUGE_SOURCE_DIR");
   ASSERT_NE(source, nullptr) << "CTest sets GOUGE_SOURCE_DIR";
   std::ifstream in(std::string(source) + "/docs/homogenization.md");
@@ -18,32 +20,24 @@ TEST(CgDocs, FieldTableIsCurrent) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string doc = text.str();
-  const std::string begin_marker = "<!-- field table:", end_marker = "<!-- end of field table -->";
   const auto begin = doc.find(begin_marker), end = doc.find(end_marker);
-  ASSERT_NE(begin, std::string::npos) << "the field table's opening marker is missing";
-  ASSERT_NE(end, std::string::npos) << "the field table's closing marker is missing";
+  ASSERT_NE(begin, std::string::npos) << "the opening marker '" << begin_marker << "' is missing";
+  ASSERT_NE(end, std::string::npos) << "the closing marker '" << end_marker << "' is missing";
   const auto table_start = doc.find('\n', begin) + 1;
-  EXPECT_EQ(doc.substr(table_start, end - table_start), homogenization::field_table_markdown())
-      << "regenerate the table between the markers of docs/homogenization.md from field_table "
-         "(homogenization::field_table_markdown(), e.g. print it from a test)";
+  EXPECT_EQ(doc.substr(table_start, end - table_start), generated)
+      << "regenerate the table between the markers of docs/homogenization.md " << how;
+}
+
+TEST(CgDocs, FieldTableIsCurrent) {
+  expect_table_between_markers("<!-- field table:", "<!-- end of field table -->",
+                               homogenization::field_table_markdown(),
+                               "from field_table (homogenization::field_table_markdown(), e.g. print it from a test)");
 }
 
 TEST(CgDocs, FieldGroupTableIsCurrent) {
-  const char* source = std::getenv("GOUGE_SOURCE_DIR");
-  ASSERT_NE(source, nullptr) << "CTest sets GOUGE_SOURCE_DIR";
-  std::ifstream in(std::string(source) + "/docs/homogenization.md");
-  ASSERT_TRUE(in) << "cannot read docs/homogenization.md";
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string doc = text.str();
-  const std::string begin_marker = "<!-- field groups:", end_marker = "<!-- end of field groups -->";
-  const auto begin = doc.find(begin_marker), end = doc.find(end_marker);
-  ASSERT_NE(begin, std::string::npos) << "the field groups' opening marker is missing";
-  ASSERT_NE(end, std::string::npos) << "the field groups' closing marker is missing";
-  const auto table_start = doc.find('\n', begin) + 1;
-  EXPECT_EQ(doc.substr(table_start, end - table_start), homogenization::field_groups_markdown())
-      << "regenerate the table between the markers of docs/homogenization.md from field_groups "
-         "(homogenization::field_groups_markdown())";
+  expect_table_between_markers("<!-- field groups:", "<!-- end of field groups -->",
+                               homogenization::field_groups_markdown(),
+                               "from field_groups (homogenization::field_groups_markdown())");
 }
 
 TEST(CgFields, NamesAreTheEnumeratorsInOrder) {
