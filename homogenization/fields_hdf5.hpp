@@ -16,9 +16,9 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
 // Everything fields.h5 holds, in the shapes of CoarseGrainResult: 2D fields are
 // ny × nx, row-major, as `grid`; profiles have `profile.n` bins.
 struct FieldsFile {
-  std::string source, options;  // the run file and the command line that made it
-  FieldSet fields;              // those in the file (root attribute fields; all if absent); the others are empty
-  std::string kernel;           // "gaussian", "lucy", "heaviside"
+  std::string source, options;     // the run file and the command line that made it
+  FieldSet fields = all_fields();  // those in the file (root attribute fields; all if absent); the others are empty
+  std::string kernel;              // "gaussian", "lucy", "heaviside"
   double width = 0, gaussian_cutoff = 0, support_2d = 0, support_1d = 0;
   double density = 0, mean_radius = 0;
   Grid2D grid;
