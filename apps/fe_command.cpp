@@ -68,6 +68,8 @@ void read_parameters(dealii::ParameterHandler& prm, ShearLayerParameters& params
 int run(const ShearLayerParameters& params, const std::string& used, bool root) {
   for (const auto& w : params.warnings())
     if (root) std::cerr << "gouge fe: warning: " << w << "\n";
+  for (const auto& r : params.reductions())
+    if (root) std::cout << "gouge fe: reduced: " << r << "\n";
   if (root) {
     std::filesystem::create_directories(params.output_directory);
     std::ofstream(params.output_directory + "/used_parameters.prm") << used;

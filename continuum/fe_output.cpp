@@ -10,9 +10,27 @@
 #include <cmath>
 #include <iterator>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 namespace gouge::continuum {
 using namespace dealii;
+
+namespace {
+// Behind the XML declaration of the PVD record: says that the mesh
+// written is the reduced one of an x-uniform scene (the fields cover the
+// whole layer 0 <= x <= L, uniform in x, on fewer cells than 'Cells x').
+std::string note_reduced_mesh(const std::string& pvd, const ShearLayerParameters& prm) {
+  if (prm.solved_cells_x() == prm.cells_x) return pvd;
+  std::ostringstream note;
+  note << "<!-- gouge fe: the scene is uniform along x; these fields were solved on " << prm.solved_cells_x()
+       << " cells along x instead of 'Geometry/Cells x' = " << prm.cells_x
+       << " (same fields to the Newton tolerance; 'Geometry/Reduce uniform x = false' writes the full mesh) -->\n";
+  const std::size_t after_declaration = pvd.find("?>");
+  const std::size_t at = after_declaration == std::string::npos ? 0 : pvd.find('\n', after_declaration) + 1;
+  return pvd.substr(0, at) + note.str() + pvd.substr(at);
+}
+}  // namespace
 
 Profiles ShearLayer::Implementation::compute_profiles() const {
   TimerOutput::Scope phase(timer, "profiles");
@@ -59,7 +77,7 @@ Profiles ShearLayer::Implementation::compute_profiles() const {
                           s[xy],
                           s[zz],
                           s[my] * prm.elasticity.internal_length,  // m_y
-                          states[qp].equivalent_plastic_strain};
+                          state_at(qp).equivalent_plastic_strain};
       static_assert(sizeof(v) / sizeof(v[0]) == n_f, "one value per entry of at_points");
       const double w = fe_values.JxW(q);
       weights[level] += w;
@@ -114,7 +132,7 @@ void ShearLayer::Implementation::write_vtu(const unsigned int step, const double
                           s[zz],
                           s[mx] * l,
                           s[my] * l,
-                          states[c * n_q + q].equivalent_plastic_strain,
+                          state_at(c * n_q + q).equivalent_plastic_strain,
                           values[q][dim] - Omega};
       for (unsigned int f = 0; f < 9; ++f) cell_data[f][c] += v[f] / n_q;
     }
@@ -130,8 +148,9 @@ void ShearLayer::Implementation::write_vtu(const unsigned int step, const double
   const std::string record = data_out.write_vtu_with_pvtu_record(prm.output_directory + "/", "solution", step, comm, 4);
   if (rank == 0) {
     pvd_entries.emplace_back(time, record);
-    std::ofstream pvd(prm.output_directory + "/solution.pvd");
-    DataOutBase::write_pvd_record(pvd, pvd_entries);
+    std::ostringstream text;
+    DataOutBase::write_pvd_record(text, pvd_entries);
+    std::ofstream(prm.output_directory + "/solution.pvd") << note_reduced_mesh(text.str(), prm);
   }
 }
 }  // namespace gouge::continuum

@@ -55,7 +55,10 @@ class ShearLayer {
   ShearLayer(const ShearLayerParameters& parameters, MPI_Comm communicator);
   ~ShearLayer();
 
+  // Of the mesh solved, which for an x-uniform scene has
+  // parameters.solved_cells_x() cells along x, not 'Cells x'.
   std::uint64_t n_dofs() const;
+  std::uint64_t n_active_cells() const;
   unsigned int n_ranks() const;
 
   // Pressure step then the shear load steps with cutting (docs/continuum.md,
@@ -84,7 +87,7 @@ class ShearLayer {
   const std::vector<Profiles>& profile_history() const;
   // Wall time per phase since construction: "setup" (mesh, DoFs, sparsity),
   // "assembly: residual", "assembly: Jacobian", "linear solve", "state update"
-  // (constitutive update of a converged step), "profiles", "output: VTU",
+  // (taking over the quadrature-point states of a converged step), "profiles", "output: VTU",
   // "output: HDF5". Only phases that ran are listed.
   std::vector<PhaseTime> phase_times() const;
 

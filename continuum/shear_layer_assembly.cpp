@@ -16,8 +16,8 @@
 namespace gouge::continuum {
 using namespace dealii;
 
-void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Matrix* matrix, const bool commit,
-                                          TopForces* forces, const Response response) {
+void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Matrix* matrix, const bool keep_trial,
+                                          const Response response) {
   const unsigned int n_q = quadrature.size(), dofs_per_cell = fe.n_dofs_per_cell();
   const double l = material.elasticity().internal_length;
 
@@ -32,6 +32,8 @@ void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Mat
   std::vector<GeneralisedVector> B(dofs_per_cell);
   std::vector<GeneralisedVector> CB(dofs_per_cell);
 
+  // The plate reaction is needed only of the state that may be committed.
+  TopForces* forces = keep_trial ? &trial_forces : nullptr;
   if (residual) *residual = 0.0;
   if (matrix) *matrix = 0.0;
   TopForces local_forces;
@@ -58,10 +60,10 @@ void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Mat
       // A non-finite iterate can still give a finite stress (the return map
       // sends NaN to the apex, stress 0): the strain is checked as well.
       for (double e : E) finite = finite && std::isfinite(e);
-      const ReturnMappingResult r = material.evaluate(E, states[qp], strength[qp], response);
-      if (commit) {
-        states[qp] = r.state;
-        stresses[qp] = r.stress;
+      const ReturnMappingResult r = material.evaluate(E, state_at(qp), strength[qp], response);
+      if (keep_trial) {
+        if (!trial_states.empty()) trial_states[qp] = r.state;
+        trial_stresses[qp] = r.stress;
       }
       for (double s : r.stress) finite = finite && std::isfinite(s);
 
@@ -129,19 +131,36 @@ void ShearLayer::Implementation::assemble(const Vector& u, Vector* residual, Mat
     throw std::runtime_error("non-finite strain or stress at a quadrature point");
 }
 
-void ShearLayer::Implementation::residual_at(const Vector& owned_u, Vector& residual, const Response response) {
+void ShearLayer::Implementation::residual_at(const Vector& owned_u, Vector& residual, const Response response,
+                                             const bool keep_trial) {
   TimerOutput::Scope phase(timer, "assembly: residual");
   Vector tmp(owned_u);
   step_constraints.distribute(tmp);
   ghosted = tmp;
-  assemble(ghosted, &residual, nullptr, false, nullptr, response);
+  assemble(ghosted, &residual, nullptr, keep_trial, response);
 }
 
 void ShearLayer::Implementation::jacobian_at(const Vector& owned_u, const Response response) {
+  // Bit-identical to a new assembly: the same cell matrices summed in the same order.
+  if (constant_jacobian_assembled) return;
   TimerOutput::Scope phase(timer, "assembly: Jacobian");
   Vector tmp(owned_u);
   step_constraints.distribute(tmp);
   ghosted = tmp;
-  assemble(ghosted, nullptr, &jacobian, false, nullptr, response);
+  assemble(ghosted, nullptr, &jacobian, false, response);
+  constant_jacobian_assembled = !material.is_plastic();
+}
+
+const PlasticState& ShearLayer::Implementation::state_at(const unsigned int qp) const {
+  static const PlasticState no_plastic_strain{};
+  return states.empty() ? no_plastic_strain : states[qp];
+}
+
+void ShearLayer::Implementation::accept_trial() {
+  // Every locally owned point was written by the trial evaluation, so the
+  // swapped-out buffers need no reset.
+  states.swap(trial_states);
+  stresses.swap(trial_stresses);
+  last_forces = trial_forces;
 }
 }  // namespace gouge::continuum

@@ -13,9 +13,12 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/petsc_vector.h>
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,15 +40,19 @@ struct ShearLayer::Implementation {
   void make_constraints(double top_displacement, dealii::AffineConstraints<double>& c) const;
 
   // assembly (shear_layer_assembly.cpp). `u` is ghosted. Any output pointer may
-  // be null. With commit, the quadrature-point states are updated. `response`
-  // is the material response asked of `material` at every point.
+  // be null. With keep_trial, the stresses, states and plate forces of this
+  // evaluation are kept as the trial state (trial_*). `response` is the
+  // material response asked of `material` at every point.
   struct TopForces {
     double x = 0.0, y = 0.0;
   };
-  void assemble(const Vector& u, Vector* residual, Matrix* jacobian, bool commit, TopForces* forces, Response response);
+  void assemble(const Vector& u, Vector* residual, Matrix* jacobian, bool keep_trial, Response response);
   // Residual at an owned vector: constraints of the current step are
   // distributed on a copy first (periodic slaves follow masters, Dirichlet values).
-  void residual_at(const Vector& owned_u, Vector& residual, Response response);
+  // With keep_trial, as in assemble(): the evaluation that decides that a
+  // load step has converged is then also its state update (accept_trial()),
+  // instead of a further assembly at the same iterate.
+  void residual_at(const Vector& owned_u, Vector& residual, Response response, bool keep_trial = false);
   void jacobian_at(const Vector& owned_u, Response response);
   void solve_linear(const Vector& rhs, Vector& dst, double tolerance);
 
@@ -92,10 +99,25 @@ struct ShearLayer::Implementation {
   Vector predictor(double top_displacement) const;
 
   // Quadrature-point data of the last converged state, index
-  // active_cell_index * n_q + q (valid for locally owned cells).
+  // active_cell_index * n_q + q (valid for locally owned cells). An elastic
+  // material has no plastic state: `states` is then empty and every point
+  // is at zero plastic strain (state_at()).
   std::vector<PlasticState> states;
   std::vector<GeneralisedVector> stresses;
   std::vector<double> strength;
+  const PlasticState& state_at(unsigned int qp) const;
+  // The same of the last evaluation made with keep_trial, and its plate forces.
+  std::vector<PlasticState> trial_states;
+  std::vector<GeneralisedVector> trial_stresses;
+  TopForces trial_forces;
+  // Commits the trial state as the converged one.
+  void accept_trial();
+  // The tangent of an elastic material does not depend on u: assembled once,
+  // and factorised once by a MUMPS solver kept for the run (PETSc does not
+  // factorise an unchanged matrix again).
+  bool constant_jacobian_assembled = false;
+  dealii::SolverControl direct_control{1, 0.0};
+  std::unique_ptr<dealii::PETScWrappers::SparseDirectMUMPS> constant_jacobian_solver;
 
   double pressure_load_norm = 0.0;  // ||F_p0||_inf, scale of the residual tolerance
   double current_top_displacement = 0.0;

@@ -11,6 +11,10 @@ using dealii::ParameterHandler;
 namespace Patterns = dealii::Patterns;
 
 namespace {
+// CPU time (user + sys) of examples/shear_layer_fe.prm with 'Output/VTU
+// interval = 0' (docs/accuracy-fe-cg.md, "What a scene pays for").
+constexpr const char* x_reduction_measured_saving = "5 s of CPU instead of 335 s";
+
 // An angle entered in degrees and used as its sine (mu0 = sin phi,
 // beta = sin psi: docs/continuum.md, Eqs. (P3)-(P4)). The default is given as
 // text because asin of the stored sine does not give back "30".
@@ -49,6 +53,12 @@ void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
                     "Coarse cells along x (at least 2: periodic faces of one cell are not supported).",
                     Patterns::Integer(1, 100000));
   prm.add_parameter("Cells y", cells_y, "Coarse cells along y.", Patterns::Integer(1, 100000));
+  prm.add_parameter(
+      "Reduce uniform x", reduce_uniform_x,
+      "true: a scene uniform along x (every scene of this model: periodic x, imperfection of y "
+      "alone) is solved on 2 cells along x instead of 'Cells x', with the same profiles, forces and "
+      "band width to the Newton tolerance (docs/continuum.md, section 5); false: the full 'Cells x' mesh.",
+      Patterns::Bool());
   prm.add_parameter("Global refinements", refinements, "Uniform refinements of the coarse mesh.",
                     Patterns::Integer(0, 12));
   prm.leave_subsection();
@@ -266,6 +276,38 @@ std::vector<std::string> ShearLayerParameters::warnings() const {
     w.push_back(os.str());
   }
   return w;
+}
+
+bool ShearLayerParameters::uniform_along_x() const {
+  // Everything this model accepts: periodic x, flat plates under a uniform
+  // p0 and displacement, a homogeneous material, an imperfection of y alone
+  // (imperfection_strength). An x-dependent feature adds its test here.
+  return true;
+}
+
+unsigned int ShearLayerParameters::solved_cells_x() const {
+  constexpr unsigned int fewest_periodic_cells = 2;
+  return reduce_uniform_x && uniform_along_x() && cells_x > fewest_periodic_cells ? fewest_periodic_cells : cells_x;
+}
+
+std::uint64_t ShearLayerParameters::n_dofs(const unsigned int coarse_cells_x) const {
+  const std::uint64_t refined = std::uint64_t{1} << refinements;
+  auto nodes = [&](unsigned int cells, unsigned int degree) { return cells * refined * degree + 1; };
+  return 2 * nodes(coarse_cells_x, displacement_degree) * nodes(cells_y, displacement_degree) +
+         nodes(coarse_cells_x, rotation_degree) * nodes(cells_y, rotation_degree);
+}
+
+std::vector<std::string> ShearLayerParameters::reductions() const {
+  std::vector<std::string> r;
+  if (solved_cells_x() != cells_x) {
+    std::ostringstream os;
+    os << "the scene is uniform along x (periodic, imperfection a function of y alone): solving on " << solved_cells_x()
+       << " instead of " << cells_x << " cells along x (" << n_dofs(solved_cells_x()) << " instead of "
+       << n_dofs(cells_x) << " DoFs), same results to the Newton tolerance; measured on examples/shear_layer_fe.prm: "
+       << x_reduction_measured_saving << "; 'Geometry/Reduce uniform x = false' solves the full mesh";
+    r.push_back(os.str());
+  }
+  return r;
 }
 
 double ShearLayerParameters::imperfection_strength(const double y) const {

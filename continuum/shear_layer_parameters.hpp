@@ -11,6 +11,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct ShearLayerParameters {
   // Geometry and mesh
   double length = 80.0, height = 80.0;
   unsigned int cells_x = 16, cells_y = 16, refinements = 0;
+  // Solve an x-uniform scene on 2 cells along x (solved_cells_x()).
+  bool reduce_uniform_x = true;
   unsigned int displacement_degree = 2, rotation_degree = 2;
 
   // Material. The member initialisers are the defaults of the parameter file
@@ -75,6 +78,22 @@ struct ShearLayerParameters {
   std::vector<std::string> warnings() const;
 
   double cell_height() const;
+  // True when nothing in the scene depends on x: x is periodic, the plates
+  // and the loading are uniform along them and the imperfection is a
+  // function of y alone, so the solution does not depend on x either. A
+  // feature that varies along x must make this return false.
+  bool uniform_along_x() const;
+  // Coarse cells along x of the mesh actually solved: 2 (the fewest that
+  // periodic faces allow) for an x-uniform scene with 'Reduce uniform x',
+  // else 'Cells x'. Measured: the same results to the Newton tolerance
+  // (docs/accuracy-fe-cg.md, "What a scene pays for").
+  unsigned int solved_cells_x() const;
+  // DoFs of the mesh with `coarse_cells_x` coarse cells along x (periodic
+  // slaves counted, as DoFHandler::n_dofs() does).
+  std::uint64_t n_dofs(unsigned int coarse_cells_x) const;
+  // What the model leaves out for this scene and why (printed at start), one
+  // line each; empty when the full problem is solved.
+  std::vector<std::string> reductions() const;
   double imperfection_strength(double y) const;
   // The material of the layer: elastic, or elastoplastic when 'Plasticity/Enabled'.
   ConstitutiveLaw material() const;

@@ -37,7 +37,8 @@ ShearLayer::Implementation::Implementation(const ShearLayerParameters& parameter
 }
 
 void ShearLayer::Implementation::make_mesh() {
-  GridGenerator::subdivided_hyper_rectangle(triangulation, {prm.cells_x, prm.cells_y}, Point<dim>(0.0, 0.0),
+  // An x-uniform scene is solved on its reduced mesh (solved_cells_x()).
+  GridGenerator::subdivided_hyper_rectangle(triangulation, {prm.solved_cells_x(), prm.cells_y}, Point<dim>(0.0, 0.0),
                                             Point<dim>(prm.length, prm.height),
                                             /*colorize=*/true);
   // Periodicity is registered on the coarse mesh, before refinement, so that
@@ -94,8 +95,11 @@ void ShearLayer::Implementation::setup_dofs() {
   ghosted.reinit(owned, relevant, comm);
 
   const unsigned int n_q = quadrature.size();
-  states.assign(triangulation.n_active_cells() * n_q, PlasticState{});
-  stresses.assign(triangulation.n_active_cells() * n_q, GeneralisedVector{});
+  const std::size_t n_points = triangulation.n_active_cells() * n_q;
+  states.assign(material.is_plastic() ? n_points : 0, PlasticState{});
+  trial_states = states;
+  stresses.assign(n_points, GeneralisedVector{});
+  trial_stresses = stresses;
   strength.assign(triangulation.n_active_cells() * n_q, 1.0);
   const auto& points = quadrature.get_points();
   for (const auto& cell : dof_handler.active_cell_iterators())
@@ -115,6 +119,8 @@ ShearLayer::ShearLayer(const ShearLayerParameters& parameters, MPI_Comm communic
 ShearLayer::~ShearLayer() = default;
 
 std::uint64_t ShearLayer::n_dofs() const { return impl->dof_handler.n_dofs(); }
+
+std::uint64_t ShearLayer::n_active_cells() const { return impl->triangulation.n_global_active_cells(); }
 
 unsigned int ShearLayer::n_ranks() const { return Utilities::MPI::n_mpi_processes(impl->comm); }
 

@@ -24,7 +24,12 @@ void ShearLayer::Implementation::solve_linear(const Vector& rhs, Vector& dst, co
   TimerOutput::Scope phase(timer, "linear solve");
   const bool direct = prm.linear_solver == "direct" ||
                       (prm.linear_solver == "automatic" && dof_handler.n_dofs() <= prm.direct_solver_max_dofs);
-  if (direct) {
+  if (direct && constant_jacobian_assembled) {
+    if (!constant_jacobian_solver)
+      constant_jacobian_solver = std::make_unique<PETScWrappers::SparseDirectMUMPS>(direct_control, comm);
+    constant_jacobian_solver->solve(jacobian, dst, rhs);
+    linear_iterations += 1;
+  } else if (direct) {
     SolverControl control(1, 0.0);
     PETScWrappers::SparseDirectMUMPS solver(control, comm);
     solver.solve(jacobian, dst, rhs);
@@ -71,7 +76,8 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
   Vector F(owned, comm);
   double f0 = 0.0;
   try {
-    residual_at(u, F, response);
+    // Kept: when the guess is accepted as it is (a linear step), this is its state.
+    residual_at(u, F, response, /*keep_trial=*/true);
     f0 = F.linfty_norm();
   } catch (const std::exception& e) {
     f0 = std::numeric_limits<double>::infinity();
@@ -81,9 +87,13 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
   // is round-off and would set an unreachable tolerance (measured: an elastic
   // layer under p0 = 0 cut its steps): the load of the step itself, the
   // residual of the last converged state with the new plate position, is
-  // part of the scale.
+  // part of the scale. It only raises the tolerance: when the guess already meets the tolerance
+  // without it (the extrapolated guess of an elastic step), the step is
+  // accepted either way and the residual is not evaluated.
+  const double tol_without_step_load =
+      std::max(prm.absolute_tolerance, prm.relative_tolerance * std::max(f0, pressure_load_norm));
   double step_load = 0.0;
-  if (has_previous && f0 < std::numeric_limits<double>::infinity()) {
+  if (has_previous && f0 < std::numeric_limits<double>::infinity() && f0 > tol_without_step_load) {
     Vector u_last(solution);
     step_constraints.distribute(u_last);
     Vector F_last(owned, comm);
@@ -174,7 +184,7 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
     // convergence is decided here on the residual itself.
     if (failure_reason.empty()) {
       try {
-        residual_at(u, F, response);
+        residual_at(u, F, response, /*keep_trial=*/true);  // the state update if converged
         failure_residual = F.linfty_norm();
       } catch (const std::exception& e) {
         fail(std::string("the residual could not be evaluated (") + e.what() + ")");
@@ -201,8 +211,10 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
   solution = u;
   ghosted = solution;
   {
+    // The last kept evaluation was at this iterate (with its constraints
+    // distributed, as `solution` is): its state is the converged one.
     TimerOutput::Scope phase(timer, "state update");
-    assemble(ghosted, nullptr, nullptr, /*commit=*/true, &last_forces, response);
+    accept_trial();
   }
   current_top_displacement = top_displacement;
   return true;

@@ -202,7 +202,9 @@ def run_fe(gouge, runs):
         scene = FULL_SCENE if knob == "full_example_x2" else FE_SCENE
         name = case_name(sets) if scene == FE_SCENE else "full_example_" + case_name(sets)
         folder = runs / "fe" / name
-        cmd = [gouge, "fe", scene, "--output", folder]
+        # The study measured every knob on the mesh as given ('Cells x' included), before
+        # gouge fe solved x-uniform layers on 2 cells along x by default.
+        cmd = [gouge, "fe", scene, "--output", folder, "--set", "Geometry/Reduce uniform x=false"]
         for s in sets:
             cmd += ["--set", s]
         cmd = [str(c) for c in cmd]
@@ -220,7 +222,7 @@ def run_fe(gouge, runs):
         row["message"] = log_message(folder, row["rc"])
         row.update(fe_read(folder))
         row["dofs"] = dofs_of(folder)
-        row["command"] = f"gouge fe examples/{scene.name} --output OUT" + "".join(
+        row["command"] = f"gouge fe examples/{scene.name} --output OUT --set 'Geometry/Reduce uniform x=false'" + "".join(
             f" --set '{s}'" for s in sets)
         rows.append(row)
     # relative errors against each knob's reference

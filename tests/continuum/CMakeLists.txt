@@ -37,7 +37,7 @@ if(NOT GOUGE_WITH_CONTINUUM)
   return()
 endif()
 
-gouge_continuum_test(continuum_unit_tests fast fast_parameters.cpp)
+gouge_continuum_test(continuum_unit_tests fast fast_parameters.cpp fast_scene_reduction.cpp)
 target_compile_definitions(continuum_unit_tests PRIVATE GOUGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gouge_continuum_test(continuum_physics_tests physics
   physics_elastic_shear_layer.cpp physics_softening_band.cpp physics_load_step_failure.cpp physics_column.cpp

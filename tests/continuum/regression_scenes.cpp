@@ -73,7 +73,7 @@ TEST(Regression, PhaseTimesCountWhatTheRunDid) {
     EXPECT_GE(phase[name].seconds, 0.0) << name;
   }
   EXPECT_EQ(phase["setup"].calls, 1u);
-  // One committing evaluation per converged solve: the pressure step twice
+  // One state update (taking over the accepting evaluation) per converged solve: the pressure step twice
   // (elastic, then elastoplastic), then each shear step.
   EXPECT_EQ(phase["state update"].calls, layer.history().size() + 1);
   EXPECT_EQ(phase["profiles"].calls, layer.history().size());  // one record per converged step
