@@ -400,7 +400,11 @@ def comparison(rows, quakes, wall, size_rows=()):
         res.append((f"μ_s, non-rotating, μ = {mu:g}: the paper's 1600-disk cell against 400 disks",
                     "1.43 as μ → ∞" if mu == max(mus(size_rows)) else "—",
                     f"{fmt(big[0], big[1])} against {fmt(small[0], small[1])}",
-                    abs(big[0] - 1.43) <= max(2 * big[1], 0.143) if mu == max(mus(size_rows)) else True))
+                    abs(big[0] - 1.43) <= max(2 * big[1], 0.143) if mu == max(mus(size_rows)) else None))
+    c_big = crossings(size_rows, False)
+    if len(c_big) == 1:
+        res.append(("upper end of the window (non-rotating μ_s = μ) on the paper's 1600-disk cell", "1.42",
+                    f"{c_big[0]:.2g}", abs(math.log(c_big[0] / 1.42)) < math.log(1.25)))
     # The paper's window 0.28 < mu < 1.42 is where rotating mu_s < mu < non-rotating
     # mu_s: its ends are the two crossings of mu_s = mu, one per rotation.
     c_rot, c_non = crossings(rows, True), crossings(rows, False)
@@ -501,9 +505,9 @@ def markdown(res, rows, wall):
                                                            f"{r['status'].split(':')[0]})" for r in stopped)
                 if stopped else "") + "). Errors: standard errors over the packings.", ""]
     if wall:
-        lines += [f"Wall time on this machine: the study {wall[0]} s, the field runs {wall[1]} s.", ""]
+        lines += [f"Wall time on this machine: the sweeps of the study {wall[0]} s, the field runs {wall[1]} s.", ""]
     lines += ["| what the paper states | paper | Gouge | agrees |", "|---|---|---|---|"]
-    lines += [f"| {c} | {p} | {g} | {'yes' if ok else '**no**'} |" for c, p, g, ok in res]
+    lines += [f"| {c} | {p} | {g} | {'—' if ok is None else 'yes' if ok else '**no**'} |" for c, p, g, ok in res]
     return "\n".join(lines) + "\n"
 
 
