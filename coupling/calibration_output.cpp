@@ -1,5 +1,6 @@
 #include "coupling/calibration_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -177,6 +178,12 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
                              const CalibrationResult& result) {
   const ForwardSettings f = forward_settings(data, settings);
   const MaterialParameters& m = result.material;
+  // The column's cells may be fewer than the 2D layer needs: gouge fe asks for a nodal
+  // spacing h/p <= l_c/2 with l_c = min(l, 1/k) (its mesh warning), so the scene gets
+  // at least that many cells across the gap.
+  const double lc = std::min(m.internal_length, constitutive_law(m).elasticity().boundary_layer_length());
+  const auto resolving = static_cast<unsigned int>(std::ceil(2.0 * data.initial_gap / lc / settings.degree));
+  const unsigned int cells_y = std::max(settings.cells, resolving);
   std::ostringstream s;
   s << std::setprecision(10);
   s << "# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).\n"
@@ -186,7 +193,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "  set Length            = " << data.cell_length << "\n"
     << "  set Height            = " << data.initial_gap << "\n"
     << "  set Cells x           = 2\n"
-    << "  set Cells y           = " << settings.cells << "\n"
+    << "  set Cells y           = " << cells_y << "\n"
     << "  set Global refinements = 0\n"
     << "end\n"
     << "subsection Finite element\n"

@@ -23,6 +23,11 @@ set_tests_properties(sweep_tiny_mpi PROPERTIES LABELS "regression;mpi")
 if(TARGET gouge_cli_calibrate)
   gouge_add_test(NAME cli_calibrate_test WHOLE LABELS regression
     SOURCES regression_calibrate.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg gouge_cli_calibrate gouge_hdf5)
+  # With the FE model built, the calibrated scene is read as gouge fe reads it.
+  if(TARGET gouge_continuum)
+    target_link_libraries(cli_calibrate_test PRIVATE gouge_continuum)
+    target_compile_definitions(cli_calibrate_test PRIVATE GOUGE_TEST_FE_SCENE=1)
+  endif()
 endif()
 
 # The paper's study in its --quick mode on a reduced cell (scripts/reproduce_paper.sh).

@@ -13,6 +13,11 @@
 #include "apps/cg_command.hpp"
 #include "cli_helpers.hpp"
 #include "io/hdf5_file.hpp"
+#if GOUGE_TEST_FE_SCENE
+#include <deal.II/base/parameter_handler.h>
+
+#include "continuum/shear_layer_parameters.hpp"
+#endif
 
 namespace gouge::testing {
 namespace {
@@ -119,6 +124,14 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   const std::string text((std::istreambuf_iterator<char>(prm)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("set Length            = 40"), std::string::npos) << text;
   EXPECT_NE(text.find("set Friction angle"), std::string::npos) << text;
+#if GOUGE_TEST_FE_SCENE
+  // ... and a mesh that resolves the calibrated length: gouge fe has no mesh warning for it.
+  dealii::ParameterHandler handler;
+  continuum::ShearLayerParameters scene;
+  scene.add_parameters(handler);
+  handler.parse_input((out / "calibrated.prm").string());
+  for (const std::string& w : scene.warnings()) EXPECT_EQ(w.find("mesh too coarse"), std::string::npos) << w;
+#endif
 }
 
 TEST_F(Calibrate, AFitThatDoesNotConvergeStopsWithTheLastIterate) {
