@@ -62,10 +62,25 @@ def time_step_cases():
                     "seed": seed},
                    SMALL + [f"Integration/Time step={dt:.6g}", f"Cell/Seed={seed}", "Material/Friction coefficient=4",
                             "Material/Rotation=false"])
+    yield from time_step_extreme_cases()
+
+
+def time_step_extreme_cases():
+    # Rotating disks at both ends of mu (the paper study's extremes): at t_n/10 the audit
+    # missed its bound there (docs/reproduction.md).
+    for mu in ("0.0001", "8"):
+        for fraction in ("10", "20", "40", "80"):
+            dt = CONTACT_DURATION / float(fraction)
+            for seed in ("1", "2"):
+                yield (f"dt{fraction}_mu{mu}_rott_s{seed}",
+                       {"mu": mu, "rotation": "true", "contact_duration_over_dt": fraction, "dt": f"{dt:.6g}",
+                        "seed": seed},
+                       SMALL + [f"Integration/Time step={dt:.6g}", f"Cell/Seed={seed}",
+                                f"Material/Friction coefficient={mu}"])
 
 
 def cell_size_cases():
-    for disks, seeds in ((400, ("1", "2", "3")), (800, ("1", "2")), (1600, ("1",)), (3200, ("1",))):
+    for disks, seeds in ((400, ("1", "2", "3")), (800, ("1", "2")), (1600, ("1",)), (3200, ("1",)), (6400, ("1",))):
         length = 40 * math.sqrt(disks / 400)
         for seed in seeds:
             yield (f"n{disks}_s{seed}", {"disks": str(disks), "length": f"{length:.6g}", "seed": seed},
