@@ -23,6 +23,7 @@
 #include "command_line.hpp"
 #include "io/hdf5_file.hpp"
 #include "dem/io/scene_prm.hpp"
+#include "io/parameter_override.hpp"
 
 extern char** environ;
 
@@ -85,12 +86,6 @@ struct RunSpec {
   std::vector<std::string> overrides;
 };
 
-std::string deal_ii_message(const std::exception& e) {
-  std::string what = e.what();
-  const auto at = what.find("Additional information:");
-  return at == std::string::npos ? what : trim(what.substr(at + 23));
-}
-
 Axis read_axis(const fs::path& path, int k, const std::string& entry, const std::string& values) {
   const std::string where = path.string() + ": 'Parameter " + std::to_string(k) + "'";
   Axis axis;
@@ -107,7 +102,7 @@ Axis read_axis(const fs::path& path, int k, const std::string& entry, const std:
 }
 
 // `overrides` are the command line's 'Sweep/Entry=value': they replace the file's.
-Sweep read_sweep(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
+Sweep read_sweep(const fs::path& path, const std::vector<io::Override>& overrides) {
   dealii::ParameterHandler prm;
   declare(prm);
   std::ifstream in(path);
@@ -115,17 +110,9 @@ Sweep read_sweep(const fs::path& path, const std::vector<std::pair<std::string, 
   try {
     prm.parse_input(in, path.string());
   } catch (const std::exception& e) {
-    throw io::InputError(deal_ii_message(e));
+    throw io::InputError(io::user_message(e));
   }
-  prm.enter_subsection("Sweep");
-  for (const auto& [entry, value] : overrides) {
-    try {
-      prm.set(entry, value);
-    } catch (const std::exception& e) {
-      throw io::InputError("--set 'Sweep/" + entry + "=" + value + "': " + deal_ii_message(e));
-    }
-  }
-  prm.leave_subsection();
+  io::apply_overrides(prm, overrides);
   Sweep s;
   prm.enter_subsection("Sweep");
   const std::string scene = prm.get("Scene");
@@ -322,16 +309,9 @@ namespace {
 
 int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std::string>& sets, int argc,
           char** argv) {
-  std::vector<std::pair<std::string, std::string>> sweep_sets;
-  std::vector<std::string> common_sets;
-  for (const std::string& set : sets) {
-    const auto eq = set.find('=');
-    if (set.starts_with("Sweep/") && eq != std::string::npos)
-      sweep_sets.emplace_back(set.substr(6, eq - 6), set.substr(eq + 1));
-    else
-      common_sets.push_back(set);
-  }
-  Sweep sweep = read_sweep(file, sweep_sets);
+  std::vector<std::string> sweep_sets, common_sets;
+  for (const std::string& set : sets) (set.starts_with("Sweep/") ? sweep_sets : common_sets).push_back(set);
+  Sweep sweep = read_sweep(file, io::parse_overrides(sweep_sets));
   sweep.common.insert(sweep.common.end(), common_sets.begin(), common_sets.end());
   const std::vector<RunSpec> runs = combinations(sweep);
   // Every combination must make a valid scene before any run starts.
