@@ -69,6 +69,17 @@ def mean_over_seeds(rows, key, rotation, mu, v0=None):
     return float(np.mean(v)), err, len(v)
 
 
+def seed_means(rows, key, rotation):
+    """(mu, mean, error, packings) of every mu that has finished packings at its main v0."""
+    m = [(mu, *mean_over_seeds(rows, key, rotation, mu)) for mu in mus(rows)]
+    return [x for x in m if x[3] > 0]
+
+
+def plot_means(ax, means, **style):
+    ax.errorbar([x[0] for x in means], [x[1] for x in means],
+                yerr=[0 if math.isnan(x[2]) else x[2] for x in means], capsize=2, **style)
+
+
 def mus(rows):
     return sorted({r["mu"] for r in rows})
 
@@ -90,11 +101,9 @@ def fig_mu_mu(rows, out, size_rows=()):
     table = []
     for ax, key, name in ((axes[0], "mu_s", r"$\mu_s$"), (axes[1], "mu_h", r"$\mu_h$")):
         for rotation in sorted({r["rotation"] for r in size_rows}):
-            m = [(mu, *mean_over_seeds(size_rows, key, rotation, mu)) for mu in mus(size_rows)]
-            m = [x for x in m if x[3] > 0]
-            ax.errorbar([x[0] for x in m], [x[1] for x in m], yerr=[0 if math.isnan(x[2]) else x[2] for x in m],
-                        color="k", marker="s", ms=4, lw=0.8, capsize=2,
-                        label=f"{label(rotation)}, 1600 disks (the paper's cell), mean")
+            m = seed_means(size_rows, key, rotation)
+            plot_means(ax, m, color="k", marker="s", ms=4, lw=0.8,
+                       label=f"{label(rotation)}, 1600 disks (the paper's cell), mean")
             for mu, mean, err, n in m:
                 table.append({"quantity": key, "rotation": rotation, "mu": mu, "v0": main_v0(size_rows, mu),
                               "mean": mean, "error": err, "packings": n, "disks": 1600})
@@ -102,10 +111,8 @@ def fig_mu_mu(rows, out, size_rows=()):
             pts = [r for r in rows if r["ok"] and r["main"] and r["rotation"] == rotation]
             ax.scatter([r["mu"] for r in pts], [r[key] for r in pts], s=12, color=color, alpha=0.45,
                        label=f"{label(rotation)}, each packing")
-            m = [(mu, *mean_over_seeds(rows, key, rotation, mu)) for mu in mus(rows)]
-            m = [x for x in m if x[3] > 0]
-            ax.errorbar([x[0] for x in m], [x[1] for x in m], yerr=[0 if math.isnan(x[2]) else x[2] for x in m],
-                        color=color, lw=1.2, capsize=2, label=f"{label(rotation)}, mean")
+            m = seed_means(rows, key, rotation)
+            plot_means(ax, m, color=color, lw=1.2, label=f"{label(rotation)}, mean")
             for mu, mean, err, n in m:
                 table.append({"quantity": key, "rotation": rotation, "mu": mu, "v0": main_v0(rows, mu),
                               "mean": mean, "error": err, "packings": n, "disks": 400})
@@ -131,16 +138,15 @@ def fig_modes_mu(rows, out):
     """Fig. modes_mu: mean |V| of the four contact-motion modes over v0, per packing."""
     fig, axes = plt.subplots(2, 1, figsize=(6.5, 8), sharex=True)
     table = []
+    over_v0 = [dict(r, **{key: r[key] / r["v0"] for key, _, _ in MODES}) for r in rows]
     for ax, rotation, panel in ((axes[0], False, "(a) non-rotating"), (axes[1], True, "(b) rotating")):
         for k, (key, name, marker) in enumerate(MODES):
             if not rotation and key == "mean_abs_rolling":
                 continue  # no rolling without rotation: zero by construction
-            pts = [r for r in rows if r["ok"] and r["main"] and r["rotation"] == rotation]
-            ax.scatter([r["mu"] for r in pts], [r[key] / r["v0"] for r in pts], marker=marker, s=14,
+            pts = [r for r in over_v0 if r["ok"] and r["main"] and r["rotation"] == rotation]
+            ax.scatter([r["mu"] for r in pts], [r[key] for r in pts], marker=marker, s=14,
                        color=f"C{k}", alpha=0.5, label=name)
-            m = [(mu, *mean_over_seeds([dict(r, **{key: r[key] / r["v0"]}) for r in rows], key, rotation, mu))
-                 for mu in mus(rows)]
-            m = [x for x in m if x[3] > 0]
+            m = seed_means(over_v0, key, rotation)
             ax.plot([x[0] for x in m], [x[1] for x in m], color=f"C{k}", lw=0.8)
             for mu, mean, err, n in m:
                 table.append({"rotation": rotation, "mode": name, "mu": mu, "v0": main_v0(rows, mu),
@@ -301,7 +307,7 @@ def fig_slid_roll(run, cg, out, strain):
     plt.close(fig)
 
 
-def quake_table(rows, fields_runs):
+def quake_table(rows):
     """Every quake of the study's mu = 0.5 runs (both rotations, all packings)."""
     table = []
     for r in rows:
@@ -361,8 +367,7 @@ def fmt(mean, err, digits=3):
 
 
 def crossings(rows, rotation):
-    """Where mean mu_s - mu changes sign, interpolated in log mu; each with the range the
-    standard errors allow (where mu_s - mu +- err changes sign)."""
+    """Where the mean mu_s - mu changes sign, interpolated linearly in log mu."""
     pts = [(mu, *mean_over_seeds(rows, "mu_s", rotation, mu)) for mu in mus(rows)]
     pts = [p for p in pts if p[3] > 0]
     out = []
@@ -374,10 +379,9 @@ def crossings(rows, rotation):
     return out
 
 
-def comparison(rows, quakes, wall, size_rows=()):
+def comparison(rows, quakes, size_rows=()):
     """(claim, paper, Gouge, agrees) rows for every number the paper states; `size_rows`
     are runs on the paper's 1600-disk cell, compared with the study's 400 disks."""
-    ms_of = mean_over_seeds
     lo, hi = min(mus(rows)), max(mus(rows))
     res = []
 
@@ -393,7 +397,7 @@ def comparison(rows, quakes, wall, size_rows=()):
         res.append((f"μ_s as μ → ∞, {label(rot)} (μ = {hi:g})", f"{paper}", fmt(m, e),
                     abs(m - paper) <= max(2 * (e if not math.isnan(e) else 0), 0.1 * paper)))
     for mu in mus(size_rows):
-        big = ms_of(size_rows, "mu_s", False, mu)
+        big = mean_over_seeds(size_rows, "mu_s", False, mu)
         small = ms("mu_s", False, mu)
         if big[2] == 0 or small[2] == 0:
             continue
@@ -405,6 +409,10 @@ def comparison(rows, quakes, wall, size_rows=()):
     if len(c_big) == 1:
         res.append(("upper end of the window (non-rotating μ_s = μ) on the paper's 1600-disk cell", "1.42",
                     f"{c_big[0]:.2g}", abs(math.log(c_big[0] / 1.42)) < math.log(1.25)))
+    quarters = quarter_means(rows, False, hi)
+    if quarters:
+        res.append((f"critical state, non-rotating μ = {hi:g}: mean μ* over each quarter of the strain", "—",
+                    ", ".join(fmt(m, e) for m, e in quarters), None))
     # The paper's window 0.28 < mu < 1.42 is where rotating mu_s < mu < non-rotating
     # mu_s: its ends are the two crossings of mu_s = mu, one per rotation.
     c_rot, c_non = crossings(rows, True), crossings(rows, False)
@@ -484,6 +492,26 @@ def comparison(rows, quakes, wall, size_rows=()):
     return res
 
 
+def quarter_means(rows, rotation, mu):
+    """Mean mu* over each quarter of the critical state's strain, averaged over the
+    packings (mean, standard error per quarter): a trend would say the runs are not yet
+    in their critical state. Empty without the runs' files."""
+    per_run = []
+    for r in rows:
+        path = os.path.join(r["dir"], "run.h5")
+        if not (r["ok"] and r["main"] and r["rotation"] == rotation and r["mu"] == mu and os.path.exists(path)):
+            continue
+        with h5py.File(path, "r") as f:
+            _, series = quake_catalogue.from_run(f)
+        edges = np.linspace(series["shear_strain"][0], series["shear_strain"][-1], 5)
+        which = np.clip(np.digitize(series["shear_strain"], edges) - 1, 0, 3)
+        per_run.append([series["mu_eff"][which == q].mean() for q in range(4)])
+    if len(per_run) < 2:
+        return []
+    a = np.array(per_run)
+    return list(zip(a.mean(axis=0), a.std(axis=0, ddof=1) / math.sqrt(len(a))))
+
+
 def energy_shares(run_dir):
     """Friction heat and viscous dissipation per unit of plate work over the critical state
     (nan without the run's file)."""
@@ -557,12 +585,12 @@ def main():
             fig_slid_roll(fields[True], cg, a.output, a.strain)
     if len(fields) == 2:
         fig_dfield(fields, a.output, a.strain, a.span)
-    quakes = quake_table(rows, fields)
+    quakes = quake_table(rows)
     write_csv(os.path.join(a.output, "quakes.csv"), quakes)
     if quakes:
         fig_quakes(quakes, a.output)
     wall = (a.wall_time, a.fields_wall_time) if a.wall_time is not None else None
-    text = markdown(comparison(rows, quakes, wall, size_rows), rows + size_rows, wall)
+    text = markdown(comparison(rows, quakes, size_rows), rows + size_rows, wall)
     with open(os.path.join(a.output, "reproduction.md"), "w") as f:
         f.write(text)
     if a.docs:

@@ -109,7 +109,7 @@ with tempfile.TemporaryDirectory() as d:
     c = paper_figures.crossings(study_rows, True)
     check(len(c) == 1 and abs(math.log(c[0] / roots[1])) < 0.25,
           f"rotating crossing of mu_s = mu at {c} (exact {roots[1]:.3f}, linear in log mu between samples)")
-    res = paper_figures.comparison(study_rows, [], None)
+    res = paper_figures.comparison(study_rows, [])
     window = next(x for x in res if x[0].startswith("window"))
     # Non-rotating 0.1 + 1.4 mu / (mu + 0.3) = mu above 1 at mu^2 - 1.2 mu - 0.03 = 0.
     upper = max(np.roots([1, 0.3 - 0.1 - 1.4, -0.03]).real)
