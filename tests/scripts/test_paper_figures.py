@@ -57,8 +57,15 @@ check(len(cat) == len(want) and np.allclose(found, want, atol=2e-3),
       f"quake catalogue: sizes {found} == {want} (the 0.02 drop below the threshold left out)")
 check(all(abs(q["compaction"] - 0.01) < 1e-9 and q["duration"] == 3 for q in cat),
       "each quake compacts by the 0.01 built in, over its 3 samples")
-mutated = quakes.catalogue(t, strain, mu, e, heat, ae, mu_s=0.5, tolerance=0.0)
-check(len(mutated) >= len(cat), "with no tolerance the noise does not merge quakes away")
+# A drop of 0.2 interrupted by a rise of 0.001 (below the tolerance of 0.005 mu_s) is one
+# quake; without the tolerance it is two.
+broken = np.array([0.6, 0.55, 0.5, 0.45, 0.451, 0.4, 0.35, 0.4, 0.5])
+n = len(broken)
+args = (np.arange(n, dtype=float), np.linspace(0, 1, n), broken, np.zeros(n), np.zeros(n), np.ones(n))
+one = quakes.catalogue(*args, mu_s=0.5)
+two = quakes.catalogue(*args, mu_s=0.5, tolerance=0.0)
+check(len(one) == 1 and abs(one[0]["size"] - 0.25) < 1e-12, f"a rise below the tolerance does not end a quake: {one}")
+check(len(two) == 2, f"without the tolerance the same drop is two quakes: {two}")
 
 # A synthetic study: mu_s(mu) = 0.1 + 0.3 * mu / (mu + 0.5) for rotating disks (below
 # mu between the crossings 0.1 + 0.3 mu / (mu + 0.5) = mu), five packings offset by
