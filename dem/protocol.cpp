@@ -77,6 +77,7 @@ SceneParameters validated(const SceneParameters& scene) {
 Protocol::Protocol(const SceneParameters& scene) : scene_(validated(scene)), cell_(scene_, make_loose_packing(scene_)) {
   solid_area_ = cell_.solid_area();
   state_.initial_top_y = cell_.state().walls.top_y;
+  apply_stage_friction();
   cell_.compute_forces(Recording::contacts);
   begin_stage(Stage::compression);
   series_.push_back(measure());
@@ -88,6 +89,13 @@ Protocol::Protocol(const SceneParameters& scene, CellState cell, ProtocolState p
       state_(std::move(protocol)),
       series_(std::move(series)) {
   solid_area_ = cell_.solid_area();
+  apply_stage_friction();
+}
+
+void Protocol::apply_stage_friction() {
+  const bool preparing = state_.stage == Stage::compression || state_.stage == Stage::relaxation;
+  const double prepared = scene_.protocol.preparation_friction;
+  cell_.set_friction(preparing && prepared >= 0 ? prepared : scene_.material.contact.friction);
 }
 
 void Protocol::begin_stage(Stage s) {
@@ -96,6 +104,7 @@ void Protocol::begin_stage(Stage s) {
   state_.stage_start_time = cell_.state().totals.time;
   state_.samples_in_stage = 0;
   state_.tracer = disk_nearest_centre();
+  apply_stage_friction();
   if (s == Stage::shear) {
     const double v0 = scene_.loading.shear_velocity;
     cell_.set_drive_velocity(v0);

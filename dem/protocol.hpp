@@ -121,6 +121,9 @@ class Protocol {
   std::int64_t probe_phase_steps() const { return state_.sample_interval * probe_samples_per_phase; }
   Sample measure() const;
   void begin_stage(Stage s);
+  // The contacts' friction of the stage: the preparation's (when set) before the probe
+  // and the shear, the material's from then on.
+  void apply_stage_friction();
   void check_sound(const Sample& s) const;
   std::uint32_t disk_nearest_centre() const;
 

@@ -122,6 +122,9 @@ void SceneParameters::validate() const {
   if (!(loading.pressure > 0)) fail("Pressure", loading.pressure, "must be > 0");
   if (!(loading.shear_velocity > 0)) fail("Shear velocity", loading.shear_velocity, "must be > 0");
   if (!(protocol.shear_strain > 0)) fail("Shear strain", protocol.shear_strain, "must be > 0");
+  if (!(protocol.preparation_friction == -1 ||
+        (protocol.preparation_friction >= 0 && std::isfinite(protocol.preparation_friction))))
+    fail("Preparation friction", protocol.preparation_friction, "must be -1 (the material's) or >= 0");
   if (!(protocol.probe_shear_strain > 0 && protocol.probe_shear_strain <= 0.01))
     fail("Probe shear strain", protocol.probe_shear_strain, "must be in (0, 0.01] (the linear range)");
   if (!(protocol.probe_pressure_step > 0 && protocol.probe_pressure_step <= 0.5))

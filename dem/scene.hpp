@@ -56,8 +56,11 @@ struct IntegrationParameters {
 };
 
 struct ProtocolParameters {
-  double compression_time = 2000;            // time under p0 before relaxation is tested
-  double preparation_viscosity = 1e-4;       // body viscosity during compression and relaxation
+  double compression_time = 2000;       // time under p0 before relaxation is tested
+  double preparation_viscosity = 1e-4;  // body viscosity during compression and relaxation
+  // Coulomb μ of the contacts during compression and relaxation; negative: the material's.
+  // A frictionless preparation gives the densest packing (a peak of μ* in the shear).
+  double preparation_friction = -1;
   double relaxation_kinetic_energy = 1e-10;  // per free disk, ends the relaxation
   double relaxation_max_time = 1e5;
   double shear_strain = 2.0;  // total shear strain of the shear stage

@@ -113,6 +113,9 @@ class ShearCell {
 
   void set_drive_velocity(double v);
   void set_body_viscosity(double gamma) { state_.body_viscosity = gamma; }
+  // The contacts' Coulomb coefficient from the next force evaluation on (the protocol's
+  // preparation friction). The tangential history is kept; a law without friction keeps none.
+  void set_friction(double mu) { scene_.material.contact.friction = mu; }
   // Threads that share a step (OpenMP). The result is the same bit for bit for every
   // count: the work is split in fixed chunks and summed in a fixed order.
   void set_threads(int threads) {

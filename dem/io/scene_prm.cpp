@@ -96,6 +96,10 @@ void bind(ParameterBinder& entry, dem::SceneParameters& s) {
   entry("Preparation viscosity", s.protocol.preparation_viscosity, Double(0),
         "Body viscosity during compression and relaxation (the paper's value is the body "
         "viscosity itself; a larger value only shortens the preparation).");
+  entry("Preparation friction", s.protocol.preparation_friction, Double(-1),
+        "Coulomb friction coefficient of the contacts during compression and relaxation; -1: the "
+        "Material's 'Friction coefficient'. 0 packs the disks densest (a dense packing that "
+        "dilates through a peak of mu* when sheared); the probe and the shear use the Material's.");
   entry("Relaxation kinetic energy", s.protocol.relaxation_kinetic_energy, Double(0),
         "Kinetic energy per free disk below which the packing counts as relaxed.");
   entry("Relaxation maximum time", s.protocol.relaxation_max_time, Double(0),

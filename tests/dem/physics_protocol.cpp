@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "dem/critical_state.hpp"
 #include "dem/protocol.hpp"
+#include "same_state.hpp"
 #include "test_scenes.hpp"
 
 namespace {
@@ -94,6 +96,46 @@ TEST(EnergyAudit, ClosesAndShrinksWithTheTimeStep) {
   EXPECT_LT(std::abs(coarse.energy_residual), 0.01);
   EXPECT_LT(std::abs(fine.energy_residual), 0.01);
   EXPECT_LT(1.6 * std::abs(fine.energy_residual), std::abs(coarse.energy_residual));
+}
+
+// 'Preparation friction' = 0: no contact dissipates by friction before the shear, the
+// packing ends denser than the frictional one, and the shear runs at the material's μ.
+// A run resumed in the preparation keeps the preparation's μ (bit for bit).
+TEST(ProtocolPreparation, FrictionlessPreparationPacksDenserAndShearsWithTheMaterialFriction) {
+  const SceneParameters frictional = small_scene(0.02, true);
+  SceneParameters frictionless = frictional;
+  frictionless.protocol.preparation_friction = 0;
+  const Protocol a = prepared_for_shear(frictional);
+  const Protocol b = prepared_for_shear(frictionless);
+  EXPECT_GT(a.cell().state().totals.frictional_dissipation, 0.0);
+  EXPECT_EQ(b.cell().state().totals.frictional_dissipation, 0.0);
+  const double gap_a = a.cell().state().walls.gap(), gap_b = b.cell().state().walls.gap();
+  std::printf("gap at the shear's start: mu 0.5 prepared %.4f, frictionless %.4f (%.2f %% denser)\n", gap_a, gap_b,
+              100 * (1 - gap_b / gap_a));
+  // Random close packing of frictionless disks against a frictional one: a few per cent.
+  EXPECT_LT(gap_b, 0.99 * gap_a);
+  EXPECT_EQ(b.cell().scene().material.contact.friction, frictional.material.contact.friction);
+
+  Protocol whole(frictionless);
+  whole.advance(2000);
+  ASSERT_EQ(whole.stage(), Stage::compression);
+  Protocol resumed(frictionless, whole.cell().state(), whole.state(), whole.series());
+  EXPECT_EQ(resumed.cell().scene().material.contact.friction, 0.0);
+  whole.advance(3000);
+  resumed.advance(3000);
+  EXPECT_EQ(whole.cell().state().totals.frictional_dissipation, 0.0);
+  test_scenes::expect_same_state(whole.cell().state(), resumed.cell().state(), "resumed in the compression");
+}
+
+TEST(ProtocolPreparation, RefusesANegativeFrictionOtherThanTheMaterialsMarker) {
+  SceneParameters s = small_scene(0.02, true);
+  s.protocol.preparation_friction = -0.5;
+  try {
+    s.validate();
+    FAIL() << "a preparation friction of -0.5 was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("Preparation friction"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
