@@ -107,6 +107,52 @@ Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx,
   return out;
 }
 
+CoupleCurvature couple_curvature(const std::vector<ProfileObservation>& profiles, const double mean_radius) {
+  std::vector<double> x, sx, y, sy, w;
+  double weighted = 0;
+  for (const ProfileObservation& o : profiles)
+    for (std::size_t b = 1; b + 1 < o.y.size() && o.couple_stress.size() == o.y.size(); ++b) {
+      if (!(std::isfinite(o.couple_stress[b]) && o.couple_stress_err[b] > 0)) continue;
+      const double dy = (o.y[b + 1] - o.y[b - 1]) / mean_radius;
+      x.push_back((o.spin[b + 1] - o.spin[b - 1]) / dy);
+      sx.push_back(std::hypot(o.spin_err[b + 1], o.spin_err[b - 1]) / dy);
+      y.push_back(o.couple_stress[b]);
+      sy.push_back(o.couple_stress_err[b]);
+      w.push_back(1 / (sy.back() * sy.back()));
+      weighted += w.back() * y.back();
+    }
+  CoupleCurvature c;
+  if (x.empty()) {
+    c.slope = c.mean = {nan, nan, "not measured: the fields files hold no couple_stress_y"};
+    return c;
+  }
+  double total = 0;
+  for (const double v : w) total += v;
+  c.mean = {weighted / total, 1 / std::sqrt(total), "error-weighted mean of m_y / (p0 R0) over the profile bins"};
+  c.slope = york_slope(x, sx, y, sy);
+  c.slope.source = "York line of m_y / (p0 R0) against R0 ∂_y ω̇ / γ̇ (central differences of the spin)";
+  return c;
+}
+
+namespace {
+// The calibrated column through the bending check: its spin and couple stress observed
+// at the DEM's bins (the couple stress, a kernel sum, without renormalisation and with
+// the DEM's sign: compression positive, as compare treats the stresses), with the DEM's
+// errors, so that both go through the same differences and weights.
+CoupleCurvature model_couple_curvature(const CalibrationData& data, const ForwardResult& model) {
+  if (!model.converged || model.windows.size() != data.profiles.size()) return {};
+  std::vector<ProfileObservation> observed = data.profiles;
+  for (std::size_t w = 0; w < observed.size(); ++w) {
+    ProfileObservation& o = observed[w];
+    const WindowProfiles& m = model.windows[w];
+    o.spin = observe(m, m.spin, o);
+    const std::vector<double> couple = observe(m, m.couple_stress, o, KernelNormalisation::plain);
+    for (std::size_t b = 0; b < o.couple_stress.size(); ++b) o.couple_stress[b] = -couple[b] / data.mean_radius;
+  }
+  return couple_curvature(observed, data.mean_radius);
+}
+}  // namespace
+
 namespace {
 // The steady μ* and dilation rate of the model in homogeneous simple shear (the
 // model's own plane-strain relation: σ_xx is free and found by the column, not assumed).
@@ -248,6 +294,58 @@ struct Residuals {
   }
 };
 
+// The fit's cost, differentiated by central differences with the step 1e-4 max(|x|, 1)
+// in the scaled parameters x = θ / scale, one-sided where a central step would leave the
+// bounds. Ceres' numeric differentiation steps by 1e-4 |x| and ignores the bounds: for a
+// dilatancy angle at its bound 0 (2e-25) that gave derivatives of 1e23 from rounding,
+// and its step below the bound a contracting column whose velocities grow without limit
+// (1e13), both read as a false null direction.
+class BoundedDifferences final : public ceres::DynamicCostFunction {
+ public:
+  BoundedDifferences(Residuals residuals, std::vector<std::pair<double, double>> bounds, const int count)
+      : f_(std::move(residuals)), bounds_(std::move(bounds)) {
+    AddParameterBlock(static_cast<int>(std::max<std::size_t>(bounds_.size(), 1)));
+    SetNumResiduals(count);
+  }
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    if (!f_(x, residuals)) return false;
+    if (!jacobians || !jacobians[0]) return true;
+    const int n = parameter_block_sizes()[0], m = num_residuals();
+    std::vector<double> p(x[0], x[0] + n), plus(static_cast<std::size_t>(m)), minus(static_cast<std::size_t>(m));
+    const double* at = p.data();
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-4 * std::max(std::abs(x[0][i]), 1.0);
+      const auto [lo, hi] =
+          i < static_cast<int>(bounds_.size()) ? bounds_[static_cast<std::size_t>(i)] : std::pair{-HUGE_VAL, HUGE_VAL};
+      double up = x[0][i] + h <= hi ? x[0][i] + h : x[0][i];
+      double down = x[0][i] - h >= lo ? x[0][i] - h : x[0][i];
+      // A side where the model fails (beyond a bound, or where the column has no unique
+      // solution) leaves the one-sided difference of the other.
+      p[i] = up;
+      const bool ok_up = up != x[0][i] && f_(&at, plus.data());
+      p[i] = down;
+      const bool ok_down = down != x[0][i] && f_(&at, minus.data());
+      p[i] = x[0][i];
+      if (!ok_up && !ok_down) return false;
+      if (!ok_up) {
+        std::copy(residuals, residuals + m, plus.begin());
+        up = x[0][i];
+      }
+      if (!ok_down) {
+        std::copy(residuals, residuals + m, minus.begin());
+        down = x[0][i];
+      }
+      for (int r = 0; r < m; ++r) jacobians[0][r * n + i] = (plus[r] - minus[r]) / (up - down);
+    }
+    return true;
+  }
+  const Residuals& residuals() const { return f_; }
+
+ private:
+  Residuals f_;
+  std::vector<std::pair<double, double>> bounds_;  // of x, per parameter
+};
+
 struct Fit {
   bool converged = false;
   std::string message;
@@ -267,13 +365,12 @@ Fit fit(const CalibrationData& data, const ForwardSettings& forward, const Layou
   out.x.resize(n);
   for (std::size_t i = 0; i < n; ++i) out.x[i] = value_of(layout.base, layout.free[i]) / layout.scale[i];
   ceres::Problem problem;
-  ceres::NumericDiffOptions diff;
-  diff.relative_step_size = 1e-4;
-  auto* functor = new Residuals{&data, forward, layout, &solves, {}, {}};
+  std::vector<std::pair<double, double>> scaled_bounds;
+  for (std::size_t i = 0; i < n; ++i)
+    scaled_bounds.emplace_back(bounds[i].first / layout.scale[i], bounds[i].second / layout.scale[i]);
   auto* cost =
-      new ceres::DynamicNumericDiffCostFunction<Residuals, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP, diff);
-  cost->AddParameterBlock(static_cast<int>(std::max<std::size_t>(n, 1)));
-  cost->SetNumResiduals(static_cast<int>(m));
+      new BoundedDifferences(Residuals{&data, forward, layout, &solves, {}, {}}, scaled_bounds, static_cast<int>(m));
+  const Residuals* functor = &cost->residuals();
   std::vector<double> x = out.x;
   if (n == 0) x.assign(1, 0.0);
   problem.AddResidualBlock(cost, nullptr, x.data());
@@ -345,6 +442,11 @@ bool settings_hold(const CalibrationSettings& s, const Parameter p) {
 // G_c follows G unless the user holds it.
 bool coupling_follows_default(const CalibrationSettings& s) { return !settings_hold(s, Parameter::coupling_modulus); }
 
+// The least dilatancy angle the calibration uses, in degrees. Not 0: at exactly ψ = 0 the
+// perfectly plastic column has a zero-stiffness mode (13 of 24 sets of G, ν, ℓ, φ on the
+// quick cell; none at 0.01°), and its rate problem no unique solution (docs/coupling.md).
+constexpr double minimum_dilatancy = 0.01;
+
 Bound default_bound(const Parameter p, const MaterialParameters& start, const CalibrationData& data) {
   const double G = std::max(start.shear_modulus, 1e-12);
   switch (p) {
@@ -363,7 +465,7 @@ Bound default_bound(const Parameter p, const MaterialParameters& start, const Ca
     case Parameter::friction_hardening:
       return {-50.0, 0.0, 0.1};
     case Parameter::dilatancy_angle:
-      return {0.0, 45.0, 5.0};
+      return {minimum_dilatancy, 45.0, 5.0};
   }
   return {0, 0, 1};
 }
@@ -405,14 +507,14 @@ double& value_of(MaterialParameters& m, const Parameter p) { return m.*member(p)
 double value_of(const MaterialParameters& m, const Parameter p) { return m.*member(p); }
 
 std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
-                            const ProfileObservation& where) {
+                            const ProfileObservation& where, const KernelNormalisation normalisation) {
   // The comparison's operator (observation.hpp): the DEM's kernel at its bins, the
   // layers' mid-planes aligned, ratio fields renormalised over the layer.
   const homogenization::Kernel kernel(homogenization::parse_kernel_type(where.kernel), where.kernel_width,
                                       where.kernel_cutoff);
   const LayerMap map = LayerMap::aligned_mid_planes(model.reference_height, where.mid_plane - 0.5 * where.gap,
                                                     where.mid_plane + 0.5 * where.gap);
-  return ObservationOperator(kernel, map, model.y, where.y).apply(field, KernelNormalisation::renormalised);
+  return ObservationOperator(kernel, map, model.y, where.y).apply(field, normalisation);
 }
 
 CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files) {
@@ -464,6 +566,8 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
     o.kernel_width = f.width;
     o.kernel_cutoff = f.gaussian_cutoff;
     const double rate = 2 * run.shear_velocity / o.gap;
+    // The couple stress is optional (the bending check only): a file without it is used.
+    const bool couple = f.fields.test(static_cast<std::size_t>(Field::couple_stress_y));
     const auto& mean = f.profile_mean;
     const auto& err = f.profile_noise.standard_error;
     const auto field = [](const homogenization::Fields& fs, Field which) -> const std::vector<double>& {
@@ -480,6 +584,8 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
       const double s = field(mean, Field::spin)[b], se = field(err, Field::spin)[b];
       const double c = field(mean, Field::cosserat_rotation)[b], ce = field(err, Field::cosserat_rotation)[b];
       const double k = field(mean, Field::stress_antisymmetric)[b], ke = field(err, Field::stress_antisymmetric)[b];
+      const double m = couple ? field(mean, Field::couple_stress_y)[b] : nan;
+      const double me = couple ? field(err, Field::couple_stress_y)[b] : nan;
       if (!(std::isfinite(v) && std::isfinite(s) && std::isfinite(c) && ve > 0 && se > 0 && ce > 0)) continue;
       last = y;
       o.y.push_back(y);
@@ -491,6 +597,8 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
       o.cosserat_err.push_back(ce / rate);
       o.skew_stress.push_back(std::isfinite(k) ? k / run.pressure : nan);
       o.skew_stress_err.push_back(std::isfinite(ke) ? ke / run.pressure : nan);
+      o.couple_stress.push_back(std::isfinite(m) ? m / (run.pressure * run.mean_radius) : nan);
+      o.couple_stress_err.push_back(std::isfinite(me) ? me / (run.pressure * run.mean_radius) : nan);
     }
     if (o.y.size() < 6)
       throw io::InputError("file", "FIELDS.h5", path, "a profile with at least 6 bins with errors inside the layer");
@@ -561,12 +669,14 @@ DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& s
     t.dilatancy_angle = dilatancy;
     return plateau(t, d).dilation_rate;
   };
-  const double psi = best > 0 ? invert(dilation_of, best, 0.0, 45.0) : 0.0;
-  e.dilatancy_angle = {std::isfinite(psi) ? psi : 0.0, nan, "ψ whose homogeneous column dilates at that rate"};
-  if (best <= 0) e.dilatancy_angle.source = "the critical state does not dilate: ψ = 0 (the model's lower bound)";
+  const double psi = best > 0 ? invert(dilation_of, best, minimum_dilatancy, 45.0) : minimum_dilatancy;
+  e.dilatancy_angle = {std::isfinite(psi) ? psi : minimum_dilatancy, nan,
+                       "ψ whose homogeneous column dilates at that rate"};
+  if (best <= 0)
+    e.dilatancy_angle.source = "the critical state does not dilate: ψ = 0.01°, the calibration's lower bound";
   if (std::isfinite(psi) && std::isfinite(best_err) && best > 0) {
-    const double h = 0.5, up = dilation_of(psi + h), down = dilation_of(std::max(0.0, psi - h));
-    const double slope = (up - down) / (psi + h - std::max(0.0, psi - h));
+    const double h = 0.5, up = dilation_of(psi + h), down = dilation_of(std::max(minimum_dilatancy, psi - h));
+    const double slope = (up - down) / (psi + h - std::max(minimum_dilatancy, psi - h));
     if (slope > 0) e.dilatancy_angle.error = best_err / slope;
   }
   auto angle_for = [&](const Measured& mu, const double dilatancy, const char* what) {
@@ -604,6 +714,9 @@ DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& s
         sy.push_back(o.skew_stress_err[b]);
       }
   e.skew_slope = york_slope(x, sx, y, sy);
+  const CoupleCurvature bending = couple_curvature(d.profiles, d.mean_radius);
+  e.couple_slope = bending.slope;
+  e.couple_stress = bending.mean;
   // The starting point of the joint fit: the direct estimates where they exist.
   if (d.probe) {
     start.shear_modulus = d.probe->shear_modulus;
@@ -877,6 +990,9 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
   ++result.forward_solves;
   result.residuals.resize(result.residual_count);
   weighted_residuals(data, result.model, result.residuals.data());
+  const CoupleCurvature model_bending = model_couple_curvature(data, result.model);
+  result.model_couple_slope = model_bending.slope.value;
+  result.model_couple_stress = model_bending.mean.value;
 
   // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
   // (or by half its value), the others at the fit.
@@ -945,6 +1061,13 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
         }
       }
       for (const unsigned int n : solves) result.forward_solves += n;
+      // The fit itself is a point of the profile (the others are at their optimum for its
+      // value): without it a coarse grid can put the interval beside the value.
+      const double at = value_of(result.material, p);
+      const auto place = std::lower_bound(r.profile_values.begin(), r.profile_values.end(), at);
+      const auto offset = place - r.profile_values.begin();
+      r.profile_values.insert(place, at);
+      r.profile_chi2.insert(r.profile_chi2.begin() + offset, result.chi2);
       // The Δχ² = 1 crossings on either side of the grid's minimum.
       const auto m = std::min_element(r.profile_chi2.begin(), r.profile_chi2.end()) - r.profile_chi2.begin();
       if (r.profile_chi2[m] < result.chi2 - 1) {

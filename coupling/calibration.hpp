@@ -12,6 +12,7 @@
 
 #include "coupling/dem_run.hpp"
 #include "coupling/forward_model.hpp"
+#include "coupling/observation.hpp"
 
 namespace gouge::coupling {
 
@@ -50,6 +51,8 @@ struct ProfileObservation {
   std::vector<double> velocity, velocity_err, spin, spin_err, cosserat, cosserat_err;
   // For the direct G_c estimate: skew stress / p0 against the Cosserat rotation per unit strain.
   std::vector<double> skew_stress, skew_stress_err;
+  // For the bending check: couple stress m_y / (p0 R0), NaN where not measured.
+  std::vector<double> couple_stress, couple_stress_err;
 };
 
 struct CalibrationData {
@@ -85,6 +88,8 @@ struct DirectEstimates {
   Measured friction_angle, residual_friction_angle, friction_hardening;  // through the model's own relation
   Measured dilation_rate, dilatancy_angle;                               // max dh/dγ / h0 and its ψ
   Measured skew_slope;  // EIV slope of skew stress / p0 against (ω̇ − Ω̇)/γ̇
+  // The bending check: couple stress against curvature (couple_curvature()), the DEM's.
+  Measured couple_slope, couple_stress;
 };
 
 struct ParameterResult {
@@ -111,7 +116,10 @@ struct CalibrationResult {
   std::size_t residual_count = 0;
   double birge_ratio = 1;  // √(χ²/dof), by which the errors were inflated when > 1
   unsigned int iterations = 0, forward_solves = 0;
-  ForwardResult model;            // at the calibrated set
+  ForwardResult model;  // at the calibrated set
+  // The bending check of the calibrated column, through the same bins and operations as
+  // the DEM's (direct.couple_slope, direct.couple_stress); NaN without couple stress data.
+  double model_couple_slope = 0, model_couple_stress = 0;
   std::vector<double> residuals;  // weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window)
 };
 
@@ -129,12 +137,24 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
 Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx, const std::vector<double>& y,
                     const std::vector<double>& sy);
 
+// The bending check (docs/coupling.md, "Stage 1"): York's line of the couple stress
+// m_y / (p0 R0) against the curvature rate R0 ∂_y ω̇ / γ̇, the central difference of the
+// spin between each bin's neighbours (errors propagated), pooled over the windows, and
+// the error-weighted mean couple stress. The DEM's quasi-static torque balance makes
+// ∂_y m_y equal the skew stress, which vanishes: a slope near zero is what a Cosserat
+// solid with a bending modulus would not show.
+struct CoupleCurvature {
+  Measured slope, mean;
+};
+CoupleCurvature couple_curvature(const std::vector<ProfileObservation>& profiles, double mean_radius);
+
 // The forward settings that reproduce the data's cell, load, strain and windows.
 ForwardSettings forward_settings(const CalibrationData& data, const CalibrationSettings& settings);
 
 // The column's profile (levels y, 0 at the bottom plate) observed at the DEM's bins
 // through the comparison's operator (coupling/observation.hpp): one operator for both.
 std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
-                            const ProfileObservation& where);
+                            const ProfileObservation& where,
+                            KernelNormalisation normalisation = KernelNormalisation::renormalised);
 
 }  // namespace gouge::coupling

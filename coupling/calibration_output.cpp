@@ -109,6 +109,10 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     write_estimate(direct, "dilation_rate", d.dilation_rate);
     write_estimate(direct, "dilatancy_angle", d.dilatancy_angle);
     write_estimate(direct, "skew_slope", d.skew_slope);
+    write_estimate(direct, "couple_slope", d.couple_slope);
+    write_estimate(direct, "couple_stress", d.couple_stress);
+    direct.set_attribute("model_couple_slope", result.model_couple_slope);
+    direct.set_attribute("model_couple_stress", result.model_couple_stress);
 
     const io::Hdf5Object ident = file.create_group("identifiability");
     std::vector<std::string> free;
@@ -182,16 +186,19 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
   // spacing h/p <= l_c/2 with l_c = min(l, 1/k) (its mesh warning), so the scene gets
   // at least that many cells across the gap.
   const double lc = std::min(m.internal_length, constitutive_law(m).elasticity().boundary_layer_length());
-  const auto resolving = static_cast<unsigned int>(std::ceil(2.0 * data.initial_gap / lc / settings.degree));
+  const double height = unloaded_height(m, data.initial_gap, data.pressure);
+  const auto resolving = static_cast<unsigned int>(std::ceil(2.0 * height / lc / settings.degree));
   const unsigned int cells_y = std::max(settings.cells, resolving);
   std::ostringstream s;
   s << std::setprecision(10);
   s << "# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).\n"
     << "# Run: gouge fe calibrated.prm --output DIR\n"
+    << "# Height is unloaded: the elastic pressure step compacts it to the DEM's gap at the shear's\n"
+    << "# start, " << data.initial_gap << ".\n"
 
     << "subsection Geometry\n"
     << "  set Length            = " << data.cell_length << "\n"
-    << "  set Height            = " << data.initial_gap << "\n"
+    << "  set Height            = " << height << "\n"
     << "  set Cells x           = 2\n"
     << "  set Cells y           = " << cells_y << "\n"
     << "  set Global refinements = 0\n"
@@ -247,6 +254,14 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
   row("max dilation rate", d.dilation_rate);
   row("dilatancy angle", d.dilatancy_angle);
   row("skew stress / W slope", d.skew_slope);
+  row("couple stress / curvature", d.couple_slope);
+  row("couple stress m_y/(p0 R0)", d.couple_stress);
+  if (std::isfinite(d.couple_slope.value))
+    out << "  " << std::left << std::setw(26) << "  the calibrated model"
+        << "slope " << std::setprecision(3) << result.model_couple_slope << ", mean " << result.model_couple_stress
+        << " (same bins; B = 2 G l^2 = "
+        << 2 * result.material.shear_modulus * result.material.internal_length * result.material.internal_length
+        << ")\n";
   out << "joint fit (" << (result.converged ? "converged" : "NOT converged: " + result.message) << "), chi2 "
       << std::setprecision(5) << result.chi2 << " over " << result.residual_count << " residuals, Birge ratio "
       << std::setprecision(3) << result.birge_ratio << ":\n";

@@ -336,24 +336,26 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
   r.dem_wall_top = top / count;
   r.dem_wall_bottom = bottom / count;
   r.dem_gap = r.dem_wall_top - r.dem_wall_bottom;
-  if (std::abs(fe.height - r.dem_gap) > options.gap_tolerance * r.dem_gap)
-    throw io::InputError(fields_name + " and " + fe_name +
-                         " are of different cells: the DEM's mean gap over the window " + number(r.dem_gap) +
-                         ", FE Geometry/Height " + number(fe.height) + " (allowed: within " +
-                         number(100 * options.gap_tolerance) + " % of the gap)");
-  const LayerMap map = LayerMap::aligned_mid_planes(fe.height, r.dem_wall_bottom, r.dem_wall_top);
-  r.offset = map.offset;
+  // The FE layer's height under p0: its first step (the pressure step) compacts the
+  // unloaded Geometry/Height. Strains and rates are over it, as the DEM's are over its gap.
+  r.fe_gap = fe.height + fe.steps.front().top_displacement_y;
+  if (std::abs(r.fe_gap - r.dem_gap) > options.gap_tolerance * r.dem_gap)
+    throw io::InputError(
+        fields_name + " and " + fe_name + " are of different cells: the DEM's mean gap over the window " +
+        number(r.dem_gap) + ", the FE layer's height under p0 " + number(r.fe_gap) + " (Geometry/Height " +
+        number(fe.height) + "; allowed: within " + number(100 * options.gap_tolerance) + " % of the gap)");
 
   // --- FE steps: strain, velocity scale, window.
   std::vector<double> step_strain;
-  for (const auto& s : fe.steps) step_strain.push_back(s.top_displacement / fe.height);
+  for (const auto& s : fe.steps) step_strain.push_back(s.top_displacement / r.fe_gap);
   const auto& last = fe.steps.back();
   if (!(last.time > 0)) throw io::InputError(fe_name + ": the last step has no time (no shear step?)");
   r.fe_velocity = last.top_displacement / last.time;
   r.dem_velocity = 2 * run.shear_velocity;
   r.fe_pressure = fe.normal_pressure;
   r.dem_pressure = run.pressure;
-  if (step_strain.back() < r.window_strain_hi * (1 - 1e-9))
+  if (step_strain.back() + 1e-3 * (step_strain.back() - step_strain[step_strain.size() - 2]) <
+      r.window_strain_hi * (1 - 1e-9))
     throw io::InputError(fe_name + ": the FE run reaches shear strain " + number(step_strain.back()) +
                          " (top displacement / Height), short of the DEM window's last snapshot at " +
                          number(r.window_strain_hi) + " in " + fields_name + ": raise Loading/Final top displacement");
@@ -361,6 +363,10 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
   r.fe_steps = window.steps;
   r.fe_weights = window.weights;
   r.steps_coincide = window.coincide;
+  // The FE layer under p0 on the DEM's mid-plane, its levels compacted with it: as
+  // `gouge calibrate` observes its column.
+  const LayerMap map = LayerMap::aligned_mid_planes(r.fe_gap, r.dem_wall_bottom, r.dem_wall_top);
+  r.offset = map.offset;
 
   // --- Bins: the layer between the walls, and the bulk a support and a grain inside.
   const double inset = r.support + r.grain_diameter;
@@ -371,8 +377,8 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
 
   // --- The operator.
   homogenization::Kernel kernel(homogenization::parse_kernel_type(dem.kernel), dem.width, dem.gaussian_cutoff);
-  const ObservationOperator observe(kernel, map, fe.profiles.front().y, r.y);
-  const double fe_rate = r.fe_velocity / fe.height, dem_rate = r.dem_velocity / r.dem_gap;
+  const ObservationOperator observe(kernel, map, loaded_levels(fe.profiles.front().y, fe.height, r.fe_gap), r.y);
+  const double fe_rate = r.fe_velocity / r.fe_gap, dem_rate = r.dem_velocity / r.dem_gap;
 
   // FE profiles of one step in the DEM's conventions (before the kernel).
   struct Quantity {
@@ -577,6 +583,7 @@ void write_compare_h5(const fs::path& path, const CompareResult& r, const std::s
     file.set_attribute("dem_wall_bottom", r.dem_wall_bottom);
     file.set_attribute("dem_wall_top", r.dem_wall_top);
     file.set_attribute("fe_height", r.fe_height);
+    file.set_attribute("fe_gap", r.fe_gap);
     file.set_attribute("offset", r.offset);
     file.set_attribute("dem_velocity", r.dem_velocity);
     file.set_attribute("fe_velocity", r.fe_velocity);
@@ -698,8 +705,9 @@ std::string compare_markdown(const CompareResult& r) {
     << "FE: `" << r.fe_path << "`  \nDEM fields: `" << r.fields_path << "`  \nDEM run: `" << r.run_path << "`\n\n"
     << "Window: shear strain " << f(r.window_strain_lo, 4) << " to " << f(r.window_strain_hi, 4) << " (" << r.snapshots
     << " snapshots; " << r.fe_steps.size() << " FE steps inside). Kernel " << r.kernel << ", w = " << f(r.width, 4)
-    << ". DEM gap " << f(r.dem_gap, 5) << ", FE H " << f(r.fe_height, 5) << " (mid-planes aligned, offset "
-    << f(r.offset, 4) << "). Lengths in R0; widths also in mean grain diameters d = " << f(d, 4) << ".\n\n";
+    << ". DEM gap " << f(r.dem_gap, 5) << ", FE H " << f(r.fe_height, 5) << " (" << f(r.fe_gap, 5)
+    << " under p0; mid-planes aligned, offset " << f(r.offset, 4)
+    << "). Lengths in R0; widths also in mean grain diameters d = " << f(d, 4) << ".\n\n";
   s << "## Band widths (time average)\n\n| definition | DEM | DEM 68 % | FE (observed, no noise) | DEM / d | FE / d |\n"
        "|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < 4; ++k)

@@ -112,7 +112,7 @@ struct CompareResult {
   // Inputs and the operator's choices.
   std::string fields_path, fe_path, run_path, kernel;
   double width = 0, support = 0, grain_diameter = 0;
-  double cell_length = 0, dem_gap = 0, dem_wall_bottom = 0, dem_wall_top = 0, fe_height = 0, offset = 0;
+  double cell_length = 0, dem_gap = 0, dem_wall_bottom = 0, dem_wall_top = 0, fe_height = 0, fe_gap = 0, offset = 0;
   double dem_velocity = 0, fe_velocity = 0, dem_pressure = 0, fe_pressure = 0;  // V (relative) and p0
   double window_strain_lo = 0, window_strain_hi = 0;
   std::size_t snapshots = 0, velocity_block = 0;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "continuum/cosserat_column.hpp"
+#include "coupling/observation.hpp"
 
 namespace gouge::coupling {
 
@@ -14,7 +15,7 @@ double sin_degrees(const double angle) { return std::sin(angle * std::numbers::p
 
 // Profiles needed for the rates, at the Gauss levels.
 struct State {
-  std::vector<double> ux, w, cosserat;
+  std::vector<double> ux, w, cosserat, couple;
   double top = 0, height = 0;
 };
 
@@ -24,6 +25,7 @@ State state_of(const continuum::CosseratColumn& column, const double height0) {
   s.ux = p[continuum::Profile::displacement_x];
   s.w = p[continuum::Profile::rotation];
   s.cosserat = p[continuum::Profile::cosserat_rotation];
+  s.couple = p[continuum::Profile::couple_stress];
   s.top = column.top_displacement();
   s.height = height0 + column.top_displacement_y();
   return s;
@@ -44,10 +46,24 @@ continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
   return continuum::ConstitutiveLaw(e, p);
 }
 
+double unloaded_height(const MaterialParameters& material, const double loaded, const double pressure) {
+  const continuum::CosseratElasticity e = constitutive_law(material).elasticity();
+  return loaded / (1 - pressure / (e.lame_lambda() + 2 * e.shear_modulus));
+}
+
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings) {
   ForwardResult out;
   continuum::ColumnSettings cs;
-  cs.height = settings.height;
+  const continuum::CosseratElasticity e = constitutive_law(material).elasticity();
+  const double compaction = settings.pressure / (e.lame_lambda() + 2 * e.shear_modulus);
+  if (!(compaction < 0.5)) {
+    std::ostringstream why;
+    why << "the pressure step compacts the layer by " << compaction << " of its height (p0/M >= 0.5, M = lambda + 2G): "
+        << "beyond the small-strain model";
+    out.failure = why.str();
+    return out;
+  }
+  cs.height = unloaded_height(material, settings.height, settings.pressure);
   cs.cells = settings.cells;
   cs.displacement_degree = cs.rotation_degree = settings.degree;
   cs.normal_pressure = settings.pressure;
@@ -97,8 +113,9 @@ ForwardResult simulate(const MaterialParameters& material, const ForwardSettings
   const continuum::Profiles levels = column.profiles();
   for (std::size_t w = 0; w < settings.windows.size(); ++w) {
     WindowProfiles p;
-    p.y = levels.y;
-    p.reference_height = cs.height;
+    // In the layer as the pressure step leaves it, h0 high, as the DEM's gap is measured.
+    p.y = loaded_levels(levels.y, cs.height, settings.height);
+    p.reference_height = settings.height;
     if (in_window[w].empty()) {
       std::ostringstream why;
       why << "no load step lies in the strain window " << settings.windows[w].from << ":" << settings.windows[w].to;
@@ -114,12 +131,29 @@ ForwardResult simulate(const MaterialParameters& material, const ForwardSettings
     double height = 0;
     for (const State& s : in_window[w]) height += s.height;
     p.height = height / in_window[w].size();
+    p.couple_stress.assign(p.y.size(), 0.0);
+    for (const State& s : in_window[w])
+      for (std::size_t q = 0; q < p.y.size(); ++q)
+        p.couple_stress[q] += s.couple[q] / (settings.pressure * in_window[w].size());
     const double dgamma = dU / p.height;  // the DEM's γ̇ dt = 2 v0 dt / h
     for (std::size_t q = 0; q < p.y.size(); ++q) {
       p.velocity.push_back(2.0 * (b.ux[q] - a.ux[q]) / dU - 1.0);
       p.spin.push_back((b.w[q] - a.w[q]) / dgamma);
       p.cosserat_rotation.push_back((b.cosserat[q] - a.cosserat[q]) / dgamma);
     }
+    // Between plates at ±v0 a shear layer's velocity stays between theirs; far beyond
+    // it the column has followed a zero-stiffness mode of its tangent (a perfectly plastic,
+    // non-associated flow at ψ ≤ 0 can have one: the rate problem is not unique there),
+    // which its step predictor carries on and no Newton iteration removes.
+    for (std::size_t q = 0; q < p.y.size(); ++q)
+      if (!(std::abs(p.velocity[q]) < 2)) {
+        std::ostringstream why;
+        why << "the column's velocity is " << p.velocity[q] << " times the plates' at y = " << p.y[q]
+            << " in the window " << settings.windows[w].from << ":" << settings.windows[w].to
+            << ": its rate problem is not unique for this material";
+        out.failure = why.str();
+        return out;
+      }
     out.windows.push_back(std::move(p));
   }
   out.converged = true;

@@ -27,9 +27,9 @@ struct StrainWindow {
 };
 
 struct ForwardSettings {
-  // `height`: the column's unloaded height, set to the DEM's gap at the start of the shear
-  // (the DEM's gap is already under p0; the column's elastic pressure step compacts it by
-  // p0 H / M more, a few per cent: docs/coupling.md, "What the model cannot follow").
+  // `height`: the layer's height under p0 at the start of the shear, the DEM's gap there
+  // (already under p0). The column starts from unloaded_height(), so that its elastic
+  // pressure step ends at this height; γ is the plate's displacement over it.
   double height = 80, pressure = 1e-3;
   double strain_max = 1;      // γ at the last step
   unsigned int steps = 50;    // equal shear steps after the pressure step
@@ -40,10 +40,13 @@ struct ForwardSettings {
 };
 
 struct WindowProfiles {
-  std::vector<double> y;  // the column's Gauss levels, 0 at the bottom plate
+  // The column's Gauss levels, 0 at the bottom plate, in the layer under p0 at the shear's
+  // start (the unloaded levels compacted by the pressure step, h0 = reference_height high).
+  std::vector<double> y;
   std::vector<double> velocity, spin, cosserat_rotation;
-  double height = 0;            // the layer's mean height over the window
-  double reference_height = 0;  // of the levels' configuration (the unloaded height)
+  std::vector<double> couple_stress;  // m_y / p0 (a length), the mean over the window's steps
+  double height = 0;                  // the layer's mean height over the window
+  double reference_height = 0;        // of the levels' configuration: h0, the layer under p0
 };
 
 struct ForwardResult {
@@ -54,5 +57,10 @@ struct ForwardResult {
 };
 
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings);
+
+// The unloaded height H of a layer that the model's elastic pressure step compacts to
+// `loaded`: the step is uniaxial strain (x-periodic layer, plane strain), ε_yy = −p0/M
+// with M = λ + 2G, so H = loaded / (1 − p0/M). `gouge fe`'s Geometry/Height.
+double unloaded_height(const MaterialParameters& material, double loaded, double pressure);
 
 }  // namespace gouge::coupling

@@ -171,7 +171,9 @@ StrainWindowAverage strain_window_average(const std::vector<double>& step_strain
     bool matched = false;
     for (std::size_t k = 1; k < n; ++k) matched = matched || close(step_strain[k], s);
     r.coincide = r.coincide && matched;
-    if (s > step_strain[n - 1] && !close(step_strain[n - 1], s))
+    // A thousandth of a step past the last one counts as on it: the FE's strain is over its
+    // layer under p0, whose compaction matches the DEM's gap only to the FE's tolerance.
+    if (s > step_strain[n - 1] + 1e-3 * (step_strain[n - 1] - step_strain[n - 2]) && !close(step_strain[n - 1], s))
       throw std::invalid_argument("strain_window_average: a snapshot beyond the last FE step");
     if (s <= step_strain[1] || n == 2) {
       r.weights[1] += share;

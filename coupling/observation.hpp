@@ -41,6 +41,13 @@ struct LayerMap {
   }
 };
 
+// The levels of a layer given on its unloaded height H where the layer is `loaded` high:
+// the model's pressure step compacts it uniformly (uniaxial strain), so y' lies at y' h / H.
+inline std::vector<double> loaded_levels(std::vector<double> levels, double unloaded, double loaded) {
+  for (double& y : levels) y *= loaded / unloaded;
+  return levels;
+}
+
 enum class KernelNormalisation {
   renormalised,  // ∫ψ f / ∫ψ over the layer (ratio fields: velocity, spin, rates)
   plain,         // ∫ψ f over the layer (densities: stresses)

@@ -4,6 +4,8 @@
 // "gouge calibrate"). Registered WHOLE: the run is made once for all cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <hdf5.h>
 
 #include <cmath>
@@ -117,8 +119,12 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   const auto model_mu = f.open_group("model").read<double>("mu");
   const double mu_s = io::open_file_read(run_file).open_group("summary").attribute_double("mu_s");
   EXPECT_NEAR(model_mu.back(), mu_s, 0.15 * mu_s) << "the calibrated column's μ* at the end against μ_s";
-  // The profile likelihood was computed for the internal length.
-  EXPECT_EQ(f.open_group("parameters/internal_length").read<double>("profile_chi2").size(), 3u);
+  // The profile likelihood was computed for the internal length: the grid of 3 and the
+  // fit's own value, in order.
+  const io::Hdf5Object length = f.open_group("parameters/internal_length");
+  const auto profile_chi2 = length.read<double>("profile_chi2"), profile_values = length.read<double>("profile_values");
+  EXPECT_EQ(profile_chi2.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(profile_values.begin(), profile_values.end()));
   // calibrated.prm names the cell and the calibrated angle.
   std::ifstream prm(out / "calibrated.prm");
   const std::string text((std::istreambuf_iterator<char>(prm)), std::istreambuf_iterator<char>());

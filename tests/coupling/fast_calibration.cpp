@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "coupling/calibration.hpp"
 
@@ -83,6 +84,103 @@ TEST(ForwardModel, ElasticLimitIsTheShearModulusOverThePressure) {
   ASSERT_TRUE(r.converged) << r.failure;
   const double g_eff = r.mu.back() * s.pressure / r.strain.back();
   EXPECT_NEAR(g_eff, m.shear_modulus, 0.01 * m.shear_modulus);
+}
+
+TEST(ForwardModel, TheLayerUnderThePressureHasTheGivenHeight) {
+  // settings.height is the DEM's gap, already under p0: the column starts from
+  // H = h / (1 − p0/M) and its elastic pressure step (ε_yy = −p0/M) ends at h; an elastic
+  // shear (φ = 80°) changes no height in linear elasticity.
+  MaterialParameters m;
+  m.shear_modulus = 0.01;
+  m.poisson_ratio = 0.3;
+  m.coupling_modulus = 0.01;
+  m.internal_length = 1;
+  m.friction_angle = m.residual_friction_angle = 80;
+  ForwardSettings s;
+  s.height = 50;
+  s.pressure = 1e-3;
+  s.strain_max = 1e-5;
+  s.steps = 4;
+  s.cells = 8;
+  s.windows = {{0, 1e-5}};
+  const ForwardResult r = simulate(m, s);
+  ASSERT_TRUE(r.converged) << r.failure;
+  const double M = 2 * m.shear_modulus * (1 - m.poisson_ratio) / (1 - 2 * m.poisson_ratio);  // 0.035
+  EXPECT_NEAR(unloaded_height(m, s.height, s.pressure), s.height / (1 - s.pressure / M), 1e-12 * s.height);
+  EXPECT_NEAR(r.windows.front().height, s.height, 1e-9 * s.height);
+  // The levels are given in the layer under p0: they fill [0, h0], not the unloaded height.
+  EXPECT_EQ(r.windows.front().reference_height, s.height);
+  EXPECT_LT(r.windows.front().y.back(), s.height);
+  EXPECT_GT(r.windows.front().y.back(), 0.95 * s.height);
+}
+
+// At exactly ψ = 0 the perfectly plastic column on the quick cell follows a zero-stiffness
+// mode (its velocity grows without limit while its residual stays zero); the forward model
+// says so instead of returning it, and at the calibration's least ψ, 0.01°, it does not.
+TEST(ForwardModel, SaysWhenTheRateProblemIsNotUnique) {
+  MaterialParameters m;
+  m.shear_modulus = m.coupling_modulus = 0.0409;
+  m.poisson_ratio = 0.25;
+  m.internal_length = 0.3;
+  m.friction_angle = m.residual_friction_angle = 16;
+  m.dilatancy_angle = 0;
+  ForwardSettings s;
+  s.height = 46.97;
+  s.pressure = 1e-3;
+  s.strain_max = 2;
+  s.steps = 50;
+  s.cells = 16;
+  s.windows = {{1, 2}};
+  const ForwardResult zero = simulate(m, s);
+  EXPECT_FALSE(zero.converged);
+  EXPECT_NE(zero.failure.find("not unique"), std::string::npos) << zero.failure;
+  m.dilatancy_angle = 0.01;
+  const ForwardResult small = simulate(m, s);
+  ASSERT_TRUE(small.converged) << small.failure;
+  for (const double v : small.windows.front().velocity) EXPECT_LE(std::abs(v), 1.0 + 1e-6);
+}
+
+TEST(ForwardModel, RefusesAPressureStepBeyondSmallStrain) {
+  MaterialParameters m;
+  m.shear_modulus = 1e-4;  // M = 3e-4 < p0
+  ForwardSettings s;
+  s.pressure = 1e-3;
+  const ForwardResult r = simulate(m, s);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.failure.find("small-strain"), std::string::npos) << r.failure;
+}
+
+// Couple stress exactly B times the curvature rate plus a constant, on a spin profile
+// whose central differences are known: the slope is B, the mean the weighted mean.
+TEST(CoupleCurvature, RecoversTheSlopeOfAnExactRelation) {
+  ProfileObservation o;
+  const double R0 = 0.5, B = 0.3, c = -0.02;
+  for (int b = 0; b < 12; ++b) {
+    const double y = 2.0 * b;
+    o.y.push_back(y);
+    o.spin.push_back(0.01 * y * y);  // R0 ∂_y spin = 0.02 y R0, exact in central differences
+    o.spin_err.push_back(1e-9);
+  }
+  double weighted = 0, total = 0;
+  for (int b = 0; b < 12; ++b) {
+    const double curvature = 0.02 * o.y[b] * R0, err = 1e-3 * (1 + b % 3);
+    o.couple_stress.push_back(c + B * curvature);
+    o.couple_stress_err.push_back(err);
+    if (b > 0 && b < 11) {
+      weighted += o.couple_stress.back() / (err * err);
+      total += 1 / (err * err);
+    }
+  }
+  const CoupleCurvature r = couple_curvature({o}, R0);
+  EXPECT_NEAR(r.slope.value, B, 1e-6);
+  EXPECT_NEAR(r.mean.value, weighted / total, 1e-12);
+  EXPECT_NEAR(r.mean.error, 1 / std::sqrt(total), 1e-12);
+  // Without couple stress the check says so.
+  o.couple_stress.clear();
+  o.couple_stress_err.clear();
+  const CoupleCurvature none = couple_curvature({o}, R0);
+  EXPECT_TRUE(std::isnan(none.slope.value));
+  EXPECT_NE(none.slope.source.find("not measured"), std::string::npos);
 }
 
 }  // namespace

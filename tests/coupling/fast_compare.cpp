@@ -43,7 +43,8 @@ struct Synthetic {
 
   Synthetic() {
     const std::vector<double> levels = gauss_levels(40, 3, H);
-    // FE: 20 shear steps to γ = 1, steady kinematics, a shear stress that grows with γ.
+    // FE: 20 shear steps to γ = 1 (over the layer's height under p0, H + uy: the pressure
+    // step compacts the unloaded H by uy), steady kinematics, a shear stress that grows with γ.
     fe.status = "completed";
     fe.completed = true;
     fe.length = L;
@@ -53,7 +54,7 @@ struct Synthetic {
       const double gamma = 0.05 * k;
       continuum::LoadStepRecord r;
       r.step = static_cast<unsigned>(k);
-      r.top_displacement = gamma * H;
+      r.top_displacement = gamma * (H + uy);
       r.time = r.top_displacement / V;
       r.top_displacement_y = uy;
       r.force_x = (0.2 + 0.1 * gamma) * p0_fe * L;
@@ -90,9 +91,10 @@ struct Synthetic {
       run.plate_bottom_y.push_back(wall);
       run.plate_top_y.push_back(wall + H + uy + 0.002 * sign);
     }
-    // DEM fields: 9 snapshots on the FE steps 0.3 … 0.7; bins across the walls.
+    // DEM fields: 9 snapshots on the FE steps 0.3 … 0.7; bins across the walls. The FE's
+    // levels are those of the unloaded H, compacted uniformly to the gap.
     const double gap = H + uy;
-    const LayerMap map = LayerMap::aligned_mid_planes(H, wall, wall + gap);
+    const LayerMap map = LayerMap::aligned_mid_planes(gap, wall, wall + gap);
     dem.kernel = "gaussian";
     dem.width = 1.0;
     dem.gaussian_cutoff = 3;
@@ -105,8 +107,8 @@ struct Synthetic {
     dem.profile.y_hi = H + 3;
     for (int b = 0; b < dem.profile.n; ++b) dem.profile_y.push_back(dem.profile.y(b));
     const std::size_t n = dem.profile_y.size();
-    const ObservationOperator observe(kernel, map, levels, dem.profile_y);
-    const double dem_rate = 2 * v0 / gap, fe_rate = V / H;
+    const ObservationOperator observe(kernel, map, loaded_levels(levels, H, gap), dem.profile_y);
+    const double dem_rate = 2 * v0 / gap, fe_rate = V / gap;
     for (auto& f : dem.profile_mean) f.assign(n, 0);
     std::vector<homogenization::Fields> snaps;
     for (int k = 6; k <= 14; ++k) {
@@ -172,7 +174,8 @@ TEST(Compare, TheContinuumItselfComparesWithZeroDiscrepancy) {
   const CompareResult r = compare(s.dem, s.run, s.fe, options());
   EXPECT_TRUE(r.steps_coincide);
   EXPECT_EQ(r.fe_steps, (std::vector<std::size_t>{6, 7, 8, 9, 10, 11, 12, 13, 14}));
-  EXPECT_NEAR(r.offset, s.wall + 0.5 * s.uy, 1e-12);
+  EXPECT_NEAR(r.offset, s.wall, 1e-12);  // the FE layer under p0 fills the DEM's gap
+  EXPECT_NEAR(r.fe_gap, s.H + s.uy, 1e-12);
   ASSERT_EQ(r.profiles.size(), 8u);
   for (const ProfileComparison& p : r.profiles) {
     EXPECT_GT(p.discrepancy.points, 40u) << p.name;

@@ -137,6 +137,9 @@ TEST(Observation, StrainWindowPicksAndWeightsTheSteps) {
   EXPECT_NEAR(low.weights[1], 1.0, 1e-12);
   EXPECT_EQ(low.weights[0], 0.0);
   EXPECT_THROW(strain_window_average(gamma, {0.5, 1.2}), std::invalid_argument);
+  // A thousandth of a step past the last is on it; two thousandths are beyond.
+  EXPECT_NEAR(strain_window_average(gamma, {1.0 + 0.9e-4}).weights[10], 1.0, 1e-12);
+  EXPECT_THROW(strain_window_average(gamma, {1.0 + 2e-4}), std::invalid_argument);
   // The average itself.
   std::vector<std::vector<double>> profiles;
   for (const double g : gamma) profiles.push_back({g, 2 * g});
