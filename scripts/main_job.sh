@@ -10,17 +10,19 @@ bash scripts/build.sh
 scene=examples/shear_cell_quick.prm
 out=output/quick
 gouge=build/apps/gouge
+# The elastic probe gives the calibration G and nu of the packing itself (docs/coupling.md).
+probe=(--set 'Protocol/Elastic probe=true')
 status=""
 if [ -f "$out/run.h5" ]; then
-  status=$(/usr/bin/python3 -c "import h5py,sys; print(h5py.File(sys.argv[1],'r')['summary'].attrs['status'])" "$out/run.h5" 2>/dev/null || true)
+  status=$(/usr/bin/python3 -c "import h5py,sys; s=h5py.File(sys.argv[1],'r')['summary'].attrs['status']; print(s.decode() if isinstance(s, bytes) else s)" "$out/run.h5" 2>/dev/null || true)
 fi
 if [ "$status" = "finished" ] && [ "$out/run.h5" -nt "$gouge" ] && [ "$out/run.h5" -nt "$scene" ]; then
   echo "main job: $out/run.h5 is finished and up to date"
 elif [ -f "$out/checkpoint.h5" ] && [ "$status" = "running" ] && [ "$out/checkpoint.h5" -nt "$gouge" ]; then
-  "$gouge" dem "$scene" --output "$out" --resume
+  "$gouge" dem "$scene" --output "$out" --resume "${probe[@]}"
 else
   if [ -e "$out" ]; then rm -rf "$out.previous"; mv "$out" "$out.previous"; echo "main job: kept the old run as $out.previous"; fi
-  "$gouge" dem "$scene" --output "$out"
+  "$gouge" dem "$scene" --output "$out" "${probe[@]}"
 fi
 /usr/bin/python3 scripts/plot_run.py "$out/run.h5" "$out/timeseries.png"
 /usr/bin/python3 scripts/plot_snapshot.py "$out/run.h5" -1 "$out/last_snapshot"

@@ -34,3 +34,7 @@ endif()
 add_test(NAME paper_figures_scripts
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_paper_figures.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(paper_figures_scripts PROPERTIES LABELS fast)
+# The transfer test's scene of a predicted cell (scripts/transfer_table.py).
+add_test(NAME transfer_table_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_transfer_table.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(transfer_table_script PROPERTIES LABELS fast)

@@ -15,16 +15,11 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(sys.argv[1], "scripts"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
 import paper_figures  # noqa: E402
 import quakes  # noqa: E402
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
 
 
 def sawtooth():
@@ -127,5 +122,4 @@ with tempfile.TemporaryDirectory() as d:
     text = paper_figures.markdown(res, study_rows, (10, 2))
     check("1 stopped" in text and "| what the paper states |" in text, "the table names the stopped run")
 
-print(f"{0 if failures else 1} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish()

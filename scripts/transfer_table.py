@@ -1,0 +1,201 @@
+#!/usr/bin/python3
+"""The transfer test's two helpers (scripts/transfer_test.sh, docs/coupling.md).
+
+  transfer_table.py scene CAL_DIR TARGET_RUN.h5
+      prints CAL_DIR/calibrated.prm made for the DEM cell of TARGET_RUN.h5: its length
+      must be the calibration's; Height is the unloaded height whose elastic pressure step
+      ends at the target's gap at the shear's start, h / (1 - p0 / M) with M = lambda + 2G
+      of the calibrated material; the top displacement is the target's strain times h;
+      the cells across the gap grow with it (the calibration's nodal spacing is kept). The
+      lengths must agree; `gouge compare` refuses cells of different length.
+  transfer_table.py table DIR [--wall-time S] [--dem-wall-time S]
+      DIR/transfer.csv and DIR/transfer.md from the runs and the cmp_* folders.
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+
+import h5py
+import numpy as np
+
+
+def prm_value(text, name):
+    m = re.search(r"^\s*set\s+" + re.escape(name) + r"\s*=\s*(\S+)", text, re.M)
+    if not m:
+        sys.exit(f"transfer_table.py: the scene has no entry '{name}'")
+    return m.group(1)
+
+
+def set_value(text, name, value):
+    return re.sub(r"^(\s*set\s+" + re.escape(name) + r"\s*=\s*)\S+", lambda m: m.group(1) + str(value), text,
+                  count=1, flags=re.M)
+
+
+def shear_start(run_path):
+    """The gap at the shear's start and the run's last shear strain."""
+    with h5py.File(run_path, "r") as f:
+        ts = f["timeseries"]
+        shear = ts["stage"][:] == 2
+        if not shear.any():
+            sys.exit(f"transfer_table.py: {run_path} has no shear stage")
+        gap = (ts["plate_top_y"][shear] - ts["plate_bottom_y"][shear])[0]
+        strain = ts["shear_strain"][shear][-1]
+    return float(gap), float(strain)
+
+
+def unloaded_height(loaded, shear_modulus, poisson_ratio, pressure):
+    constrained = 2 * shear_modulus * (1 - poisson_ratio) / (1 - 2 * poisson_ratio)
+    return loaded / (1 - pressure / constrained)
+
+
+def scene(cal_dir, target):
+    text = open(os.path.join(cal_dir, "calibrated.prm")).read()
+    G = float(prm_value(text, "Shear modulus"))
+    nu = float(prm_value(text, "Poisson ratio"))
+    p0 = float(prm_value(text, "Normal pressure"))
+    height0 = float(prm_value(text, "Height"))
+    cells0 = int(prm_value(text, "Cells y"))
+    gap, strain = shear_start(target)
+    height = unloaded_height(gap, G, nu, p0)
+    text = set_value(text, "Height", f"{height:.10g}")
+    text = set_value(text, "Final top displacement", f"{strain * gap:.10g}")
+    text = set_value(text, "Cells y", max(cells0, math.ceil(cells0 * height / height0)))
+    text = text.replace("# Run: gouge fe calibrated.prm", f"# For the cell of {target} (gap {gap:.6g} at the shear's start).\n# Run: gouge fe")
+    sys.stdout.write(text)
+
+
+# The table: (folder of compare, label, the DEM run, what is compared)
+CASES = [
+    ("cmp_quick", "quick cell (calibrated on itself)", "quick", "steady window"),
+    ("cmp_tall", "tall cell, 2x the disks (predicted)", "tall", "steady window"),
+    ("cmp_dense_peak", "dense preparation, around its peak (predicted)", "dense", "peak window"),
+    ("cmp_dense", "dense preparation, steady (predicted)", "dense", "steady window"),
+    ("cmp_dense_self_peak", "dense preparation, around its peak (calibrated on itself)", "dense", "peak window"),
+]
+WIDTHS = ["erf_fit", "interquantile", "integral", "fwhm"]
+
+
+def run_facts(path):
+    with h5py.File(path, "r") as f:
+        s = f["summary"].attrs
+        ts = f["timeseries"]
+        shear = ts["stage"][:] == 2
+        g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
+        gap = ts["plate_top_y"][shear] - ts["plate_bottom_y"][shear]
+        early = g <= 0.2
+        probe = f["probe"].attrs if "probe" in f else None
+        return {
+            "disks": int(s["disks"]), "relaxed": int(s["relaxed"]), "mu_s": float(s["mu_s"]),
+            "mu_s_err": float(s["mu_s_err"]), "gap0": float(gap[0]), "gap_end": float(gap[-1]),
+            "early_mu": float(mu[early].mean()), "early_mu_max": float(mu[early].max()),
+            "G": float(probe["shear_modulus"]) if probe is not None else float("nan"),
+            "G_err": float(probe["shear_modulus_err"]) if probe is not None else float("nan"),
+            "nu": float(probe["poisson_ratio"]) if probe is not None else float("nan"),
+            "status": text(s["status"]),
+        }
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def compare_facts(folder):
+    with h5py.File(os.path.join(folder, "compare.h5"), "r") as f:
+        bands = f["band_widths"].attrs if "band_widths" in f else {}
+        verdict = tuple(text(bands.get(k, "")) for k in ("dem_verdict", "fe_verdict"))
+        window = (float(f.attrs["window_strain_lo"]), float(f.attrs["window_strain_hi"]))
+        grain = float(f.attrs["grain_diameter"])
+        # The start of the shear, where a dense packing peaks: mean z of mu* over gamma <= 0.2.
+        c = f["strain_curves"]
+        z = (c["fe_mu"][:] - c["dem_mu"][:]) / c["dem_mu_error"][:]
+        early = (c["fe_strain"][:] <= 0.2) & np.isfinite(z)
+        early_z = float(np.mean(z[early])) if early.any() else float("nan")
+    rows = {}
+    with open(os.path.join(folder, "compare.csv")) as c:
+        for r in csv.DictReader(c):
+            rows[(r["section"], r["quantity"])] = r
+    return verdict, window, grain, early_z, rows
+
+
+def num(v):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return "–"
+    return "–" if not math.isfinite(x) else f"{x:.3g}"
+
+
+def table(out, wall, dem_wall):
+    lines, records = [], []
+    runs = {name: run_facts(os.path.join(out, name, "run.h5")) for name in ("quick", "tall", "dense")}
+    lines.append("| DEM run | disks | relaxed | gap at shear start → end | G (probe) | ν | μ* over γ ≤ 0.2: mean, largest sample | μ_s |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for name, r in runs.items():
+        lines.append(f"| {name} | {r['disks']} | {'yes' if r['relaxed'] else 'no'} | {r['gap0']:.2f} → {r['gap_end']:.2f} | "
+                     f"{r['G']:.4g} ± {r['G_err']:.1g} | {r['nu']:.3f} | {r['early_mu']:.3f}, {r['early_mu_max']:.3f} | "
+                     f"{r['mu_s']:.4f} ± {r['mu_s_err']:.4f} |")
+        for key in ("disks", "relaxed", "gap0", "gap_end", "G", "G_err", "nu", "early_mu", "early_mu_max", "mu_s", "mu_s_err"):
+            records.append({"case": name, "quantity": key, "dem": r[key], "dem_lo": "", "dem_hi": "", "fe": ""})
+    lines.append("")
+    lines.append("Band widths in R0 (DEM with its 68 % bootstrap interval; FE observed through the same operator), "
+                 "RMS z of the FE against the DEM:")
+    lines.append("")
+    lines.append("| case | window γ | " + " | ".join(f"{w} DEM [68 %] / FE" for w in WIDTHS)
+                 + " | RMS z μ* | mean z μ*, γ ≤ 0.2 | RMS z h | RMS z velocity | verdicts DEM / FE |")
+    lines.append("|---|---|" + "---|" * len(WIDTHS) + "---|---|---|---|---|")
+    for folder, label, _, _ in CASES:
+        path = os.path.join(out, folder)
+        if not os.path.exists(os.path.join(path, "compare.h5")):
+            continue
+        verdict, window, grain, early_z, rows = compare_facts(path)
+        cells = []
+        for w in WIDTHS:
+            r = rows.get(("band_width", w))
+            if r is None:
+                cells.append("–")
+                continue
+            cells.append(f"{num(r['dem'])} [{num(r['dem_lo'])}, {num(r['dem_hi'])}] / {num(r['fe'])}")
+            records.append({"case": folder, "quantity": "band_width_" + w, "dem": r["dem"], "dem_lo": r["dem_lo"],
+                            "dem_hi": r["dem_hi"], "fe": r["fe"]})
+        z = {}
+        for q in ("mu", "h", "velocity"):
+            r = rows.get(("discrepancy_rms_z", q))
+            z[q] = r["fe"] if r else "nan"
+            records.append({"case": folder, "quantity": "rms_z_" + q, "dem": "", "dem_lo": "", "dem_hi": "", "fe": z[q]})
+        lines.append(f"| {label} | {window[0]:.2f}–{window[1]:.2f} | " + " | ".join(cells)
+                     + f" | {num(z['mu'])} | {num(early_z)} | {num(z['h'])} | {num(z['velocity'])} | {verdict[0]} / {verdict[1]} |")
+        records.append({"case": folder, "quantity": "mean_z_mu_early", "dem": "", "dem_lo": "", "dem_hi": "", "fe": early_z})
+    lines.append("")
+    if wall is not None:
+        lines.append(f"Wall time: {wall} s ({dem_wall} s of it the DEM runs).")
+    with open(os.path.join(out, "transfer.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    with open(os.path.join(out, "transfer.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["case", "quantity", "dem", "dem_lo", "dem_hi", "fe"])
+        w.writeheader()
+        w.writerows(records)
+    print("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="what", required=True)
+    s = sub.add_parser("scene")
+    s.add_argument("calibration")
+    s.add_argument("target")
+    t = sub.add_parser("table")
+    t.add_argument("output")
+    t.add_argument("--wall-time", type=int)
+    t.add_argument("--dem-wall-time", type=int)
+    a = ap.parse_args()
+    if a.what == "scene":
+        scene(a.calibration, a.target)
+    else:
+        table(a.output, a.wall_time, a.dem_wall_time)
+
+
+if __name__ == "__main__":
+    main()

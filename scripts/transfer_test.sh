@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# The coupling's transfer test (docs/coupling.md, "Transfer test"): the Cosserat model
+# calibrated on the quick cell predicts, with `gouge fe`, a cell twice as tall and a
+# denser preparation sheared through its peak; each prediction is compared with the DEM
+# run of that cell. Every DEM run has the elastic probe (G and nu of its own packing).
+#
+# usage: bash scripts/transfer_test.sh [--output DIR] [--disks N] [--length L] [--strain S]
+#                                      [--gouge PATH] [--no-setup]
+#   --disks N   the quick cell's disks (default 400); the tall cell has 2N on the same L
+#   --length L  the cell length (default 40)
+#   --strain S  shear strain of every run (default 2)
+# Runs: DIR/quick (the quick scene), DIR/tall (2N disks, relaxed to rest: four times
+# the relaxation time), DIR/dense ('Preparation friction' = 0, 200 snapshots per unit
+# strain for its short windows). Writes DIR/transfer.csv and DIR/transfer.md
+# (scripts/transfer_table.py). Resumable: a finished step is not redone.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=output/transfer disks=400 length=40 strain=2 gouge=build/apps/gouge setup=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --output) out=$2; shift ;;
+    --disks) disks=$2; shift ;;
+    --length) length=$2; shift ;;
+    --strain) strain=$2; shift ;;
+    --gouge) gouge=$2; shift ;;
+    --no-setup) setup=0 ;;
+    *) echo "transfer_test.sh: unknown argument '$1' (see the usage at the top of the script)" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ "$setup" = 1 ]; then
+  bash scripts/setup.sh
+  bash scripts/build.sh
+fi
+scene=examples/shear_cell_quick.prm
+mkdir -p "$out"
+start=$(date +%s)
+finished() {
+  [ -f "$1/run.h5" ] && [ "$(/usr/bin/python3 -c "import h5py,sys; s=h5py.File(sys.argv[1],'r')['summary'].attrs['status']; print(s.decode() if isinstance(s, bytes) else s)" "$1/run.h5" 2>/dev/null)" = finished ]
+}
+# dem NAME --set ... : one DEM run (resumed from its checkpoint when it was cut short).
+dem() {
+  local name=$1
+  shift
+  if finished "$out/$name"; then return; fi
+  local resume=()
+  if [ -f "$out/$name/checkpoint.h5" ]; then resume=(--resume); fi
+  echo "transfer_test: DEM run $name (log $out/$name.log)"
+  "$gouge" dem "$scene" --output "$out/$name" "${resume[@]}" \
+    --set "Cell/Cell length=$length" --set "Protocol/Shear strain=$strain" --set 'Protocol/Elastic probe=true' \
+    --set 'Output/VTK=false' "$@" > "$out/$name.log"
+}
+dem quick --set "Cell/Number of disks=$disks"
+dem tall --set "Cell/Number of disks=$((2 * disks))" --set 'Protocol/Relaxation maximum time=200000'
+dem dense --set "Cell/Number of disks=$disks" --set 'Protocol/Preparation friction=0' \
+  --set 'Output/Snapshots per unit strain=200'
+dem_end=$(date +%s)
+
+# Fields: the steady windows (second half of the shear) and, for the dense run, the
+# window around its peak as well (the strain of the largest mu*, +-0.1).
+cg() {  # cg RUN WINDOW NAME
+  [ -f "$out/$1/$3/fields.h5" ] || "$gouge" cg "$out/$1/run.h5" --strain-window "$2" --no-vtk --output "$out/$1/$3" --quiet
+}
+half=$(/usr/bin/python3 -c "print($strain / 2)")
+for run in quick tall dense; do cg "$run" "$half:1e9" cg; done
+peak=$(/usr/bin/python3 - "$out/dense/run.h5" <<'EOF'
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+ts = f["timeseries"]
+shear = ts["stage"][:] == 2
+g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
+# the peak of the strain-binned mean (bins of 0.02), not of one noisy sample
+edges = np.arange(0, g.max() + 0.02, 0.02)
+idx = np.digitize(g, edges)
+means = [mu[idx == k].mean() if np.any(idx == k) else -np.inf for k in range(1, len(edges))]
+k = int(np.argmax(means))
+centre = 0.5 * (edges[k] + edges[k + 1])
+print(f"{max(0.0, centre - 0.1):.4f}:{centre + 0.1:.4f}")
+EOF
+)
+cg dense "$peak" cg_peak
+
+# Calibrations: the quick cell (the model that is transferred) and the dense one itself.
+calibrate() {  # calibrate RUN FIELDS...
+  local run=$1
+  shift
+  [ -f "$out/$run/calibration/calibrated.prm" ] && return
+  local status=0
+  "$gouge" calibrate "$out/$run/run.h5" "$@" --output "$out/$run/calibration" --profile-points 5 \
+    > "$out/$run/calibration.log" || status=$?
+  [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
+}
+calibrate quick "$out/quick/cg/fields.h5"
+calibrate dense "$out/dense/cg_peak/fields.h5" "$out/dense/cg/fields.h5"
+
+# Predictions: the quick cell's calibrated.prm on another DEM cell (its gap at the
+# shear's start, as unloaded height; its strain; cells resolving the length).
+predict() {  # predict CALIBRATED_RUN TARGET_RUN NAME
+  local prm="$out/$3.prm"
+  if [ ! -f "$out/$3/fe.h5" ]; then
+    /usr/bin/python3 scripts/transfer_table.py scene "$out/$1/calibration" "$out/$2/run.h5" > "$prm"
+    "$gouge" fe "$prm" --output "$out/$3" > "$out/$3.log"
+  fi
+}
+predict quick quick fe_quick
+predict quick tall fe_tall
+predict quick dense fe_dense
+predict dense dense fe_dense_self
+compare() {  # compare FE FIELDS NAME
+  [ -f "$out/$3/compare.h5" ] || "$gouge" compare "$out/$1/fe.h5" "$2" --output "$out/$3" --quiet
+}
+compare fe_quick "$out/quick/cg/fields.h5" cmp_quick
+compare fe_tall "$out/tall/cg/fields.h5" cmp_tall
+compare fe_dense "$out/dense/cg_peak/fields.h5" cmp_dense_peak
+compare fe_dense "$out/dense/cg/fields.h5" cmp_dense
+compare fe_dense_self "$out/dense/cg_peak/fields.h5" cmp_dense_self_peak
+end=$(date +%s)
+/usr/bin/python3 scripts/transfer_table.py table "$out" --wall-time "$((end - start))" --dem-wall-time "$((dem_end - start))"
+echo "transfer_test: $((end - start)) s of wall time (DEM $((dem_end - start)) s); table $out/transfer.md"

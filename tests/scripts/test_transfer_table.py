@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""scripts/transfer_table.py scene on a synthetic calibration and run: the predicted
+cell's unloaded height is h / (1 - p0 / M) with M = 2G(1 - nu)/(1 - 2 nu) of the
+calibrated material, its top displacement the target's strain times h, its cells grow
+with the height, and every other entry is the calibration's.
+
+usage: test_transfer_table.py SOURCE_DIR
+"""
+import contextlib
+import io
+import math
+import os
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.join(sys.argv[1], "scripts"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+import transfer_table  # noqa: E402
+
+
+
+CALIBRATED = """# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).
+# Run: gouge fe calibrated.prm --output DIR
+subsection Geometry
+  set Length            = 40
+  set Height            = 47.1
+  set Cells x           = 2
+  set Cells y           = 33
+end
+subsection Loading
+  set Normal pressure        = 0.001
+  set Final top displacement = 93.9
+  set Load steps             = 50
+end
+subsection Material
+  set Shear modulus    = 0.04
+  set Poisson ratio    = 0.4
+  set Coupling modulus = 0.04
+  set Internal length  = 0.5
+end
+"""
+
+with tempfile.TemporaryDirectory() as d:
+    cal = os.path.join(d, "calibration")
+    os.makedirs(cal)
+    with open(os.path.join(cal, "calibrated.prm"), "w") as f:
+        f.write(CALIBRATED)
+    run = os.path.join(d, "run.h5")
+    gap0, strain = 90.5, 1.75
+    with h5py.File(run, "w") as f:
+        ts = f.create_group("timeseries")
+        stage = np.array([0, 1, 2, 2, 2])
+        ts["stage"] = stage
+        ts["plate_bottom_y"] = np.zeros(5)
+        ts["plate_top_y"] = np.array([120.0, 95.0, gap0, gap0 + 0.3, gap0 + 0.1])
+        ts["shear_strain"] = np.array([0.0, 0.0, 0.0, 1.0, strain])
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        transfer_table.scene(cal, run)
+    text = out.getvalue()
+    M = 2 * 0.04 * (1 - 0.4) / (1 - 2 * 0.4)
+    height = gap0 / (1 - 0.001 / M)
+    got = float(transfer_table.prm_value(text, "Height"))
+    check(abs(got - height) < 1e-6 * height, f"Height {got} is the unloaded height of the gap {gap0}: {height:.8g}")
+    disp = float(transfer_table.prm_value(text, "Final top displacement"))
+    check(abs(disp - strain * gap0) < 1e-6, f"top displacement {disp} = strain x gap {strain * gap0}")
+    cells = int(transfer_table.prm_value(text, "Cells y"))
+    check(cells == math.ceil(33 * height / 47.1), f"Cells y {cells} keeps the nodal spacing")
+    check(transfer_table.prm_value(text, "Internal length") == "0.5" and transfer_table.prm_value(text, "Length") == "40",
+          "the material and the length are the calibration's")
+
+finish()
