@@ -1,5 +1,6 @@
 // The calibration's building blocks on closed forms: York's errors-in-variables line,
-// the binned curves' errors, and the forward model's elastic limit.
+// the binned curves' errors, the forward model's elastic limit and its height under p0,
+// its refusal of a non-unique rate problem, and the bending check's couple-curvature line.
 #include <gtest/gtest.h>
 
 #include <cmath>
