@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, runs the quick shear cell of the
 # paper (examples/shear_cell_quick.prm) into output/quick/ and plots it.
-# Idempotent: a finished, up-to-date run is only re-plotted; an unfinished one is resumed.
+# Idempotent: a finished, up-to-date DEM run is not run again (its plots and the coupling
+# stages are redone); an unfinished one is resumed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
