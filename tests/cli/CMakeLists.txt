@@ -33,3 +33,6 @@ endif()
 # The paper's study in its --quick mode on a reduced cell (scripts/reproduce_paper.sh).
 add_test(NAME paper_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
 set_tests_properties(paper_quick PROPERTIES LABELS regression)
+# scripts/transfer_test.sh on small cells: the coupling's transfer test end to end.
+add_test(NAME transfer_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/transfer_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
+set_tests_properties(transfer_quick PROPERTIES LABELS regression)
