@@ -110,8 +110,9 @@ Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx,
 CoupleCurvature couple_curvature(const std::vector<ProfileObservation>& profiles, const double mean_radius) {
   std::vector<double> x, sx, y, sy, w;
   double weighted = 0;
-  for (const ProfileObservation& o : profiles)
-    for (std::size_t b = 1; b + 1 < o.y.size() && o.couple_stress.size() == o.y.size(); ++b) {
+  for (const ProfileObservation& o : profiles) {
+    if (o.couple_stress.size() != o.y.size()) continue;  // a window read without couple stress
+    for (std::size_t b = 1; b + 1 < o.y.size(); ++b) {
       if (!(std::isfinite(o.couple_stress[b]) && o.couple_stress_err[b] > 0)) continue;
       const double dy = (o.y[b + 1] - o.y[b - 1]) / mean_radius;
       x.push_back((o.spin[b + 1] - o.spin[b - 1]) / dy);
@@ -121,6 +122,7 @@ CoupleCurvature couple_curvature(const std::vector<ProfileObservation>& profiles
       w.push_back(1 / (sy.back() * sy.back()));
       weighted += w.back() * y.back();
     }
+  }
   CoupleCurvature c;
   if (x.empty()) {
     c.slope = c.mean = {nan, nan, "not measured: the fields files hold no couple_stress_y"};
@@ -140,7 +142,11 @@ namespace {
 // the DEM's sign: compression positive, as compare treats the stresses), with the DEM's
 // errors, so that both go through the same differences and weights.
 CoupleCurvature model_couple_curvature(const CalibrationData& data, const ForwardResult& model) {
-  if (!model.converged || model.windows.size() != data.profiles.size()) return {};
+  if (!model.converged || model.windows.size() != data.profiles.size()) {
+    CoupleCurvature none;
+    none.slope = none.mean = {nan, nan, "the calibrated column did not converge"};
+    return none;
+  }
   std::vector<ProfileObservation> observed = data.profiles;
   for (std::size_t w = 0; w < observed.size(); ++w) {
     ProfileObservation& o = observed[w];
@@ -214,15 +220,19 @@ struct Layout {
 // The observation operators of the data's windows for the column's levels, built once
 // per fit (their weights cost more than applying them).
 using Operators = std::vector<ObservationOperator>;
+// The comparison's operator (observation.hpp) from a column window to a DEM window: the
+// DEM's kernel at its bins, the layers' mid-planes aligned.
+ObservationOperator window_operator(const WindowProfiles& model, const ProfileObservation& o) {
+  const homogenization::Kernel kernel(homogenization::parse_kernel_type(o.kernel), o.kernel_width, o.kernel_cutoff);
+  const LayerMap map =
+      LayerMap::aligned_mid_planes(model.reference_height, o.mid_plane - 0.5 * o.gap, o.mid_plane + 0.5 * o.gap);
+  return ObservationOperator(kernel, map, model.y, o.y);
+}
+
 Operators operators_for(const CalibrationData& data, const ForwardResult& r) {
   Operators ops;
-  for (std::size_t w = 0; w < data.profiles.size() && w < r.windows.size(); ++w) {
-    const ProfileObservation& o = data.profiles[w];
-    const homogenization::Kernel kernel(homogenization::parse_kernel_type(o.kernel), o.kernel_width, o.kernel_cutoff);
-    const LayerMap map = LayerMap::aligned_mid_planes(r.windows[w].reference_height, o.mid_plane - 0.5 * o.gap,
-                                                      o.mid_plane + 0.5 * o.gap);
-    ops.emplace_back(kernel, map, r.windows[w].y, o.y);
-  }
+  for (std::size_t w = 0; w < data.profiles.size() && w < r.windows.size(); ++w)
+    ops.push_back(window_operator(r.windows[w], data.profiles[w]));
   return ops;
 }
 
@@ -508,13 +518,7 @@ double value_of(const MaterialParameters& m, const Parameter p) { return m.*memb
 
 std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
                             const ProfileObservation& where, const KernelNormalisation normalisation) {
-  // The comparison's operator (observation.hpp): the DEM's kernel at its bins, the
-  // layers' mid-planes aligned, ratio fields renormalised over the layer.
-  const homogenization::Kernel kernel(homogenization::parse_kernel_type(where.kernel), where.kernel_width,
-                                      where.kernel_cutoff);
-  const LayerMap map = LayerMap::aligned_mid_planes(model.reference_height, where.mid_plane - 0.5 * where.gap,
-                                                    where.mid_plane + 0.5 * where.gap);
-  return ObservationOperator(kernel, map, model.y, where.y).apply(field, normalisation);
+  return window_operator(model, where).apply(field, normalisation);
 }
 
 CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files) {

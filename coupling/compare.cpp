@@ -354,10 +354,9 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
   r.dem_velocity = 2 * run.shear_velocity;
   r.fe_pressure = fe.normal_pressure;
   r.dem_pressure = run.pressure;
-  if (step_strain.back() + 1e-3 * (step_strain.back() - step_strain[step_strain.size() - 2]) <
-      r.window_strain_hi * (1 - 1e-9))
+  if (beyond_last_step(step_strain, r.window_strain_hi))
     throw io::InputError(fe_name + ": the FE run reaches shear strain " + number(step_strain.back()) +
-                         " (top displacement / Height), short of the DEM window's last snapshot at " +
+                         " (top displacement over the layer under p0), short of the DEM window's last snapshot at " +
                          number(r.window_strain_hi) + " in " + fields_name + ": raise Loading/Final top displacement");
   const StrainWindowAverage window = strain_window_average(step_strain, snapshot_strain);
   r.fe_steps = window.steps;

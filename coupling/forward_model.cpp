@@ -46,16 +46,22 @@ continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
   return continuum::ConstitutiveLaw(e, p);
 }
 
-double unloaded_height(const MaterialParameters& material, const double loaded, const double pressure) {
+namespace {
+// −ε_yy of the elastic pressure step: p0 / M, M = λ + 2G (uniaxial strain).
+double pressure_compaction(const MaterialParameters& material, const double pressure) {
   const continuum::CosseratElasticity e = constitutive_law(material).elasticity();
-  return loaded / (1 - pressure / (e.lame_lambda() + 2 * e.shear_modulus));
+  return pressure / (e.lame_lambda() + 2 * e.shear_modulus);
+}
+}  // namespace
+
+double unloaded_height(const MaterialParameters& material, const double loaded, const double pressure) {
+  return loaded / (1 - pressure_compaction(material, pressure));
 }
 
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings) {
   ForwardResult out;
   continuum::ColumnSettings cs;
-  const continuum::CosseratElasticity e = constitutive_law(material).elasticity();
-  const double compaction = settings.pressure / (e.lame_lambda() + 2 * e.shear_modulus);
+  const double compaction = pressure_compaction(material, settings.pressure);
   if (!(compaction < 0.5)) {
     std::ostringstream why;
     why << "the pressure step compacts the layer by " << compaction << " of its height (p0/M >= 0.5, M = lambda + 2G): "
@@ -63,7 +69,7 @@ ForwardResult simulate(const MaterialParameters& material, const ForwardSettings
     out.failure = why.str();
     return out;
   }
-  cs.height = unloaded_height(material, settings.height, settings.pressure);
+  cs.height = settings.height / (1 - compaction);  // unloaded_height()
   cs.cells = settings.cells;
   cs.displacement_degree = cs.rotation_degree = settings.degree;
   cs.normal_pressure = settings.pressure;

@@ -157,6 +157,12 @@ std::vector<double> ObservationOperator::apply(const std::vector<double>& values
   return out;
 }
 
+bool beyond_last_step(const std::vector<double>& step_strain, const double s) {
+  const std::size_t n = step_strain.size();
+  const double last = step_strain[n - 1], tolerance = 1e-3 * (last - step_strain[n - 2]);
+  return s > last + tolerance && s - last > 1e-9 * std::max(1.0, std::abs(s));
+}
+
 StrainWindowAverage strain_window_average(const std::vector<double>& step_strain,
                                           const std::vector<double>& snapshot_strain) {
   const std::size_t n = step_strain.size();
@@ -171,9 +177,7 @@ StrainWindowAverage strain_window_average(const std::vector<double>& step_strain
     bool matched = false;
     for (std::size_t k = 1; k < n; ++k) matched = matched || close(step_strain[k], s);
     r.coincide = r.coincide && matched;
-    // A thousandth of a step past the last one counts as on it: the FE's strain is over its
-    // layer under p0, whose compaction matches the DEM's gap only to the FE's tolerance.
-    if (s > step_strain[n - 1] + 1e-3 * (step_strain[n - 1] - step_strain[n - 2]) && !close(step_strain[n - 1], s))
+    if (beyond_last_step(step_strain, s))
       throw std::invalid_argument("strain_window_average: a snapshot beyond the last FE step");
     if (s <= step_strain[1] || n == 2) {
       r.weights[1] += share;

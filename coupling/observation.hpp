@@ -101,6 +101,11 @@ struct StrainWindowAverage {
 StrainWindowAverage strain_window_average(const std::vector<double>& step_strain,
                                           const std::vector<double>& snapshot_strain);
 
+// Whether a snapshot at strain s lies beyond the last FE step (at least two steps). A
+// thousandth of a step past the last one counts as on it: the FE's strain is over its layer
+// under p0, whose compaction matches the DEM's gap only to the FE's tolerance.
+bool beyond_last_step(const std::vector<double>& step_strain, double s);
+
 // Σ_k weights[k] profiles[k] bin by bin.
 std::vector<double> weighted_average(const std::vector<std::vector<double>>& profiles,
                                      const std::vector<double>& weights);
