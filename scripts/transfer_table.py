@@ -1,13 +1,16 @@
 #!/usr/bin/python3
-"""The transfer test's two helpers (scripts/transfer_test.sh, docs/coupling.md).
+"""The transfer test's helpers (scripts/transfer_test.sh, docs/coupling.md).
 
   transfer_table.py scene CAL_DIR TARGET_RUN.h5
-      prints CAL_DIR/calibrated.prm made for the DEM cell of TARGET_RUN.h5: its length
-      must be the calibration's; Height is the unloaded height whose elastic pressure step
-      ends at the target's gap at the shear's start, h / (1 - p0 / M) with M = lambda + 2G
-      of the calibrated material; the top displacement is the target's strain times h;
-      the cells across the gap grow with it (the calibration's nodal spacing is kept). The
-      lengths must agree; `gouge compare` refuses cells of different length.
+      prints CAL_DIR/calibrated.prm made for the DEM cell of TARGET_RUN.h5. Height is the
+      unloaded height whose elastic pressure step ends at the target's gap at the shear's
+      start: calibrated.prm's Height h0/(1 - p0/M) (written by gouge calibrate for the
+      calibration's gap h0, calibration.h5 /data initial_gap) scaled by the gaps' ratio,
+      the material being the same. The top displacement is the target's strain times its
+      gap; the cells across the gap grow with it (the calibration's nodal spacing is kept).
+      The lengths must agree; `gouge compare` refuses cells of different length.
+  transfer_table.py peak-window RUN.h5
+      prints the strain window lo:hi of +-0.1 around the largest mean mu* of 0.02 bins.
   transfer_table.py table DIR [--wall-time S] [--dem-wall-time S]
       DIR/transfer.csv and DIR/transfer.md from the runs and the cmp_* folders.
 """
@@ -46,20 +49,14 @@ def shear_start(run_path):
     return float(gap), float(strain)
 
 
-def unloaded_height(loaded, shear_modulus, poisson_ratio, pressure):
-    constrained = 2 * shear_modulus * (1 - poisson_ratio) / (1 - 2 * poisson_ratio)
-    return loaded / (1 - pressure / constrained)
-
-
 def scene(cal_dir, target):
     text = open(os.path.join(cal_dir, "calibrated.prm")).read()
-    G = float(prm_value(text, "Shear modulus"))
-    nu = float(prm_value(text, "Poisson ratio"))
-    p0 = float(prm_value(text, "Normal pressure"))
+    with h5py.File(os.path.join(cal_dir, "calibration.h5"), "r") as f:
+        calibrated_gap = float(f["data"].attrs["initial_gap"])
     height0 = float(prm_value(text, "Height"))
     cells0 = int(prm_value(text, "Cells y"))
     gap, strain = shear_start(target)
-    height = unloaded_height(gap, G, nu, p0)
+    height = height0 * gap / calibrated_gap
     text = set_value(text, "Height", f"{height:.10g}")
     text = set_value(text, "Final top displacement", f"{strain * gap:.10g}")
     text = set_value(text, "Cells y", max(cells0, math.ceil(cells0 * height / height0)))
@@ -67,13 +64,27 @@ def scene(cal_dir, target):
     sys.stdout.write(text)
 
 
-# The table: (folder of compare, label, the DEM run, what is compared)
+def peak_window(run_path):
+    with h5py.File(run_path, "r") as f:
+        ts = f["timeseries"]
+        shear = ts["stage"][:] == 2
+        g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
+    # the peak of the strain-binned mean (bins of 0.02), not of one noisy sample
+    edges = np.arange(0, g.max() + 0.02, 0.02)
+    idx = np.digitize(g, edges)
+    means = [mu[idx == k].mean() if np.any(idx == k) else -np.inf for k in range(1, len(edges))]
+    k = int(np.argmax(means))
+    centre = 0.5 * (edges[k] + edges[k + 1])
+    print(f"{max(0.0, centre - 0.1):.4f}:{centre + 0.1:.4f}")
+
+
+# The table's rows: the folder of a comparison and its label.
 CASES = [
-    ("cmp_quick", "quick cell (calibrated on itself)", "quick", "steady window"),
-    ("cmp_tall", "tall cell, 2x the disks (predicted)", "tall", "steady window"),
-    ("cmp_dense_peak", "dense preparation, around its peak (predicted)", "dense", "peak window"),
-    ("cmp_dense", "dense preparation, steady (predicted)", "dense", "steady window"),
-    ("cmp_dense_self_peak", "dense preparation, around its peak (calibrated on itself)", "dense", "peak window"),
+    ("cmp_quick", "quick cell (calibrated on itself)"),
+    ("cmp_tall", "tall cell, 2x the disks (predicted)"),
+    ("cmp_dense_peak", "dense preparation, around its peak (predicted)"),
+    ("cmp_dense", "dense preparation, steady (predicted)"),
+    ("cmp_dense_self_peak", "dense preparation, around its peak (calibrated on itself)"),
 ]
 WIDTHS = ["erf_fit", "interquantile", "integral", "fwhm"]
 
@@ -146,7 +157,7 @@ def table(out, wall, dem_wall):
     lines.append("| case | window γ | " + " | ".join(f"{w} DEM [68 %] / FE" for w in WIDTHS)
                  + " | RMS z μ* | mean z μ*, γ ≤ 0.2 | RMS z h | RMS z velocity | verdicts DEM / FE |")
     lines.append("|---|---|" + "---|" * len(WIDTHS) + "---|---|---|---|---|")
-    for folder, label, _, _ in CASES:
+    for folder, label in CASES:
         path = os.path.join(out, folder)
         if not os.path.exists(os.path.join(path, "compare.h5")):
             continue
@@ -186,6 +197,8 @@ def main():
     s = sub.add_parser("scene")
     s.add_argument("calibration")
     s.add_argument("target")
+    w = sub.add_parser("peak-window")
+    w.add_argument("run")
     t = sub.add_parser("table")
     t.add_argument("output")
     t.add_argument("--wall-time", type=int)
@@ -193,6 +206,8 @@ def main():
     a = ap.parse_args()
     if a.what == "scene":
         scene(a.calibration, a.target)
+    elif a.what == "peak-window":
+        peak_window(a.run)
     else:
         table(a.output, a.wall_time, a.dem_wall_time)
 

@@ -65,21 +65,7 @@ cg() {  # cg RUN WINDOW NAME
 }
 half=$(/usr/bin/python3 -c "print($strain / 2)")
 for run in quick tall dense; do cg "$run" "$half:1e9" cg; done
-peak=$(/usr/bin/python3 - "$out/dense/run.h5" <<'EOF'
-import sys, h5py, numpy as np
-f = h5py.File(sys.argv[1], "r")
-ts = f["timeseries"]
-shear = ts["stage"][:] == 2
-g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
-# the peak of the strain-binned mean (bins of 0.02), not of one noisy sample
-edges = np.arange(0, g.max() + 0.02, 0.02)
-idx = np.digitize(g, edges)
-means = [mu[idx == k].mean() if np.any(idx == k) else -np.inf for k in range(1, len(edges))]
-k = int(np.argmax(means))
-centre = 0.5 * (edges[k] + edges[k + 1])
-print(f"{max(0.0, centre - 0.1):.4f}:{centre + 0.1:.4f}")
-EOF
-)
+peak=$(/usr/bin/python3 scripts/transfer_table.py peak-window "$out/dense/run.h5")
 cg dense "$peak" cg_peak
 
 # Calibrations: the quick cell (the model that is transferred) and the dense one itself.

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """scripts/transfer_table.py scene on a synthetic calibration and run: the predicted
 cell's unloaded height is h / (1 - p0 / M) with M = 2G(1 - nu)/(1 - 2 nu) of the
-calibrated material, its top displacement the target's strain times h, its cells grow
-with the height, and every other entry is the calibration's.
+calibrated material (computed here, while the script scales the calibration's Height by
+the gaps' ratio), its top displacement the target's strain times h, its cells grow with
+the height, and every other entry is the calibration's. peak-window finds a built peak.
 
 usage: test_transfer_table.py SOURCE_DIR
 """
@@ -49,6 +50,9 @@ with tempfile.TemporaryDirectory() as d:
     os.makedirs(cal)
     with open(os.path.join(cal, "calibrated.prm"), "w") as f:
         f.write(CALIBRATED)
+    M = 2 * 0.04 * (1 - 0.4) / (1 - 2 * 0.4)
+    with h5py.File(os.path.join(cal, "calibration.h5"), "w") as f:
+        f.create_group("data").attrs["initial_gap"] = 47.1 * (1 - 0.001 / M)  # the gap of Height 47.1
     run = os.path.join(d, "run.h5")
     gap0, strain = 90.5, 1.75
     with h5py.File(run, "w") as f:
@@ -62,7 +66,6 @@ with tempfile.TemporaryDirectory() as d:
     with contextlib.redirect_stdout(out):
         transfer_table.scene(cal, run)
     text = out.getvalue()
-    M = 2 * 0.04 * (1 - 0.4) / (1 - 2 * 0.4)
     height = gap0 / (1 - 0.001 / M)
     got = float(transfer_table.prm_value(text, "Height"))
     check(abs(got - height) < 1e-6 * height, f"Height {got} is the unloaded height of the gap {gap0}: {height:.8g}")
@@ -72,5 +75,18 @@ with tempfile.TemporaryDirectory() as d:
     check(cells == math.ceil(33 * height / 47.1), f"Cells y {cells} keeps the nodal spacing")
     check(transfer_table.prm_value(text, "Internal length") == "0.5" and transfer_table.prm_value(text, "Length") == "40",
           "the material and the length are the calibration's")
+
+    # A peak of mu* at strain 0.31 (the bin [0.30, 0.32]) on a flat 0.3.
+    peaked = os.path.join(d, "peaked.h5")
+    g = np.arange(0, 1, 0.001)
+    with h5py.File(peaked, "w") as f:
+        ts = f.create_group("timeseries")
+        ts["stage"] = np.full(g.size, 2)
+        ts["shear_strain"] = g
+        ts["mu_eff"] = 0.3 + 0.1 * ((g >= 0.30) & (g < 0.32))
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        transfer_table.peak_window(peaked)
+    check(out.getvalue().strip() == "0.2100:0.4100", f"peak window {out.getvalue().strip()} around 0.31")
 
 finish()
