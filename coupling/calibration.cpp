@@ -453,8 +453,9 @@ bool settings_hold(const CalibrationSettings& s, const Parameter p) {
 bool coupling_follows_default(const CalibrationSettings& s) { return !settings_hold(s, Parameter::coupling_modulus); }
 
 // The least dilatancy angle the calibration uses, in degrees. Not 0: at exactly ψ = 0 the
-// perfectly plastic column has a zero-stiffness mode (13 of 24 sets of G, ν, ℓ, φ on the
-// quick cell; none at 0.01°), and its rate problem no unique solution (docs/coupling.md).
+// perfectly plastic column has a zero-stiffness mode (15 of 24 sets of ν, ℓ, φ on the
+// quick cell, none at 0.01°: ForwardModelGrid in tests/coupling/physics_calibration.cpp),
+// and its rate problem no unique solution (docs/coupling.md).
 constexpr double minimum_dilatancy = 0.01;
 
 Bound default_bound(const Parameter p, const MaterialParameters& start, const CalibrationData& data) {

@@ -2,7 +2,9 @@
 // the column → the observation operator → noise with the DEM's correlation →
 // `calibrate()` recovers them within their reported intervals. Over 20 noise draws the
 // 68 % intervals of the identified parameters must cover the truth in roughly 68 % of
-// the cases; the count is printed (measured: 80 of 116, 69 %; 112 within 3σ).
+// the cases; the count is printed (measured: 79 of 120, 66 %; 113 within 3σ). Also the
+// zero-stiffness mode of the perfectly plastic column at exactly ψ = 0 over a grid of
+// materials of the quick cell (the reason for the calibration's least ψ, 0.01°).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -140,6 +142,39 @@ TEST(CalibrationRoundTrip, IntervalsCoverTheTruth) {
   // The tails are heavier than a Gaussian's (the peak and the softening trade against each
   // other nonlinearly): measured 112 of 116 within 3σ.
   EXPECT_GE(within_three, 0.9 * cases);
+}
+
+// G of the quick cell's probe, ν, ℓ and φ over the ranges calibrations reach: at exactly
+// ψ = 0 the column's velocity leaves the plates' in some (printed: 15 of 24 at
+// 2026-12-23), at ψ = 0.01° in none.
+TEST(ForwardModelGrid, ZeroDilatancyHasAZeroStiffnessModeAndTheLeastCalibratedOneNot) {
+  int failed_at_zero = 0, failed_at_least = 0, sets = 0;
+  for (const double phi : {10.0, 16.0, 23.0})
+    for (const double length : {0.3, 0.5, 1.6, 5.0})
+      for (const double nu : {0.25, 0.425}) {
+        MaterialParameters m;
+        m.shear_modulus = m.coupling_modulus = 0.0409;
+        m.poisson_ratio = nu;
+        m.internal_length = length;
+        m.friction_angle = m.residual_friction_angle = phi;
+        ForwardSettings s;
+        s.height = 46.97;
+        s.pressure = 1e-3;
+        s.strain_max = 2;
+        s.steps = 50;
+        s.cells = 16;
+        s.windows = {{1.0175, 2.0004}};
+        m.dilatancy_angle = 0;
+        failed_at_zero += simulate(m, s).converged ? 0 : 1;
+        m.dilatancy_angle = 0.01;
+        const ForwardResult least = simulate(m, s);
+        failed_at_least += least.converged ? 0 : 1;
+        EXPECT_TRUE(least.converged) << "phi " << phi << ", l " << length << ", nu " << nu << ": " << least.failure;
+        ++sets;
+      }
+  std::cout << "zero-stiffness mode: " << failed_at_zero << " of " << sets << " sets at psi = 0, " << failed_at_least
+            << " at psi = 0.01 degrees" << std::endl;
+  EXPECT_GT(failed_at_zero, 0);
 }
 
 }  // namespace
