@@ -49,12 +49,10 @@ CommandLine command_line(FeOptions& o) {
 // The scene file with the overrides applied and validated, into `params` (bound to `prm`).
 void read_parameters(dealii::ParameterHandler& prm, ShearLayerParameters& params, const std::string& scene,
                      const FeOptions& o) {
-  std::ifstream in(scene);
-  if (!in) throw io::InputError("cannot read the scene file " + scene);
   try {
-    prm.parse_input(in, scene);
-  } catch (const dealii::ExceptionBase& e) {
-    throw io::InputError("error in scene file '" + scene + "': " + io::user_message(e));
+    io::parse_parameters(prm, io::read_parameter_file(scene, "scene file"), scene);
+  } catch (const io::InputError& e) {
+    throw io::InputError("error in scene file '" + scene + "': " + e.what());
   }
   io::apply_overrides(prm, io::parse_overrides(o.overrides));
   if (!o.output.empty()) params.output_directory = o.output;

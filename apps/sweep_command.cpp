@@ -3,11 +3,14 @@
 #include <deal.II/base/parameter_handler.h>
 #include <fcntl.h>
 #include <mpi.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <charconv>
+#include <csignal>
+#include <ctime>
+#include <optional>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -22,10 +25,9 @@
 
 #include "command_line.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/output_lock.hpp"
 #include "dem/io/scene_prm.hpp"
 #include "io/parameter_override.hpp"
-
-extern char** environ;
 
 namespace gouge::apps {
 namespace {
@@ -105,13 +107,7 @@ Axis read_axis(const fs::path& path, int k, const std::string& entry, const std:
 Sweep read_sweep(const fs::path& path, const std::vector<io::Override>& overrides) {
   dealii::ParameterHandler prm;
   declare(prm);
-  std::ifstream in(path);
-  if (!in) throw io::InputError("cannot read the sweep file " + path.string());
-  try {
-    prm.parse_input(in, path.string());
-  } catch (const std::exception& e) {
-    throw io::InputError(io::user_message(e));
-  }
+  io::parse_parameters(prm, io::read_parameter_file(path, "sweep file"), path.string());
   io::apply_overrides(prm, overrides);
   Sweep s;
   prm.enter_subsection("Sweep");
@@ -169,8 +165,10 @@ std::string run_status(const fs::path& dir) {
 // ("unreliable: ...", kept in the summary with its status so that a user sees both).
 bool has_figures(const std::string& status) { return status == "finished" || status.starts_with("unreliable"); }
 
-// Starts `gouge dem` for one run with its output in DIR/log.txt; returns the pid.
-pid_t start(const RunSpec& run, const fs::path& scene, const fs::path& dir) {
+// Starts `gouge dem` for one run with its output in DIR/log.txt; returns the pid. The
+// child dies with the sweep (SIGTERM when its parent ends, however it ends) and gets
+// back the signal mask `mask` the sweep had before it blocked its own.
+pid_t start(const RunSpec& run, const fs::path& scene, const fs::path& dir, const sigset_t& mask) {
   fs::create_directories(dir);
   std::vector<std::string> args{"/proc/self/exe", "dem", scene.string(), "--output", dir.string(), "--resume"};
   for (const std::string& o : run.overrides) {
@@ -180,15 +178,20 @@ pid_t start(const RunSpec& run, const fs::path& scene, const fs::path& dir) {
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
   const std::string log = (dir / "log.txt").string();
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start the run in " + dir.string());
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start the run in " + dir.string() + ": " + std::strerror(errno));
+  if (pid == 0) {
+    // The child, until exec: async-signal-safe calls only. A parent that died before
+    // prctl took effect is seen as a changed parent pid.
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(exit_failed);
+    ::sigprocmask(SIG_SETMASK, &mask, nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0 || ::dup2(fd, 1) < 0 || ::dup2(1, 2) < 0) ::_exit(exit_failed);
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(exit_failed);
+  }
   return pid;
 }
 
@@ -241,8 +244,7 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
     f << csv.str();
     if (!f) throw std::runtime_error("cannot write " + tmp.string());
   });
-  io::write_atomically(out / "summary.h5", [&](const fs::path& tmp) {
-    const auto file = io::create_file(tmp);
+  io::write_hdf5_atomically(out / "summary.h5", "gouge-sweep-summary 1", [&](const io::Hdf5Object& file) {
     const auto table = file.create_group("table");
     for (const auto& [name, column] : columns) table.write(name, column);
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -317,7 +319,6 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
   // Every combination must make a valid scene before any run starts.
   for (const RunSpec& r : runs) io::read_scene(sweep.scene, io::parse_overrides(r.overrides));
   if (output.empty()) output = file.parent_path() / file.stem();
-  fs::create_directories(output);
   if (jobs < 0)
     jobs = sweep.jobs > 0 ? sweep.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
@@ -330,6 +331,23 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
   }
+  // One sweep per folder: rank 0 holds its lock, and a refusal stops every rank.
+  std::optional<io::OutputLock> lock;
+  std::string refusal;
+  if (rank == 0) {
+    try {
+      lock.emplace(output);
+    } catch (const io::InputError& e) {
+      refusal = e.what();
+    }
+  }
+  int refused = refusal.empty() ? 0 : 1;
+  if (parallel) MPI_Bcast(&refused, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (refused) {
+    if (parallel) MPI_Finalize();
+    if (rank == 0) throw io::InputError(refusal);
+    return exit_bad_input;
+  }
 
   std::vector<std::size_t> mine;
   for (std::size_t k = 0; k < runs.size(); ++k)
@@ -337,12 +355,34 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
   std::printf("gouge sweep: %zu runs in %s, %zu here (rank %d of %d), %d at a time\n", runs.size(), output.c_str(),
               mine.size(), rank, size, jobs);
 
+  // SIGTERM and SIGINT go to the runs, which are then waited for; they wait here, with
+  // the runs' ends (SIGCHLD), so that none is missed between two checks.
+  sigset_t waited, previous;
+  sigemptyset(&waited);
+  for (const int sig : {SIGTERM, SIGINT, SIGCHLD}) sigaddset(&waited, sig);
+  sigprocmask(SIG_BLOCK, &waited, &previous);
+  int stop_signal = 0;
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0, stopped = 0;
   auto reap = [&] {
     int status = 0;
-    const pid_t pid = wait(&status);
-    if (pid <= 0) return;
+    pid_t pid = 0;
+    while ((pid = waitpid(-1, &status, WNOHANG)) == 0) {
+      siginfo_t info;
+      const timespec second{1, 0};
+      const int sig = sigtimedwait(&waited, &info, &second);
+      if ((sig == SIGTERM || sig == SIGINT) && stop_signal == 0) {
+        stop_signal = sig;
+        std::printf("gouge sweep: %s: stopping %zu run(s); the same command resumes them\n", strsignal(sig),
+                    running.size());
+        std::fflush(stdout);
+        for (const auto& [child, index] : running) ::kill(child, sig);
+      }
+    }
+    if (pid < 0) {  // no child left to wait for (none can be missed: every run is ours)
+      running.clear();
+      return;
+    }
     const std::size_t k = running.at(pid);
     running.erase(pid);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
@@ -360,7 +400,7 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
     std::fflush(stdout);
   };
   while (next < mine.size() || !running.empty()) {
-    while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
+    while (stop_signal == 0 && next < mine.size() && static_cast<int>(running.size()) < jobs) {
       const std::size_t k = mine[next++];
       const fs::path dir = output / runs[k].name;
       const std::string status = run_status(dir);
@@ -369,14 +409,16 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
                     status == "finished" ? "finished" : "ended unreliable");
         continue;
       }
-      running[start(runs[k], fs::absolute(sweep.scene), dir)] = k;
+      running[start(runs[k], fs::absolute(sweep.scene), dir, previous)] = k;
       std::printf("gouge sweep: %s started:", runs[k].name.c_str());
       for (const std::string& o : runs[k].overrides) std::printf(" %s", o.c_str());
       std::printf("\n");
       std::fflush(stdout);
     }
     if (!running.empty()) reap();
+    if (stop_signal != 0 && running.empty()) break;
   }
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
   if (parallel) MPI_Barrier(MPI_COMM_WORLD);
   if (rank == 0) {
     write_summary(output, sweep, runs);
@@ -384,6 +426,12 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
                 (output / "summary.h5").c_str());
   }
   if (parallel) MPI_Finalize();
+  if (stop_signal != 0) {  // ended by the signal, as a process without a handler would be
+    lock.reset();
+    std::fflush(stdout);
+    std::signal(stop_signal, SIG_DFL);
+    std::raise(stop_signal);
+  }
   return failed > 0 ? exit_failed : stopped > 0 ? exit_stopped : exit_done;
 }
 

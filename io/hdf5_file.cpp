@@ -1,10 +1,14 @@
 #include "io/hdf5_file.hpp"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 namespace gouge::io {
 namespace {
@@ -32,22 +36,75 @@ hid_t native_type<std::uint8_t>() {
   return H5T_NATIVE_UINT8;
 }
 
-[[noreturn]] void fail(const std::string& what, const std::string& where) {
-  throw std::runtime_error("HDF5: cannot " + what + " (" + where + ")");
+// What HDF5 recorded of its last failure, as one phrase: the system's message where
+// the failure came from the system ("No space left on device", "File too large"),
+// otherwise the innermost description. Clears the stack.
+std::string hdf5_reason() {
+  std::string reason;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto& r = *static_cast<std::string*>(data);
+        const std::string desc = e->desc ? e->desc : "";
+        const std::string marker = "error message = '";
+        const std::size_t at = desc.find(marker);
+        if (at != std::string::npos) {
+          const std::size_t end = desc.find('\'', at + marker.size());
+          r = desc.substr(at + marker.size(), end == std::string::npos ? std::string::npos : end - at - marker.size());
+          return 1;  // the system's word is the reason
+        }
+        if (r.empty()) r = desc;
+        return 0;
+      },
+      &reason);
+  H5Eclear2(H5E_DEFAULT);
+  return reason;
 }
+
+[[noreturn]] void fail(const std::string& what, const std::string& where, const std::string& reason) {
+  throw std::runtime_error("HDF5: cannot " + what + " (" + where + ")" + (reason.empty() ? "" : ": " + reason));
+}
+[[noreturn]] void fail(const std::string& what, const std::string& where) { fail(what, where, hdf5_reason()); }
+
+// The injected failure of fail_write_operation: counts down the checked write operations.
+std::int64_t failure_countdown = 0, operations_counted = 0;
+bool injected_failure() {
+  ++operations_counted;
+  return failure_countdown > 0 && --failure_countdown == 0;
+}
+constexpr const char* injected_reason = "injected failure (fail_write_operation)";
 
 hid_t check(hid_t id, const std::string& what, const std::string& where) {
   if (id < 0) fail(what, where);
   return id;
 }
 
-// HDF5 prints its own error stack by default; our exceptions say what failed.
+// A write operation's result: a failure (real or injected) throws.
+void check_write(herr_t result, const std::string& what, const std::string& where) {
+  if (result < 0) fail(what, where);
+  if (injected_failure()) fail(what, where, injected_reason);
+}
+
+// An object created for writing; an injected failure closes it again (by the
+// destructor, while the exception leaves).
+Hdf5Object created(hid_t id, herr_t (*close)(hid_t), const std::string& what, const std::string& where) {
+  Hdf5Object object(check(id, what, where), close, where);
+  if (injected_failure()) fail(what, where, injected_reason);
+  return object;
+}
+
+// HDF5 prints its own error stack by default; our exceptions say what failed and why.
 struct SilenceHdf5 {
   SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 };
 const SilenceHdf5 silence;
 
 }  // namespace
+
+std::int64_t fail_write_operation(std::int64_t n) {
+  failure_countdown = n;
+  return std::exchange(operations_counted, 0);
+}
 
 Hdf5Object::Hdf5Object(hid_t id, herr_t (*close)(hid_t), std::string where)
     : id_(id), close_(close), where_(std::move(where)) {}
@@ -71,11 +128,27 @@ Hdf5Object::~Hdf5Object() {
   if (id_ >= 0 && close_) close_(id_);
 }
 
+void Hdf5Object::close() {
+  if (id_ < 0 || !close_) return;
+  const hid_t id = std::exchange(id_, H5I_INVALID_HID);
+  if (close_ == H5Fclose) {
+    // Data still in HDF5's caches reach the file here: a full disk shows first in the flush.
+    const herr_t flushed = H5Fflush(id, H5F_SCOPE_LOCAL);
+    if (flushed < 0 || injected_failure()) {
+      const std::string reason = flushed < 0 ? hdf5_reason() : injected_reason;
+      close_(id);
+      H5Eclear2(H5E_DEFAULT);
+      fail("flush file", where_, reason);
+    }
+  }
+  check_write(close_(id), "close", where_);
+}
+
 Hdf5Object Hdf5Object::create_group(const std::string& name) const {
   const std::string w = where_ + ":" + name;
-  Hdf5Object plist(H5Pcreate(H5P_LINK_CREATE), H5Pclose, w);
-  H5Pset_create_intermediate_group(plist.id(), 1);
-  return {check(H5Gcreate2(id_, name.c_str(), plist.id(), H5P_DEFAULT, H5P_DEFAULT), "create group", w), H5Gclose, w};
+  Hdf5Object plist(check(H5Pcreate(H5P_LINK_CREATE), "create property list", w), H5Pclose, w);
+  check_write(H5Pset_create_intermediate_group(plist.id(), 1), "set intermediate groups", w);
+  return created(H5Gcreate2(id_, name.c_str(), plist.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create group", w);
 }
 
 Hdf5Object Hdf5Object::open_group(const std::string& name) const {
@@ -118,12 +191,12 @@ void Hdf5Object::write(const std::string& name, const std::vector<T>& data, std:
   const hsize_t dims[2] = {static_cast<hsize_t>(columns > 0 ? data.size() / columns : 0),
                            static_cast<hsize_t>(columns)};
   Hdf5Object space(check(H5Screate_simple(columns > 1 ? 2 : 1, dims, nullptr), "create dataspace", w), H5Sclose, w);
-  Hdf5Object set(
-      check(H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-            "create dataset", w),
-      H5Dclose, w);
-  if (!data.empty() && H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    fail("write dataset", w);
+  Hdf5Object set = created(
+      H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+      "create dataset", w);
+  if (!data.empty())
+    check_write(H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write dataset", w);
+  set.close();
 }
 
 template <class T>
@@ -152,8 +225,8 @@ namespace {
 // A fixed-length, NUL-terminated string type for `value`.
 Hdf5Object string_type(const std::string& value, const std::string& where) {
   Hdf5Object type(check(H5Tcopy(H5T_C_S1), "copy string type", where), H5Tclose, where);
-  H5Tset_size(type.id(), value.size() + 1);
-  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+  if (H5Tset_size(type.id(), value.size() + 1) < 0 || H5Tset_strpad(type.id(), H5T_STR_NULLTERM) < 0)
+    fail("make string type", where);
   return type;
 }
 
@@ -169,10 +242,10 @@ void Hdf5Object::write_string(const std::string& name, const std::string& value)
   const std::string w = where_ + ":" + name;
   const Hdf5Object type = string_type(value, w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
-  Hdf5Object set(check(H5Dcreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                       "create dataset", w),
-                 H5Dclose, w);
-  if (H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()) < 0) fail("write dataset", w);
+  Hdf5Object set = created(H5Dcreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                            H5Dclose, "create dataset", w);
+  check_write(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write dataset", w);
+  set.close();
 }
 
 std::string Hdf5Object::read_string(const std::string& name) const {
@@ -198,12 +271,12 @@ namespace {
 template <class T>
 void scalar_attribute(hid_t loc, const std::string& name, const T& value, const std::string& where) {
   const std::string w = where + "@" + name;
-  if (H5Aexists(loc, name.c_str()) > 0) H5Adelete(loc, name.c_str());
+  if (H5Aexists(loc, name.c_str()) > 0) check_write(H5Adelete(loc, name.c_str()), "replace attribute", w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
-  Hdf5Object attr(check(H5Acreate2(loc, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
-                        "create attribute", w),
-                  H5Aclose, w);
-  if (H5Awrite(attr.id(), native_type<T>(), &value) < 0) fail("write attribute", w);
+  Hdf5Object attr = created(H5Acreate2(loc, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                            H5Aclose, "create attribute", w);
+  check_write(H5Awrite(attr.id(), native_type<T>(), &value), "write attribute", w);
+  attr.close();
 }
 
 template <class T>
@@ -224,13 +297,13 @@ void Hdf5Object::set_attribute(const std::string& name, std::int64_t value) cons
 }
 void Hdf5Object::set_attribute(const std::string& name, const std::string& value) const {
   const std::string w = where_ + "@" + name;
-  if (H5Aexists(id_, name.c_str()) > 0) H5Adelete(id_, name.c_str());
+  if (H5Aexists(id_, name.c_str()) > 0) check_write(H5Adelete(id_, name.c_str()), "replace attribute", w);
   const Hdf5Object type = string_type(value, w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
-  Hdf5Object attr(
-      check(H5Acreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), "create attribute", w),
-      H5Aclose, w);
-  if (H5Awrite(attr.id(), type.id(), value.c_str()) < 0) fail("write attribute", w);
+  Hdf5Object attr = created(H5Acreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                            "create attribute", w);
+  check_write(H5Awrite(attr.id(), type.id(), value.c_str()), "write attribute", w);
+  attr.close();
 }
 
 double Hdf5Object::attribute_double(const std::string& name) const {
@@ -250,8 +323,13 @@ std::string Hdf5Object::attribute_string(const std::string& name) const {
 bool Hdf5Object::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
 
 Hdf5Object create_file(const std::filesystem::path& path) {
-  return {check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create file", path.string()),
-          H5Fclose, path.string()};
+  // Closing the file fails while objects in it are open (instead of closing it later,
+  // when the last one goes, where no error can be seen).
+  Hdf5Object access(check(H5Pcreate(H5P_FILE_ACCESS), "create property list", path.string()), H5Pclose,
+                    path.string());
+  if (H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI) < 0) fail("set the close degree", path.string());
+  return created(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose, "create file",
+                 path.string());
 }
 
 Hdf5Object open_file_read(const std::filesystem::path& path) {
@@ -260,24 +338,143 @@ Hdf5Object open_file_read(const std::filesystem::path& path) {
           H5Fclose, path.string()};
 }
 
+namespace {
+
+[[noreturn]] void fail_system(const std::string& what, const std::filesystem::path& path, int error) {
+  throw std::runtime_error("cannot " + what + " " + path.string() + ": " + std::strerror(error));
+}
+
+// The temporary file, complete, made `target`: synced, renamed, and the rename synced
+// with its folder, so that neither a crash nor a power cut leaves half a file as `target`.
+void commit(const std::filesystem::path& temporary, const std::filesystem::path& target) {
+  const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail_system("open", temporary, errno);
+  const int synced = ::fsync(fd);
+  const int sync_error = errno;
+  ::close(fd);
+  if (synced != 0) fail_system("sync", temporary, sync_error);
+  if (injected_failure()) throw std::runtime_error("cannot sync " + temporary.string() + ": " + injected_reason);
+  if (injected_failure()) throw std::runtime_error("cannot rename " + temporary.string() + ": " + injected_reason);
+  if (::rename(temporary.c_str(), target.c_str()) != 0) fail_system("rename to " + target.string(), temporary, errno);
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {  // the rename is done; a folder that cannot be synced loses nothing written
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+void remove_quietly(const std::filesystem::path& path) {
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+}
+
+// Free space where `target` goes, against the new file's size: it is written beside
+// the old one, so both must fit.
+void require_space(const std::filesystem::path& target, std::uintmax_t bytes) {
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
+  struct statvfs fs {};
+  if (::statvfs(folder.c_str(), &fs) != 0) return;  // no estimate; the checked writes still catch a full disk
+  const auto free_bytes = static_cast<std::uintmax_t>(fs.f_bavail) * fs.f_frsize;
+  if (free_bytes < bytes) {
+    const auto kib = [](std::uintmax_t b) { return std::to_string((b + 1023) / 1024) + " KiB"; };
+    throw std::runtime_error("not enough free space: the file takes " + kib(bytes) + ", " + kib(free_bytes) +
+                             " are free in " + folder.string());
+  }
+}
+
+// `bytes` as the file `path`, every write, the sync and the close checked.
+void write_bytes(const std::filesystem::path& path, const std::vector<char>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_system("create", path, errno);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    const int error = n < 0 ? errno : ENOSPC;  // a write of 0 bytes: nothing more fits
+    if (n <= 0 || injected_failure()) {
+      ::close(fd);
+      if (n > 0) throw std::runtime_error("cannot write " + path.string() + ": " + injected_reason);
+      fail_system("write", path, error);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const int synced = ::fsync(fd);
+  const int sync_error = errno;
+  const int closed = ::close(fd);
+  const int close_error = errno;
+  if (synced != 0) fail_system("sync", path, sync_error);
+  if (closed != 0) fail_system("close", path, close_error);
+  if (injected_failure()) throw std::runtime_error("cannot close " + path.string() + ": " + injected_reason);
+}
+
+// The file image of an HDF5 file built in memory.
+std::vector<char> file_image(Hdf5Object& file) {
+  check_write(H5Fflush(file.id(), H5F_SCOPE_LOCAL), "flush file", file.where());
+  const ssize_t size = H5Fget_file_image(file.id(), nullptr, 0);
+  if (size < 0) fail("get the file image", file.where());
+  std::vector<char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file.id(), image.data(), image.size()) != size) fail("get the file image", file.where());
+  file.close();
+  return image;
+}
+
+}  // namespace
+
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write) {
   std::filesystem::path temporary = target;
   temporary += ".partial";
   try {
     write(temporary);
+    commit(temporary, target);
   } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
+    remove_quietly(temporary);
     throw;
   }
-  // The data must be on disk before the rename makes it the target.
-  const int fd = ::open(temporary.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
+}
+
+void write_hdf5_atomically(const std::filesystem::path& target, const std::string& format,
+                           const std::function<void(const Hdf5Object& file)>& fill) {
+  std::filesystem::path temporary = target;
+  temporary += ".partial";
+  try {
+    // Built in memory (the core driver without a backing file), so that HDF5 itself never
+    // meets an I/O error: a failed write inside HDF5 leaves a file it cannot close, which
+    // it tries again at exit and crashes on (SIGSEGV in H5F__close_cb, HDF5 1.10). The
+    // file reaches the disk below, through checked system calls.
+    std::vector<char> image;
+    {
+      Hdf5Object access(check(H5Pcreate(H5P_FILE_ACCESS), "create property list", temporary.string()), H5Pclose,
+                        temporary.string());
+      if (H5Pset_fapl_core(access.id(), 1 << 20, 0) < 0 || H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI) < 0)
+        fail("set up the file in memory", temporary.string());
+      Hdf5Object file = created(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose,
+                                "create file", temporary.string());
+      file.set_attribute("format", format);
+      fill(file);
+      image = file_image(file);
+    }
+    require_space(target, image.size());
+    write_bytes(temporary, image);
+    // What was written reads back: the file opens and its format is the one written.
+    std::string reason;
+    try {
+      if (open_file_read(temporary).attribute_string("format") != format) reason = "its format is not '" + format + "'";
+    } catch (const std::exception& e) {
+      reason = e.what();
+    }
+    if (injected_failure()) reason = injected_reason;
+    if (!reason.empty())
+      throw std::runtime_error("HDF5: " + temporary.string() + " does not read back after writing: " + reason);
+    commit(temporary, target);
+  } catch (const std::exception& e) {
+    remove_quietly(temporary);
+    throw std::runtime_error("cannot write " + target.string() + " (the previous file is kept): " + e.what());
+  } catch (...) {
+    remove_quietly(temporary);
+    throw;
   }
-  std::filesystem::rename(temporary, target);
 }
 
 }  // namespace gouge::io

@@ -2,8 +2,11 @@
 // A thin RAII layer over the HDF5 C API (the OpenMPI flavour that deal.II links has
 // no C++ API): files, groups, one-dimensional or N×k datasets of plain numbers, scalar
 // string datasets, and scalar/string attributes. Errors throw std::runtime_error naming
-// the file and object. The one HDF5 layer of the project: the DEM, the coarse-graining
-// and the FE model all write and read through it.
+// the file and object and, where HDF5 or the system gave one, the reason ("No space left
+// on device"); HDF5's own printing of its error stack is off. The one HDF5 layer of the
+// project: the DEM, the coarse-graining and the FE model all write and read through it.
+// Every write, flush and close of a file being written is checked (DESIGN.md, "Files and
+// processes"): write_hdf5_atomically below is how a stage writes a file.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -26,6 +29,9 @@ class Hdf5Object {
 
   hid_t id() const { return id_; }
   const std::string& where() const { return where_; }
+  // Closes now and throws if that fails (a file is flushed first, and both are checked):
+  // the destructor closes too, but cannot report, so a writer closes explicitly.
+  void close();
 
   // Groups (created with intermediate groups, or opened).
   Hdf5Object create_group(const std::string& name) const;
@@ -62,9 +68,26 @@ Hdf5Object create_file(const std::filesystem::path& path);  // truncates
 Hdf5Object open_file_read(const std::filesystem::path& path);
 
 // Writes `target` atomically: `write` fills a temporary file beside it, which is then
-// renamed over the target. If `write` throws, the temporary is removed and the target
-// is left as it was.
+// synced to disk and renamed over the target (each checked). If anything throws, the
+// temporary is removed and the target is left as it was. For text and VTK files; an
+// HDF5 file goes through write_hdf5_atomically.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
+
+// Writes the HDF5 file `target` atomically and checked: `fill` writes the file in
+// memory, whose root attribute `format` is `format`; it is flushed and closed (checked);
+// the folder's free space is compared with its size and a shortfall refused; it is
+// written to `target`.partial (every write, the sync and the close checked), reopened
+// and its `format` read back, and only then renamed over `target`. Any failure throws
+// std::runtime_error naming the file and the reason, removes the partial file and
+// leaves `target` as it was.
+void write_hdf5_atomically(const std::filesystem::path& target, const std::string& format,
+                           const std::function<void(const Hdf5Object& file)>& fill);
+
+// For tests of the failure paths: the n-th checked write operation from now (n >= 1;
+// each create, write, delete, flush, close, the reopening that verifies a file, its
+// sync and its rename count one) fails as if HDF5 or the system had failed it; 0 turns
+// this off. Returns how many operations counted since the last call.
+std::int64_t fail_write_operation(std::int64_t n);
 
 }  // namespace gouge::io

@@ -32,7 +32,7 @@ TEST(BadInput, ValueOutOfRangeNamesParameterValueAndRange) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("Friction coefficient"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("-0.5"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("[Double 0...MAX_DOUBLE"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[Double 0...1.8e308"), std::string::npos) << r.err;  // MAX_DOUBLE, readable
 }
 
 TEST(BadInput, DisksThatCannotFitTheCell) {
@@ -71,14 +71,14 @@ TEST(BadInput, PackingTooDenseToPlace) {
 }
 
 TEST(BadInput, MalformedOverride) {
-  const auto scene = scene_with("set", "");
+  const auto scene = scene_with("set", "subsection Protocol\nend\n");  // an empty scene is refused
   const auto r = run_dem({scene.string(), "--set", "Shear strain 0.5"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("expected 'Section/Entry name=value'"), std::string::npos) << r.err;
 }
 
 TEST(BadInput, OverrideOutOfRange) {
-  const auto scene = scene_with("set_range", "");
+  const auto scene = scene_with("set_range", "subsection Protocol\nend\n");
   const auto r = run_dem({scene.string(), "--set", "Protocol/Shear strain=-1"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("Shear strain"), std::string::npos) << r.err;
