@@ -34,8 +34,10 @@ if(GOUGE_WITH_DEM AND GOUGE_WITH_DEALII)
   target_link_libraries(gouge_error_model PUBLIC gouge_dem PRIVATE gouge_warnings)
   add_library(gouge_cli_advise advise_command.cpp)
   target_link_libraries(gouge_cli_advise PUBLIC gouge_error_model gouge_dem_prm PRIVATE gouge_command_line gouge_warnings)
-  add_library(gouge_cli_dem dem_command.cpp)
-  target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm gouge_error_model
+  # The in-run fields join the DEM to homogenization here, in the app layer (dem/ may not
+  # include homogenization/).
+  add_library(gouge_cli_dem dem_command.cpp in_run_recorder.cpp)
+  target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm gouge_error_model gouge_homogenization
     PRIVATE gouge_command_line gouge_warnings)
   add_library(gouge_cli_sweep sweep_command.cpp)
   target_link_libraries(gouge_cli_sweep PUBLIC gouge_dem_io gouge_dem_prm

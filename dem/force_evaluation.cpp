@@ -404,7 +404,7 @@ void ShearCell::observe_contacts_with(bool list_contacts) {
           ++contact_count_[j];
         }
       }
-      if (list_contacts) contacts_.push_back({i, j, f.normal, f.tangential, dxt, f.sliding, kin});
+      if (list_contacts) contacts_.push_back({i, j, f.normal, f.tangential, dxt, f.sliding, kin, f.moment});
     }
   if (list_contacts && kinematics)
     for (std::size_t i = 0; i < n; ++i)

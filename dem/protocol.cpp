@@ -280,19 +280,27 @@ std::int64_t Protocol::advance_steps(std::int64_t max_steps) {
     // The steps before the next sample at once (ShearCell::advance), then the sample step;
     // in a ramp of the probe one at a time (its loading changes every step).
     const bool ramp = state_.stage == Stage::probe && drive_probe();
-    const std::int64_t before_sample = state_.next_sample_step - 1 - cell_.state().totals.steps;
-    if (before_sample > 0) {
-      const std::int64_t k = std::min(ramp ? 1 : before_sample, max_steps - done);
+    const std::int64_t steps = cell_.state().totals.steps;
+    const bool observe_stage = observing();
+    const std::int64_t before_observation =
+        observe_stage ? observer_interval_ - 1 - steps % observer_interval_ : state_.next_sample_step;
+    const std::int64_t before_event = std::min(state_.next_sample_step - 1 - steps, before_observation);
+    if (before_event > 0) {
+      const std::int64_t k = std::min(ramp ? 1 : before_event, max_steps - done);
       cell_.advance(k);
       done += k;
       continue;
     }
-    const bool sample = cell_.state().totals.steps + 1 == state_.next_sample_step;
-    const Recording rec = !sample                       ? Recording::none
-                          : state_.record_contacts_next ? Recording::contacts
-                                                        : Recording::statistics;
+    const bool sample = steps + 1 == state_.next_sample_step;
+    const bool observe = observe_stage && (steps + 1) % observer_interval_ == 0;
+    const Recording rec = observe || (sample && state_.record_contacts_next) ? Recording::contacts
+                          : sample                                          ? Recording::statistics
+                                                                            : Recording::none;
     cell_.step(rec);
     ++done;
+    if (observe)
+      observer_(take_snapshot(cell_, scene_.output.contact_kinematics, static_cast<int>(Stage::shear),
+                              cell_.state().totals.shear_strain, state_.reference_x, state_.reference_y));
     if (sample) on_sample();
   }
   return done;

@@ -6,6 +6,7 @@
 // drains `pending_snapshots` and writes what it wants between calls to advance().
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,18 @@ class Protocol {
   const TimeSeries& series() const { return series_; }
   const SceneParameters& scene() const { return scene_; }
 
+  // An observer of the shear stage (the in-run fields, docs/homogenization.md): called
+  // after every step of the shear stage whose count is a multiple of `interval`, with
+  // the snapshot of that step (contacts and kinematics as a regular snapshot's). The
+  // steps are a function of the step count alone, so a resumed run calls it at the same
+  // steps; the observation changes no trajectory. Not part of the checkpoint: the
+  // observer keeps its own state. interval < 1 or an empty function: none.
+  using ShearObserver = std::function<void(const Snapshot&)>;
+  void set_shear_observer(std::int64_t interval, ShearObserver observer) {
+    observer_interval_ = interval;
+    observer_ = std::move(observer);
+  }
+
   std::vector<Snapshot> pending_snapshots;  // taken, not yet written
   std::vector<std::string> warnings;        // for the user, not yet shown
 
@@ -127,8 +140,12 @@ class Protocol {
   void check_sound(const Sample& s) const;
   std::uint32_t disk_nearest_centre() const;
 
+  bool observing() const { return observer_ && observer_interval_ > 0 && state_.stage == Stage::shear; }
+
   SceneParameters scene_;
   ShearCell cell_;
+  std::int64_t observer_interval_ = 0;
+  ShearObserver observer_;
   ProtocolState state_;
   TimeSeries series_;
   double solid_area_ = 0;

@@ -20,6 +20,11 @@ namespace {
 }  // namespace
 
 void SceneParameters::validate() const {
+  const InRunFieldParameters& f = output.in_run;
+  if (f.enabled && !(f.end_fraction > f.start_fraction))
+    fail("In-run field end fraction", f.end_fraction,
+         "must be > 'In-run field start fraction' = " + std::to_string(f.start_fraction) +
+             " (the window of the in-run fields is empty)");
   const auto& c = cell;
   const auto& law = material.contact;
   if (c.disk_count < 1) fail("Number of disks", c.disk_count, "must be at least 1");
@@ -59,13 +64,24 @@ void SceneParameters::validate() const {
   // the smallest disks, ω² = kn / m_eff with m_eff = m_min / 2.
   const double r_min = c.min_radius_factor * law.mean_radius;
   const double m_min = material.density * pi * r_min * r_min;
-  const double dt_limit = 2.0 / std::sqrt(law.normal_stiffness / (0.5 * m_min));
+  double dt_limit = 2.0 / std::sqrt(law.normal_stiffness / (0.5 * m_min));
+  // kn / m_eff overflows for the stiffest kn (1e308): the same limit, formed the other way.
+  if (!(dt_limit > 0)) dt_limit = 2.0 * std::sqrt(0.5 * m_min) / std::sqrt(law.normal_stiffness);
   if (!(integration.time_step > 0 && integration.time_step < dt_limit)) {
     std::ostringstream allowed;
     allowed.precision(17);  // the printed limit itself is refused: it must read as refused
     allowed << "must be in (0, " << dt_limit
             << "): beyond, velocity Verlet is unstable for a contact between two of the smallest "
                "disks (accurate runs use about 1/40 of a contact duration)";
+    allowed.precision(6);
+    // The limit is that of the stiffness: name it, so that a stiffness beyond what the
+    // time step allows is seen as the cause.
+    if (integration.time_step > 0)
+      allowed << "; the limit is 2 / sqrt(kn / (m_min / 2)) for 'Normal stiffness' kn = " << law.normal_stiffness
+            << " and the smallest disks' mass m_min = " << m_min << ", and 'Time step' is "
+            << integration.time_step / dt_limit << " times it (lower 'Normal stiffness' below "
+            << law.normal_stiffness * (dt_limit / integration.time_step) * (dt_limit / integration.time_step)
+            << ", or 'Time step')";
     fail("Time step", integration.time_step, allowed.str());
   }
   // The rolling moment turns the spins alone (inertia I = ½ m r², not the ¾ m r² of a

@@ -72,6 +72,24 @@ struct ProtocolParameters {
   double probe_time = 0;              // model time per ramp or hold; 0: automatic (probe_phase_time())
 };
 
+// The in-run fields (docs/homogenization.md, "In-run fields"): the kernel sums of gouge
+// cg accumulated inside the shear stage every `interval` steps, written to fields.h5 at
+// the end. The DEM only calls an observer at those steps (Protocol::set_shear_observer);
+// the coarse-graining is homogenization's. The grid settings are cg's options (0: cg's
+// automatic choice); the window is a fraction of 'Shear strain', cut in `batches`
+// batches whose means give the errors.
+struct InRunFieldParameters {
+  bool enabled = false;
+  int interval = 1000;  // steps between samples (chosen from the plate force's spectrum)
+  std::string kernel = "gaussian";
+  double width = 0;  // 0: mean radius of the free disks
+  double gaussian_cutoff = 3;
+  int nx = 0, ny = 0, profile_bins = 0;
+  double start_fraction = 0.5, end_fraction = 1;  // of the shear strain
+  int batches = 50;
+  int grid_every = 10;  // the 2D grid takes every this many-th sample, the profile every one
+};
+
 struct OutputParameters {
   double samples_per_strain = 2000;         // time-series samples per unit shear strain
   double preparation_sample_interval = 50;  // model time between samples before shear
@@ -80,6 +98,7 @@ struct OutputParameters {
   bool contact_kinematics = true;            // rolling / dislocation / sliding decomposition
   double checkpoint_interval_seconds = 300;  // wall clock
   double progress_interval_seconds = 10;
+  InRunFieldParameters in_run;
 };
 
 struct StabilityParameters {

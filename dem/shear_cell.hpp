@@ -62,6 +62,7 @@ struct ContactRecord {
   double normal_force, tangential_force, tangential_displacement;
   bool sliding;
   ContactKinematics kinematics;  // filled when the scene's contact kinematics are on
+  double moment;                 // M, the law's contact moment on i (-M on j; 0 without one)
 };
 
 // What a recorded step measured in its contact loop.

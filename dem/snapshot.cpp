@@ -1,5 +1,7 @@
 #include "snapshot.hpp"
 
+#include "contact_laws.hpp"
+
 namespace gouge::dem {
 
 std::vector<double> unwrapped_x(const Particles& p, double length) {
@@ -33,7 +35,10 @@ Snapshot take_snapshot(const ShearCell& cell, bool kinematics, int stage, double
   }
   s.kind.reserve(p.size());
   for (DiskKind k : p.kind) s.kind.push_back(static_cast<std::uint8_t>(k));
+  const bool moments = with_contact_law(cell.scene().material,
+                                       []<class Law>(std::type_identity<Law>) { return Law::has_moment; });
   for (const ContactRecord& c : cell.contacts()) {
+    if (moments) s.contact_moment.push_back(c.moment);
     s.contact_i.push_back(c.i);
     s.contact_j.push_back(c.j);
     s.normal_force.push_back(c.normal_force);

@@ -21,6 +21,9 @@ struct Snapshot {
   std::vector<std::uint32_t> contact_i, contact_j;
   std::vector<double> normal_force, tangential_force, tangential_displacement;
   std::vector<std::uint8_t> sliding;
+  // The contact law's moment M on i (-M on j), contact_pair.hpp; empty for a law without
+  // one ('Rolling friction' = 0), where it is 0.
+  std::vector<double> contact_moment;
   // Contact kinematics (empty when switched off): per contact, and per disk the mean
   // Cosserat rotation over its contacts.
   std::vector<double> objective_i, objective_j, rigid_body, branch_rotation, cosserat_i, cosserat_j;
@@ -32,6 +35,7 @@ struct Snapshot {
 // Unwrapped positions x + image L, the reference for displacements.
 std::vector<double> unwrapped_x(const Particles& p, double length);
 
+// The contact moments are taken when the scene's law has them (contact_laws.hpp).
 Snapshot take_snapshot(const ShearCell& cell, bool kinematics, int stage, double shear_strain,
                        const std::vector<double>& reference_x, const std::vector<double>& reference_y);
 

@@ -10,6 +10,8 @@ add_library(gouge_homogenization
   coarse_grain.cpp
   profile_noise.cpp
   fields_hdf5.cpp
+  in_run_fields.cpp
+  in_run_fields_hdf5.cpp
   profile_csv.cpp)
 target_include_directories(gouge_homogenization PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gouge_homogenization PUBLIC gouge_dem_io HDF5::HDF5 PRIVATE gouge_warnings)

@@ -30,23 +30,14 @@ void check_snapshot(const dem::Snapshot& s, std::size_t index) {
 
 }  // namespace
 
-bool needs_contacts(const FieldSet& fields) { return sum_groups(sums_needed(fields)).contacts(); }
-
-CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, const std::vector<std::size_t>& indices,
-                               double cell_length, double density, const CoarseGrainOptions& o) {
-  if (indices.empty()) throw std::runtime_error("the time window is empty: no snapshot to coarse-grain");
-  for (std::size_t k : indices) {
-    if (k >= snapshots.size()) throw std::runtime_error("snapshot index " + str(k) + " out of range");
-    check_snapshot(snapshots[k], k);
-  }
+CoarseGrainLayout coarse_grain_layout(const dem::Snapshot& first, double extent_lo, double extent_hi,
+                                      double cell_length, const CoarseGrainOptions& o) {
+  check_snapshot(first, 0);
   if (!(cell_length > 0)) throw std::runtime_error("the cell length must be positive");
-
-  CoarseGrainResult r;
-  r.density = density;
-  r.fields = o.fields;
+  CoarseGrainLayout r;
   // Mean radius of the free disks of the first snapshot (all disks if none is free).
   {
-    const dem::Snapshot& s = snapshots[indices.front()];
+    const dem::Snapshot& s = first;
     double sum = 0;
     std::size_t count = 0;
     for (std::size_t p = 0; p < s.radius.size(); ++p)
@@ -58,7 +49,6 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
       for (double rad : s.radius) sum += rad, ++count;
     r.mean_radius = sum / static_cast<double>(count);
   }
-
   if (o.fields.none()) throw io::InputError("option", "fields", "(none)", "empty: ask for at least one field");
   if (!(o.gaussian_cutoff >= 2 && o.gaussian_cutoff <= 6))
     throw io::InputError("option", "gaussian_cutoff", str(o.gaussian_cutoff),
@@ -78,20 +68,10 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
                              " must stay below half the cell length " + str(0.5 * cell_length) + " (allowed width < " +
                              str(width * 0.5 * cell_length / r.kernel.support_2d()) + ")");
 
-  // Layer extent over the window.
   double y_lo = o.y_lo, y_hi = o.y_hi;
   if (!o.y_range_given) {
-    y_lo = 1e300;
-    y_hi = -1e300;
-    for (std::size_t k : indices) {
-      const dem::Snapshot& s = snapshots[k];
-      for (std::size_t p = 0; p < s.y.size(); ++p) {
-        y_lo = std::min(y_lo, s.y[p] - s.radius[p]);
-        y_hi = std::max(y_hi, s.y[p] + s.radius[p]);
-      }
-    }
-    y_lo -= support;
-    y_hi += support;
+    y_lo = extent_lo - support;
+    y_hi = extent_hi + support;
   } else if (!(y_hi > y_lo)) {
     throw io::InputError("option", "y_range", str(y_lo) + ":" + str(y_hi), "empty: LO must be below HI");
   }
@@ -120,6 +100,45 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
                          "smaller than half the profile bin " + str(r.profile.dy()) +
                              "; allowed width >= " + str(0.5 * r.profile.dy()) + " (or raise the profile bins)");
 
+  return r;
+}
+
+SnapshotSums snapshot_sums(const CoarseGrainLayout& layout, const dem::Snapshot& s, double cell_length, double density,
+                           const SumGroups& groups, bool with_grid) {
+  const DiskQuantities disks = disk_quantities(s, density);
+  const std::vector<ContactQuantities> contacts =
+      groups.contacts() ? contact_quantities(s, cell_length) : std::vector<ContactQuantities>{};
+  return {with_grid ? accumulate(layout.grid, layout.kernel, s, disks, contacts, groups) : FieldSums(),
+          accumulate(layout.profile, layout.kernel, s, disks, contacts, groups)};
+}
+
+bool needs_contacts(const FieldSet& fields) { return sum_groups(sums_needed(fields)).contacts(); }
+
+CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, const std::vector<std::size_t>& indices,
+                               double cell_length, double density, const CoarseGrainOptions& o) {
+  if (indices.empty()) throw std::runtime_error("the time window is empty: no snapshot to coarse-grain");
+  for (std::size_t k : indices) {
+    if (k >= snapshots.size()) throw std::runtime_error("snapshot index " + str(k) + " out of range");
+    check_snapshot(snapshots[k], k);
+  }
+  CoarseGrainResult r;
+  r.density = density;
+  r.fields = o.fields;
+  // Layer extent over the window.
+  double y_lo = 1e300, y_hi = -1e300;
+  for (std::size_t k : indices) {
+    const dem::Snapshot& s = snapshots[k];
+    for (std::size_t p = 0; p < s.y.size(); ++p) {
+      y_lo = std::min(y_lo, s.y[p] - s.radius[p]);
+      y_hi = std::max(y_hi, s.y[p] + s.radius[p]);
+    }
+  }
+  const CoarseGrainLayout layout = coarse_grain_layout(snapshots[indices.front()], y_lo, y_hi, cell_length, o);
+  r.kernel = layout.kernel;
+  r.grid = layout.grid;
+  r.profile = layout.profile;
+  r.mean_radius = layout.mean_radius;
+
   FieldSums grid_total(r.grid.size()), profile_total(r.profile.size());
   const bool noise = o.bootstrap_replicates > 0 && indices.size() >= 2;
   const SumGroups groups = sum_groups(sums_needed(o.fields));
@@ -127,11 +146,7 @@ CoarseGrainResult coarse_grain(const std::vector<dem::Snapshot>& snapshots, cons
   std::size_t done = 0;
   for (std::size_t k : indices) {
     const dem::Snapshot& s = snapshots[k];
-    const DiskQuantities disks = disk_quantities(s, density);
-    const std::vector<ContactQuantities> contacts =
-        groups.contacts() ? contact_quantities(s, cell_length) : std::vector<ContactQuantities>{};
-    const FieldSums g = accumulate(r.grid, r.kernel, s, disks, contacts, groups);
-    const FieldSums p = accumulate(r.profile, r.kernel, s, disks, contacts, groups);
+    const auto [g, p] = snapshot_sums(layout, s, cell_length, density, groups);
     grid_total.add(g);
     profile_total.add(p);
     if (noise) profile_sums.push_back(p);

@@ -62,6 +62,30 @@ struct CoarseGrainResult {
   ProfileNoise profile_noise;
 };
 
+// Where and how a coarse-graining evaluates: the kernel, the grid and the profile, from
+// the options and the layer's extent [extent_lo, extent_hi] in y (the disks' y ± R over
+// the window; the kernel support is added unless options.y_range_given). The mean radius
+// (the default width) is that of `first`'s free disks. Throws io::InputError as
+// coarse_grain does. The one place that sizes a coarse-graining, for gouge cg and the
+// in-run fields (in_run_fields.hpp).
+struct CoarseGrainLayout {
+  Kernel kernel{KernelType::gaussian, 1.0};
+  Grid2D grid;
+  Profile profile;
+  double mean_radius = 0;
+};
+CoarseGrainLayout coarse_grain_layout(const dem::Snapshot& first, double extent_lo, double extent_hi,
+                                      double cell_length, const CoarseGrainOptions& options);
+
+// The kernel sums of one snapshot on the layout's grid and profile: what every
+// coarse-graining applies to a snapshot (gouge cg and the in-run fields alike). Without
+// `with_grid` the grid's sums are left empty (the profile alone costs a fraction).
+struct SnapshotSums {
+  FieldSums grid, profile;
+};
+SnapshotSums snapshot_sums(const CoarseGrainLayout& layout, const dem::Snapshot& s, double cell_length, double density,
+                           const SumGroups& groups, bool with_grid = true);
+
 // Whether any of `fields` reads the snapshots' contacts (else a run file's contacts
 // need not be read, read_run_input).
 bool needs_contacts(const FieldSet& fields);

@@ -41,6 +41,9 @@ std::vector<ContactQuantities> contact_quantities(const dem::Snapshot& s, double
   const std::size_t nc = s.contact_i.size();
   const std::size_t np = s.x.size();
   const bool kinematics = s.cosserat_i.size() == nc && s.rolling.size() == nc && nc > 0;
+  if (!s.contact_moment.empty() && s.contact_moment.size() != nc)
+    throw std::runtime_error("the snapshot has " + std::to_string(s.contact_moment.size()) + " contact moments for " +
+                             std::to_string(nc) + " contacts");
   std::vector<ContactQuantities> out(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     ContactQuantities& q = out[c];
@@ -63,6 +66,7 @@ std::vector<ContactQuantities> contact_quantities(const dem::Snapshot& s, double
     q.fy = fn * ny + ft * ty;
     const double ri = s.radius[q.i], rj = s.radius[q.j];
     q.tangential_force = ft;
+    q.moment = s.contact_moment.empty() ? 0.0 : s.contact_moment[c];
     q.radius_i = ri;
     q.radius_j = rj;
     q.sliding = s.sliding.size() == nc && s.sliding[c] != 0;

@@ -19,7 +19,8 @@ struct ContactQuantities {
   std::uint32_t i = 0, j = 0;
   double bx = 0, by = 0;        // branch vector x_j - x_i (minimum image along x)
   double fx = 0, fy = 0;        // F = f_n n + f_t t: the force of i on j (= -force on i)
-  double tangential_force = 0;  // f_t (torques τ_i = -R_i f_t, τ_j = -R_j f_t)
+  double tangential_force = 0;  // f_t (torques τ_i = -R_i f_t + M, τ_j = -R_j f_t - M)
+  double moment = 0;            // M, the contact law's moment on i (rolling resistance; 0 without)
   double radius_i = 0, radius_j = 0;
   double cosserat_i = 0, cosserat_j = 0;      // W_ij, W_ji (paper Eq. cosserat)
   double homothetic_i = 0, homothetic_j = 0;  // W^h: the homothetic part of the couple

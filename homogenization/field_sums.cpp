@@ -52,8 +52,9 @@ inline void add_ends(double* v, double phi, double count, double w, double wh, d
 }
 
 // Λ and its first moment Λs = ∫ s φ ds. The couple stress carries each end's torque
-// along the branch with weights 1 - s (from i) and s (from j):
-//   m_k += b_k f_t (R_i (Λ - Λs) - R_j Λs)   (compression positive, as σ)
+// along the branch with weights 1 - s (from i) and s (from j); the law's moment M (on i,
+// -M on j) is carried unchanged from i to j:
+//   m_k += b_k (f_t (R_i (Λ - Λs) - R_j Λs) - M Λ)   (compression positive, as σ)
 // so that ∂_k m_k = Σ_c (τ_i + τ_j) Λ - Σ_p τ_p φ_p exactly (docs/homogenization.md).
 inline void add_contact(double* v, double lambda, double moment, const ContactQuantities& c) {
   v[s_contacts] += lambda;
@@ -61,7 +62,7 @@ inline void add_contact(double* v, double lambda, double moment, const ContactQu
   v[s_sxy] += lambda * c.bx * c.fy;
   v[s_syx] += lambda * c.by * c.fx;
   v[s_syy] += lambda * c.by * c.fy;
-  const double couple = c.tangential_force * (c.radius_i * (lambda - moment) - c.radius_j * moment);
+  const double couple = c.tangential_force * (c.radius_i * (lambda - moment) - c.radius_j * moment) - c.moment * lambda;
   v[s_mx] += c.bx * couple;
   v[s_my] += c.by * couple;
   v[s_roll] += lambda * std::abs(c.rolling);

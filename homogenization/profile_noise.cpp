@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 namespace gouge::homogenization {
 
@@ -136,6 +137,46 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
         out.standard_error[f][b] = std::sqrt(std::max(0.0, (square[f][b] / m - mean * mean) * m / (m - 1)));
       }
     }
+  }
+  return out;
+}
+
+ProfileNoise batch_means_noise(const std::vector<FieldSums>& sums, const FieldSet& fields) {
+  const std::size_t n = sums.size();
+  if (n < 2) throw std::invalid_argument("batch_means_noise: needs at least 2 batches");
+  const std::size_t bins = sums.front().nodes;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ProfileNoise out;
+  out.snapshots = n;
+  out.fields = fields;
+  out.method = "batch means over " + std::to_string(n) + " batches of the in-run samples";
+  out.correlation_time.fill(nan);
+  std::vector<Fields> batches;
+  batches.reserve(n);
+  for (const FieldSums& s : sums) batches.push_back(derive_fields(s, true, fields));
+  for (std::size_t f = 0; f < field_count; ++f) {
+    if (!fields[f]) continue;
+    out.block_length[f] = 1;
+    out.standard_error[f].assign(bins, nan);
+    std::vector<double> taus;
+    for (std::size_t b = 0; b < bins; ++b) {
+      std::vector<double> series(n);
+      bool defined = true;
+      double mean = 0;
+      for (std::size_t k = 0; k < n && defined; ++k) {
+        series[k] = batches[k][f][b];
+        defined = std::isfinite(series[k]);
+        mean += series[k];
+      }
+      if (!defined) continue;
+      mean /= static_cast<double>(n);
+      double square = 0;
+      for (const double v : series) square += (v - mean) * (v - mean);
+      out.standard_error[f][b] = std::sqrt(square / (static_cast<double>(n) * static_cast<double>(n - 1)));
+      const double tau = integrated_correlation_time(series);
+      if (std::isfinite(tau)) taus.push_back(tau);
+    }
+    out.correlation_time[f] = median(taus);
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "field_sums.hpp"
@@ -27,6 +28,8 @@ struct ProfileNoise {
   std::array<std::size_t, field_count> block_length{};
   std::size_t snapshots = 0, replicates = 0;
   std::uint64_t seed = 0;
+  // How the error was estimated (fields.h5 /profile_error@method).
+  std::string method = "moving-block bootstrap over the window's snapshots";
   // With k blocks in the window the error is itself uncertain by about 1/√(2k): more
   // than 22 % below this many, which the caller should say.
   static constexpr std::size_t few_blocks = 10;
@@ -48,5 +51,14 @@ double integrated_correlation_time(const std::vector<double>& series);
 // field's error does not depend on which others are computed with it.
 ProfileNoise profile_noise(const std::vector<FieldSums>& snapshot_sums, std::size_t replicates, std::uint64_t seed = 1,
                            std::size_t block_length = 0, const FieldSet& fields = all_fields());
+
+// The error of the mean of consecutive batches (the in-run fields, in_run_fields.hpp):
+// `batch_sums[k]` the mean profile sums of batch k, each batch longer than the
+// correlation time, so that batch means are nearly independent. Per field and bin, the
+// standard deviation of the batches' fields over √n (Flyvbjerg & Petersen 1989). In the
+// result a batch is a "snapshot" and a block: block_length 1, replicates 0; the
+// correlation time is that of the batch series (near 1 when the batches are long
+// enough). At least 2 batches.
+ProfileNoise batch_means_noise(const std::vector<FieldSums>& batch_sums, const FieldSet& fields = all_fields());
 
 }  // namespace gouge::homogenization

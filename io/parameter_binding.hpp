@@ -38,6 +38,8 @@ class ParameterBinder {
                   const std::string& doc);
   void operator()(const std::string& name, bool& value, const dealii::Patterns::PatternBase& pattern,
                   const std::string& doc);
+  void operator()(const std::string& name, std::string& value, const dealii::Patterns::PatternBase& pattern,
+                  const std::string& doc);
 
   // The shortest text that reads back as the same double ("1e-04", "0.1", "2000").
   static std::string text(double value);
@@ -45,9 +47,15 @@ class ParameterBinder {
  private:
   void declare(const std::string& name, const std::string& default_text, const dealii::Patterns::PatternBase& pattern,
                const std::string& doc);
+  // prm's value of `name` through `get`; a value the pattern passed but that does not
+  // convert (1e-320, a subnormal double) throws io::InputError naming the entry, its
+  // value and the allowed range.
+  template <class Get>
+  auto get(const std::string& name, const dealii::Patterns::PatternBase& pattern, Get get) const;
   dealii::ParameterHandler& prm_;
   Mode mode_;
   bool allowed_in_doc_;
+  std::string section_;  // "Section/Subsection" entered, for the errors
 };
 
 }  // namespace gouge::io

@@ -17,6 +17,39 @@ using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using io::ParameterBinder;
 
+// Output/In-run field* (docs/homogenization.md, "In-run fields"): gouge cg's options.
+void bind_in_run_fields(ParameterBinder& entry, dem::InRunFieldParameters& f) {
+  entry("In-run fields", f.enabled, Bool(),
+        "Accumulate the coarse-grained fields of gouge cg inside the shear stage, every 'In-run field "
+        "interval' steps, and write them to fields.h5 beside run.h5 (time averages free of the "
+        "snapshots' aliasing of the layer's ringing; the contact moments included).");
+  entry("In-run field interval", f.interval, Integer(1, 100000000),
+        "Steps between the in-run samples: a fraction of the period of the plates' ringing "
+        "(docs/homogenization.md, 'In-run fields', measured spectrum).");
+  entry("In-run field kernel", f.kernel, dealii::Patterns::Selection("gaussian|lucy|heaviside"),
+        "Kernel of the in-run fields (gouge cg --kernel).");
+  entry("In-run field width", f.width, Double(0),
+        "Kernel standard deviation w; 0: the mean radius of the free disks (gouge cg --width).");
+  entry("In-run field cutoff", f.gaussian_cutoff, Double(2, 6), "Gaussian cut off at this many w (gouge cg --cutoff).");
+  entry("In-run field grid nx", f.nx, Integer(0, 4096), "Grid nodes along x; 0: spacing <= w/2 (gouge cg --grid).");
+  entry("In-run field grid ny", f.ny, Integer(0, 4096),
+        "Grid nodes along y over the layer and a headroom of 10 % of its height for dilation; 0: "
+        "spacing <= w/2.");
+  entry("In-run field profile bins", f.profile_bins, Integer(0, 100000),
+        "Bins of the profile across the layer; 0: bin <= w/4 (gouge cg --profile-bins).");
+  entry("In-run field start fraction", f.start_fraction, Double(0, 1),
+        "The window starts at this fraction of 'Shear strain' (gouge cg's default window, the critical "
+        "state, is known only after the run).");
+  entry("In-run field end fraction", f.end_fraction, Double(0, 1),
+        "The window ends at this fraction of 'Shear strain'; above the start fraction.");
+  entry("In-run field grid every", f.grid_every, Integer(1, 1000000),
+        "The 2D grid takes every this many-th in-run sample, the profile every one: the grid's sums "
+        "cost several times the profile's, and calibrate and compare read the profile.");
+  entry("In-run field batches", f.batches, Integer(2, 10000),
+        "Batches of equal strain over the window; the errors of fields.h5 /profile_error are those of "
+        "their means.");
+}
+
 // Every entry, named once: with a declaring binder the members of `s` are the defaults,
 // with a reading one they take the parsed values (io/parameter_binding.hpp).
 void bind(ParameterBinder& entry, dem::SceneParameters& s) {
@@ -139,6 +172,7 @@ void bind(ParameterBinder& entry, dem::SceneParameters& s) {
         "Wall-clock seconds between checkpoints (and rewrites of run.h5).");
   entry("Progress interval", s.output.progress_interval_seconds, Double(0),
         "Wall-clock seconds between progress lines; 0 for none.");
+  bind_in_run_fields(entry, s.output.in_run);
   entry.leave();
 
   entry.enter("Stability");
@@ -182,16 +216,11 @@ ParsedScene read_scene_text(const std::string& text, const std::string& source_n
                             const std::vector<Override>& overrides) {
   ParameterHandler prm;
   declare(prm);
-  try {
-    std::istringstream in(text);
-    prm.parse_input(in, source_name);
-  } catch (const std::exception& e) {
-    throw dem::ParameterError(user_message(e));
-  }
+  parse_parameters(prm, text, source_name);
   apply_overrides(prm, overrides);
   ParsedScene out;
-  out.scene = parse(prm);
   try {
+    out.scene = parse(prm);  // a value the pattern passes but a double cannot hold is refused here
     out.scene.validate();
   } catch (const dem::ParameterError& e) {
     throw dem::ParameterError(source_name + ": " + e.what());
@@ -201,11 +230,7 @@ ParsedScene read_scene_text(const std::string& text, const std::string& source_n
 }
 
 ParsedScene read_scene(const std::filesystem::path& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw dem::ParameterError("cannot read the scene file " + path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return read_scene_text(text.str(), path.string(), overrides);
+  return read_scene_text(read_parameter_file(path, "scene file"), path.string(), overrides);
 }
 
 }  // namespace gouge::io

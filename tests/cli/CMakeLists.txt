@@ -1,6 +1,6 @@
 # Tests of the output layer and the gouge command line, driven in-process.
 gouge_add_test(NAME cli_fast_tests LABELS fast
-  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp cli_helpers.cpp
+  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp fast_reliability.cpp cli_helpers.cpp
   LIBS gouge_cli_dem gouge_cli_cg gouge_command_line)
 gouge_add_test(NAME cli_advise_tests LABELS fast SOURCES fast_advise.cpp LIBS gouge_cli_advise)
 gouge_add_test(NAME cli_resume_tests LABELS regression
@@ -36,3 +36,18 @@ set_tests_properties(paper_quick PROPERTIES LABELS regression)
 # scripts/transfer_test.sh on small cells: the coupling's transfer test end to end.
 add_test(NAME transfer_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/transfer_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
 set_tests_properties(transfer_quick PROPERTIES LABELS regression)
+
+# Files and processes (docs/stability.md): writes failing at a file-size limit and on a
+# full disk (skipped where tmpfs cannot be mounted), one writer per folder, a sweep's
+# runs ending with it.
+foreach(mode writes disk-full processes)
+  add_test(NAME reliability_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:gouge>
+    ${PROJECT_SOURCE_DIR} ${mode})
+  set_tests_properties(reliability_${mode} PROPERTIES LABELS fast SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+if(GOUGE_WITH_CONTINUUM)
+  add_test(NAME reliability_fe-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:gouge>
+    ${PROJECT_SOURCE_DIR} fe-input)
+  set_tests_properties(reliability_fe-input PROPERTIES LABELS fast)
+endif()
+

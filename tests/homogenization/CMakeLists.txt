@@ -10,3 +10,8 @@ gouge_add_test(NAME cg_regression_tests LABELS regression
 foreach(t cg_fast_tests cg_physics_tests cg_regression_tests)
   target_compile_definitions(${t} PRIVATE GOUGE_CG_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endforeach()
+# The in-run fields against the plates (each test runs its own reduced quick scene).
+gouge_add_test(NAME cg_in_run_physics_tests LABELS physics
+  SOURCES physics_in_run_fields.cpp LIBS gouge_homogenization gouge_dem)
+gouge_add_test(NAME cg_in_run_regression_tests LABELS regression
+  SOURCES regression_in_run_resume.cpp LIBS gouge_homogenization gouge_dem_io)

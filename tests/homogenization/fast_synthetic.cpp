@@ -305,7 +305,8 @@ TEST(CoarseGrainSynthetic, StressIntegratesToTheContactVirial) {
 
 TEST(CoarseGrainSynthetic, CouplesStressBalancesTheContactTorques) {
   // Any snapshot at rest: d m_y/dy (profile) = Σ_c (τ_i + τ_j) Λ_c - Σ_p τ_p ψ_p, per unit
-  // length, with τ_i = -R_i f_t, τ_j = -R_j f_t (docs/homogenization.md, "Couple stress").
+  // length, with τ_i = -R_i f_t + M, τ_j = -R_j f_t - M (docs/homogenization.md, "Couple
+  // stress"; M the rolling resistance's contact moment, which τ_i + τ_j does not see).
   const double L = 40;
   dem::Snapshot s = random_packing(L, 20, 250, 12);
   add_neighbour_contacts(s, L, 1.2, 0, 0);
@@ -314,11 +315,12 @@ TEST(CoarseGrainSynthetic, CouplesStressBalancesTheContactTorques) {
   for (std::size_t c = 0; c < s.normal_force.size(); ++c) {
     s.normal_force[c] = 1e-3 * (1 + u(rng));
     s.tangential_force[c] = 3e-4 * u(rng);
+    s.contact_moment.push_back(2e-4 * u(rng));
   }
   std::vector<double> torque(s.x.size(), 0.0);
   for (std::size_t c = 0; c < s.contact_i.size(); ++c) {
-    torque[s.contact_i[c]] -= s.radius[s.contact_i[c]] * s.tangential_force[c];
-    torque[s.contact_j[c]] -= s.radius[s.contact_j[c]] * s.tangential_force[c];
+    torque[s.contact_i[c]] += -s.radius[s.contact_i[c]] * s.tangential_force[c] + s.contact_moment[c];
+    torque[s.contact_j[c]] += -s.radius[s.contact_j[c]] * s.tangential_force[c] - s.contact_moment[c];
   }
   for (KernelType t : all_kernels) {
     CoarseGrainOptions o;
