@@ -1,5 +1,10 @@
 #include "calibrate_command.hpp"
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -7,7 +12,9 @@
 
 #include "command_line.hpp"
 #include "coupling/calibration.hpp"
+#include "continuum/fe_hdf5.hpp"
 #include "coupling/calibration_output.hpp"
+#include "coupling/scene_check.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace gouge::apps {
@@ -16,9 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace coupling;
 
+std::string& fe_executable() {
+  static std::string path;
+  return path;
+}
+
 struct CalibrateOptions {
-  fs::path output;
-  bool output_given = false, print_parameters = false;
+  fs::path output, scene_check_output;
+  bool output_given = false, print_parameters = false, scene_check_output_given = false;
   CalibrationSettings settings;
 };
 
@@ -85,6 +97,13 @@ CommandLine command_line(CalibrateOptions& o) {
        }},
       {"--identified-error", "R", "relative error above which a parameter is not identified and held, in (0, 10] [0.5]",
        [&s](const std::string& v) { s.identified_relative_error = parse_number("--identified-error", v, 1e-6, 10); }},
+      {"--scene-check-output", "DIR",
+       "where gouge fe runs calibrated.prm before it is handed over [DIR/scene_check]; its fe.h5\n"
+       "is the calibrated scene's run",
+       [&o](const std::string& v) {
+         o.scene_check_output = v;
+         o.scene_check_output_given = true;
+       }},
       {"--quiet", "", "no progress lines or table", [&s](const std::string&) { s.verbose = false; }},
   };
   add_print_parameters(c, o.print_parameters);
@@ -102,20 +121,81 @@ void print_parameters(std::ostream& out) {
          "# friction hardening in [-50, 0], dilatancy angle in [0, 45] degrees\n";
 }
 
+// calibrated.prm through `gouge fe` in `dir` (a child process: the FE model initialises
+// MPI and PETSc for its own lifetime), its output in dir/fe.log.
+SceneTry run_fe(const std::string& scene, const fs::path& dir) {
+  SceneTry t;
+  if (fe_executable().empty()) {
+    t.message = "this gouge has no FE model";
+    return t;
+  }
+  fs::create_directories(dir);
+  const fs::path prm = dir / "calibrated.prm", log = dir / "fe.log";
+  {
+    std::ofstream out(prm);
+    out << scene;
+    if (!out) throw std::runtime_error("cannot write " + prm.string());
+  }
+  // Everything the child needs is made before the fork: after it, only system calls.
+  const std::string exe = fe_executable(), out = dir.string(), path = prm.string(), log_path = log.string();
+  const pid_t child = fork();
+  if (child < 0) throw std::runtime_error("cannot start gouge fe (fork failed)");
+  if (child == 0) {
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execl(exe.c_str(), exe.c_str(), "fe", path.c_str(), "--output", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("cannot wait for gouge fe");
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  t.ran = true;
+  t.completed = code == exit_done;
+  if (code != exit_done && code != exit_stopped)
+    throw std::runtime_error("gouge fe of the calibrated scene failed (exit " + std::to_string(code) + "; " +
+                             log.string() + ")");
+  try {
+    const continuum::FeFileContent fe = continuum::read_fe_file((dir / "fe.h5").string());
+    if (fe.steps.size() >= 2) {
+      // The FE's strain, as compare reads it: the top's displacement over the layer
+      // under p0 (its pressure step's height).
+      const double loaded = fe.height + fe.steps.front().top_displacement_y;
+      t.strain_reached = fe.steps.back().top_displacement / loaded;
+    }
+    t.message = fe.status;
+  } catch (const std::exception& e) {
+    t.completed = false;
+    t.message = std::string("its fe.h5 cannot be read: ") + e.what();
+  }
+  return t;
+}
+
 int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const std::string& command_text) {
   const fs::path run_file = inputs.front();
   const std::vector<std::string> fields(inputs.begin() + 1, inputs.end());
-  const DemRun run = load_dem_run(run_file);
+  const DemRun run = read_input("RUN.h5", run_file.string(), [](const std::string& p) { return load_dem_run(p); });
   if (run.status != "finished")
     throw io::InputError("file", "RUN.h5", run_file.string(),
                          "a finished run (its status is '" + run.status + "': calibrate from a finished run)");
   const CalibrationData data = calibration_data(run, fields);
   if (!o.output_given) o.output = run_file.parent_path() / "calibration";
-  const CalibrationResult result = calibrate(data, o.settings);
+  CalibrationResult result = calibrate(data, o.settings);
   fs::create_directories(o.output);
+  // The scene is handed over only if it runs through the calibration's window.
+  if (!o.scene_check_output_given) o.scene_check_output = o.output / "scene_check";
+  const SceneCheck check =
+      check_scene(data, o.settings, result, [&](const std::string& text) { return run_fe(text, o.scene_check_output); });
+  if (o.settings.verbose)
+    for (const std::string& a : check.attempts) std::cout << "calibrate: scene check: " << a << "\n";
+  if (!check.passed) result.failures.push_back(check.reason);
   write_calibration_file(o.output / "calibration.h5", {run_file.string(), command_text, fields}, data, o.settings,
-                         result);
-  const std::string scene = calibrated_scene(data, o.settings, result);
+                         result, check);
+  const std::string scene = calibrated_scene(data, o.settings, result, check.load);
   io::write_atomically(o.output / "calibrated.prm", [&](const fs::path& tmp) {
     std::ofstream out(tmp);
     out << scene;
@@ -131,9 +211,16 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
   if (!result.converged)
     throw StoppedError("the joint fit did not converge (" + result.message +
                        "); the last iterate is in calibration.h5 and calibrated.prm");
+  if (!result.failures.empty()) {
+    std::string why;
+    for (const std::string& f : result.failures) why += (why.empty() ? "" : "; ") + f;
+    throw StoppedError("a failed fit: " + why + " (calibration.h5 and calibrated.prm hold it for inspection)");
+  }
   return exit_done;
 }
 }  // namespace
+
+void set_fe_executable(const std::string& path) { fe_executable() = path; }
 
 int calibrate_main(int argc, char** argv) {
   CalibrateOptions o;

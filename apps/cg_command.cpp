@@ -237,7 +237,7 @@ int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& 
   }
   run.snapshots.clear();
   fs::create_directories(o.output);
-  write_fields_file(o.output / "fields.h5", r, fs::absolute(run_file).string(), command_text);
+  write_fields_file(o.output / "fields.h5", r, fs::absolute(run_file).string(), run.run_id, command_text);
   write_profile_csv(o.output / "profiles.csv", r.profile, r.profile_mean, r.fields);
 #ifdef GOUGE_WITH_VTK
   if (o.vtk) write_vtk_series(o.output, r);

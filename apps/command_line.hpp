@@ -7,6 +7,7 @@
 // naming the flag, the value and what is allowed; run_command() turns errors into the
 // exit codes below, the same for every command.
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -78,6 +79,20 @@ std::pair<std::string, std::string> split_pair(const std::string& flag, const st
 int run_main(CommandLine& c, int argc, char** argv, const bool& print_requested,
              const std::function<void()>& print_parameters, const std::function<int(const std::string&)>& run,
              std::ostream& out, std::ostream& err);
+
+// Reads an input file of a command by its role on the command line (RUN.h5, FIELDS.h5,
+// FE.h5): an absent, unreadable or malformed file is bad input (exit_bad_input) whose
+// message starts with the role and the path, whatever the reader threw.
+template <class Reader>
+auto read_input(const std::string& role, const std::string& path, const Reader& reader) -> decltype(reader(path)) {
+  if (!std::filesystem::is_regular_file(path))
+    throw io::InputError("file", role, path, "an existing file (" + path + " is absent or not a file)");
+  try {
+    return reader(path);
+  } catch (const std::exception& e) {
+    throw io::InputError(role + " " + path + ": " + e.what());
+  }
+}
 
 // Runs `body` and maps what it throws to an exit code, printing "gouge NAME: message":
 // io::InputError → exit_bad_input,

@@ -15,6 +15,7 @@
 #include "homogenization/fields_hdf5.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 
 namespace gouge::apps {
 namespace {
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 
 struct CompareCommandOptions {
   fs::path output, run;
-  bool output_given = false, run_given = false, quiet = false, print_parameters = false;
+  bool output_given = false, run_given = false, quiet = false, print_parameters = false, cross_cell = false;
   std::string fields;  // the second positional argument
   coupling::CompareOptions compare;
 };
@@ -62,6 +63,10 @@ CommandLine command_line(CompareCommandOptions& o) {
        }},
       {"--gap-tolerance", "F", "allowed |H_FE - gap_DEM| / gap_DEM, in [0, 1] [0.05]",
        [&o](const std::string& v) { o.compare.gap_tolerance = parse_number("--gap-tolerance", v, 0, 1); }},
+      {"--cross-cell", "",
+       "compare an FE scene calibrated from another run with these fields on purpose (a prediction\n"
+       "of another cell); without it, inputs of different runs are refused",
+       [&o](const std::string&) { o.cross_cell = true; }},
       {"--quiet", "", "no summary", [&o](const std::string&) { o.quiet = true; }},
   };
   add_print_parameters(c, o.print_parameters);
@@ -74,25 +79,31 @@ void print_parameters(std::ostream& out) {
          "--output         FE_DIR         any folder (created)\n"
          "--replicates     200            [10, 100000]\n"
          "--seed           1              [0, 2^62]\n"
-         "--gap-tolerance  0.05           [0, 1]: |H_FE - mean DEM gap over the window| / gap\n";
-}
-
-continuum::FeFileContent read_fe(const fs::path& path) {
-  if (!fs::exists(path)) throw io::InputError("no such FE file: " + path.string());
-  try {
-    return continuum::read_fe_file(path.string());
-  } catch (const std::exception& e) {
-    throw io::InputError(path.string() + ": not a complete gouge fe file: " + e.what());
-  }
+         "--gap-tolerance  0.05           [0, 1]: |H_FE - mean DEM gap over the window| / gap\n"
+         "--cross-cell     off            FE.h5 of a scene calibrated from another run is compared on purpose\n";
 }
 
 int run_compare(const fs::path& fe_file, CompareCommandOptions& o, const std::string& command_text) {
   if (o.fields.empty()) throw io::InputError("no FIELDS.h5 given (gouge compare FE.h5 FIELDS.h5; --help)");
   const fs::path fields_file = o.fields;
-  const continuum::FeFileContent fe = read_fe(fe_file);
-  const homogenization::FieldsFile fields = homogenization::read_fields_file(fields_file, true);
+  const continuum::FeFileContent fe =
+      read_input("FE.h5", fe_file.string(), [](const std::string& p) { return continuum::read_fe_file(p); });
+  const homogenization::FieldsFile fields = read_input(
+      "FIELDS.h5", fields_file.string(), [](const std::string& p) { return homogenization::read_fields_file(p, true); });
   const fs::path run_file = o.run_given ? o.run : fs::path(fields.source);
-  const coupling::DemRunSeries run = coupling::read_dem_series(run_file);
+  if (!o.run_given && !fs::is_regular_file(run_file))
+    throw io::InputError("file", "RUN.h5", run_file.string(),
+                         "the fields' run (FIELDS.h5's 'source' attribute) is absent: give it with --run RUN.h5");
+  const coupling::DemRunSeries run =
+      read_input("RUN.h5", run_file.string(), [](const std::string& p) { return coupling::read_dem_series(p); });
+  // The fields are always of their run; the FE scene is of the same run unless a
+  // prediction of another cell is meant (a scene of no run carries no id).
+  io::require_same_run({"FIELDS.h5", fields_file.string(), fields.run_id}, {"RUN.h5", run_file.string(), run.run_id},
+                       true);
+  if (!o.cross_cell)
+    io::require_same_run({"FE.h5", fe_file.string(), fe.run_id}, {"FIELDS.h5", fields_file.string(), fields.run_id},
+                         false, "to compare a scene calibrated from another run on purpose, add --cross-cell");
+  o.compare.cross_cell = o.cross_cell;
   o.compare.fields_path = fs::absolute(fields_file).string();
   o.compare.fe_path = fs::absolute(fe_file).string();
   const coupling::CompareResult r = coupling::compare(fields, run, fe, o.compare);

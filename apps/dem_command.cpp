@@ -13,7 +13,9 @@
 
 #include "command_line.hpp"
 #include "dem/io/run_file.hpp"
+#include "io/output_lock.hpp"
 #include "error_model.hpp"
+#include "in_run_recorder.hpp"
 #include "dem/io/scene_prm.hpp"
 #ifdef GOUGE_WITH_VTK
 #include "dem/io/vtk_snapshot.hpp"
@@ -82,7 +84,8 @@ class DemRun {
   DemRun(const Options& o, io::ParsedScene parsed) : options_(o), parsed_(std::move(parsed)) {}
 
   int run() {
-    fs::create_directories(options_.output);
+    // Held until the run returns: a second writer into the folder is refused (exit 2).
+    const io::OutputLock lock(options_.output);
     const fs::path run_file = options_.output / "run.h5";
     const fs::path checkpoint = options_.output / "checkpoint.h5";
     std::unique_ptr<dem::Protocol> protocol;
@@ -95,6 +98,9 @@ class DemRun {
         return exit_bad_input;
       }
       const std::int64_t step = c.cell.totals.steps;
+      // A checkpoint from before run ids starts an identity here: what was derived from
+      // the run before carries none, and is matched to nothing.
+      run_id_ = c.run_id.empty() ? io::new_run_id() : c.run_id;
       protocol =
           std::make_unique<dem::Protocol>(parsed_.scene, std::move(c.cell), std::move(c.protocol), std::move(c.series));
       if (fs::exists(run_file)) snapshots_ = io::read_snapshots(run_file, step);
@@ -109,17 +115,22 @@ class DemRun {
         return exit_bad_input;
       }
       protocol = std::make_unique<dem::Protocol>(parsed_.scene);
+      run_id_ = io::new_run_id();
     }
-    {
-      std::ofstream used(options_.output / "used_parameters.prm");
+    io::write_atomically(options_.output / "used_parameters.prm", [&](const fs::path& tmp) {
+      std::ofstream used(tmp);
       used << parsed_.used_text;
-    }
+      used.close();  // a failed flush shows here, not in the destructor
+      if (!used) throw std::runtime_error("cannot write " + tmp.string());
+    });
     dem::Protocol& run = *protocol;
     run.set_threads(options_.threads);
+    in_run_ = InRunRecorder::attach(run, options_.resume ? &checkpoint : nullptr);
     const auto& p = run.cell().state().particles;
     std::printf("gouge dem: %zu free disks + %zu plate disks, L = %g, mu = %g, rotation %s, v0 = %g\n", p.free_count,
                 p.size() - p.free_count, parsed_.scene.cell.length, parsed_.scene.material.contact.friction,
                 parsed_.scene.material.rotation ? "on" : "off", parsed_.scene.loading.shear_velocity);
+    std::printf("gouge dem: run id %s\n", run_id_.c_str());
     write_pending_snapshots(run);
     for (const std::string& w : measured_range_warnings(measured_error_model(), parsed_.scene))
       std::printf("gouge dem: warning: %s\n", w.c_str());
@@ -158,12 +169,12 @@ class DemRun {
       }
     } catch (const dem::InstabilityError& e) {
       io::write_run_file(run_file, parsed_.used_text, run, io::summarize(run, std::string("unstable: ") + e.what()),
-                         snapshots_);
+                         snapshots_, run_id_);
       // The failed state for inspection, unless it already holds NaN or Inf: no output
       // file carries a non-finite number (docs/stability.md, item B).
       const fs::path failed = options_.output / "checkpoint_unstable.h5";
       const bool finite_state = state_is_finite(run.cell().state().particles);
-      if (finite_state) io::write_checkpoint(failed, parsed_.used_text, run);
+      if (finite_state) io::write_checkpoint(failed, parsed_.used_text, run, run_id_);
       std::cerr << "gouge dem: the run became unstable and was stopped: " << e.what() << "\n"
                 << "gouge dem: " << run_file.string() << " holds the series up to here; "
                 << (fs::exists(checkpoint) ? "the last good checkpoint is " + checkpoint.string()
@@ -185,8 +196,15 @@ class DemRun {
 
  private:
   void save(const dem::Protocol& run, const std::string& status) {
-    io::write_run_file(options_.output / "run.h5", parsed_.used_text, run, io::summarize(run, status), snapshots_);
-    io::write_checkpoint(options_.output / "checkpoint.h5", parsed_.used_text, run);
+    io::write_run_file(options_.output / "run.h5", parsed_.used_text, run, io::summarize(run, status), snapshots_,
+                       run_id_);
+    io::write_checkpoint(options_.output / "checkpoint.h5", parsed_.used_text, run, run_id_,
+                         [this](const io::Hdf5Object& file) {
+                           if (in_run_) in_run_->write_state(file);
+                         });
+    if (in_run_ && status == "finished" && in_run_->write_fields(options_.output, options_.output / "run.h5", run_id_))
+      std::printf("gouge dem: in-run fields (%lld samples): %s\n", static_cast<long long>(in_run_->fields().samples()),
+                  (options_.output / "fields.h5").c_str());
   }
 
   void write_pending_snapshots(dem::Protocol& run) {
@@ -300,6 +318,8 @@ class DemRun {
   Options options_;
   io::ParsedScene parsed_;
   std::vector<dem::Snapshot> snapshots_;
+  std::string run_id_;  // the run's identity (io/run_identity.hpp), kept through --resume
+  std::unique_ptr<InRunRecorder> in_run_;  // with Output/In-run fields
 };
 
 CommandLine command_line(Options& o, std::vector<std::string>& overrides) {

@@ -1,5 +1,6 @@
 // The gouge command line: one executable, one sub-command per stage of the data flow,
 // dispatched from one table.
+#include <csignal>
 #include <cstdio>
 #include <string_view>
 
@@ -45,6 +46,12 @@ void print_usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, which the writers
+  // report and survive, instead of killing the process mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
+#ifdef GOUGE_WITH_CONTINUUM
+  gouge::apps::set_fe_executable("/proc/self/exe");
+#endif
   const std::string_view first = argc < 2 ? "" : argv[1];
   if (first == "--help" || first == "-h") {
     print_usage(stdout);

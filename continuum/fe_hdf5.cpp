@@ -2,6 +2,7 @@
 #include "continuum/fe_hdf5.hpp"
 
 #include "io/hdf5_file.hpp"
+#include "io/run_identity.hpp"
 
 #include <stdexcept>
 
@@ -9,15 +10,14 @@ namespace gouge::continuum {
 void write_fe_file(const std::string& path, const FeFileContent& c) {
   // A temporary file renamed over fe.h5: a run killed while writing keeps the
   // last complete file.
-  io::write_atomically(path, [&](const std::filesystem::path& temporary) {
-    const io::Hdf5Object file = io::create_file(temporary);
-    file.set_attribute("format", std::string("gouge-fe"));
+  io::write_hdf5_atomically(path, "gouge-fe", [&](const io::Hdf5Object& file) {
     file.set_attribute("version", 1.0);
     file.set_attribute("status", c.status);
     file.set_attribute("completed", c.completed ? 1.0 : 0.0);
     file.set_attribute("length", c.length);
     file.set_attribute("height", c.height);
     file.set_attribute("normal_pressure", c.normal_pressure);
+    file.set_attribute(io::run_id_attribute, c.run_id);
     file.write_string("parameters", c.parameters);
 
     const io::Hdf5Object steps = file.create_group("load_steps");

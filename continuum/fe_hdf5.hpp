@@ -17,6 +17,7 @@ struct FeFileContent {
   std::string status;      // "completed", "running" or "stopped: <reason>"
   bool completed = false;
   double length = 0.0, height = 0.0, normal_pressure = 0.0;
+  std::string run_id;  // the DEM run of a calibrated scene ('Output/Source run id'); empty: none
   std::vector<LoadStepRecord> steps;
   std::vector<Profiles> profiles;  // one per step, same y
 };

@@ -2,6 +2,7 @@
 #include "continuum/fe_hdf5.hpp"
 
 #include "io/hdf5_file.hpp"
+#include "io/run_identity.hpp"
 
 #include <stdexcept>
 
@@ -33,6 +34,7 @@ FeFileContent read_fe_file(const std::string& path) {
   c.length = file.attribute_double("length");
   c.height = file.attribute_double("height");
   c.normal_pressure = file.attribute_double("normal_pressure");
+  c.run_id = io::run_id_of(file);
   c.parameters = file.read_string("parameters");
 
   auto column = [&](const std::string& name) { return file.read<double>("load_steps/" + name); };

@@ -2,7 +2,9 @@
 
 #include "io/input_error.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 
@@ -21,7 +23,17 @@ constexpr const char* x_reduction_measured_saving = "5 s of CPU instead of 335 s
 void add_angle(ParameterHandler& prm, const std::string& entry, const std::string& default_degrees, double& sine,
                const std::string& documentation) {
   prm.declare_entry(entry, default_degrees, Patterns::Double(0, 89), documentation);
-  prm.add_action(entry, [&sine](const std::string& degrees) { sine = std::sin(M_PI / 180.0 * std::stod(degrees)); });
+  prm.add_action(entry, [&sine, entry](const std::string& degrees) {
+    // The pattern has passed the text; what is left is a value a double cannot hold
+    // (1e-320, subnormal), refused as the DEM's entries are (io/parameter_binding.cpp).
+    errno = 0;
+    const double value = std::strtod(degrees.c_str(), nullptr);
+    if (errno == ERANGE || !std::isfinite(value))
+      throw io::InputError("parameter", "Plasticity/" + entry, degrees,
+                           "a double cannot hold it (beyond 1.8e308, or below 2.2e-308 and not 0); allowed range "
+                           "[0, 89] degrees");
+    sine = std::sin(M_PI / 180.0 * value);
+  });
 }
 
 std::string text(const double value) {
@@ -168,6 +180,11 @@ void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
   prm.add_parameter("VTU interval", vtu_interval, "Write VTU every n converged load steps (0: never).",
                     Patterns::Integer(0));
   prm.add_parameter("HDF5", write_hdf5, "Write fe.h5 (profiles and plate force per load step).", Patterns::Bool());
+  prm.add_parameter("Source run id", source_run_id,
+                    "The id of the DEM run this scene was calibrated from (set by gouge calibrate; copied into "
+                    "fe.h5 as run_id, so that gouge compare refuses fields of another run). Empty: a scene of "
+                    "no run.",
+                    Patterns::Anything());
   prm.leave_subsection();
 }
 

@@ -55,6 +55,7 @@ struct ShearLayerParameters {
 
   // Output
   std::string output_directory = "output-fe";
+  std::string source_run_id;  // the DEM run a calibrated scene came from (io/run_identity.hpp); empty: none
   unsigned int vtu_interval = 1;  // 0: no VTU
   bool write_hdf5 = true;
 

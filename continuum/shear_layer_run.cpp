@@ -82,6 +82,7 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     c.length = p.length;
     c.height = p.height;
     c.normal_pressure = p.normal_pressure;
+    c.run_id = p.source_run_id;
     c.steps = m.records;
     c.profiles = m.profile_records;
     write_fe_file(p.output_directory + "/fe.h5", c);

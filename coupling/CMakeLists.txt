@@ -14,7 +14,7 @@ endif()
 # "gouge calibrate"). A library of its own so that the comparison does not link Ceres.
 if(TARGET gouge_homogenization)
   find_package(Ceres REQUIRED)
-  add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp)
+  add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp scene_check.cpp)
   target_link_libraries(gouge_calibration PUBLIC gouge_coupling gouge_homogenization gouge_hdf5 Ceres::ceres
                         PRIVATE gouge_warnings)
 endif()

@@ -15,6 +15,7 @@
 #include "coupling/observation.hpp"
 #include "homogenization/fields_hdf5.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 
 namespace gouge::coupling {
 
@@ -105,6 +106,61 @@ Measured york_slope(const std::vector<double>& x, const std::vector<double>& sx,
   out.error = error;
   out.source = "York errors-in-variables line through the window's profile bins";
   return out;
+}
+
+ProfileShape profile_shape(const std::vector<double>& values, const std::vector<double>& chi2, const double fit_chi2,
+                           const double level_above_floor) {
+  ProfileShape s;
+  s.lower = s.upper = s.minimum_at = s.minimum_chi2 = nan;
+  std::size_t m = values.size();
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(chi2[k])) {
+      if (s.defect.empty()) s.defect = "the profile's refit failed at " + std::to_string(values[k]);
+      continue;
+    }
+    if (m == values.size() || chi2[k] < chi2[m]) m = k;
+  }
+  if (m == values.size()) {
+    s.defect = "no point of the profile could be refitted";
+    return s;
+  }
+  s.minimum_at = values[m];
+  s.minimum_chi2 = chi2[m];
+  s.better_elsewhere = chi2[m] < fit_chi2 - 1;
+  const double floor = std::min(chi2[m], fit_chi2), level = floor + level_above_floor;
+  const auto describe = [](double x) {
+    std::ostringstream o;
+    o.precision(4);
+    o << x;
+    return o.str();
+  };
+  // Outward from the minimum on each side: the first point above the level is the
+  // crossing; a point back below the level beyond it is a second minimum.
+  for (const int side : {-1, 1}) {
+    bool crossed = false;
+    for (std::size_t k = m;;) {
+      if (side < 0 ? k == 0 : k + 1 == values.size()) break;
+      const std::size_t next = side < 0 ? k - 1 : k + 1;
+      if (!std::isfinite(chi2[next])) {
+        k = next;
+        continue;
+      }
+      if (!crossed && chi2[next] > level) {
+        crossed = true;
+        const double t = (level - chi2[k]) / (chi2[next] - chi2[k]);
+        (side < 0 ? s.lower : s.upper) = values[k] + t * (values[next] - values[k]);
+        if (chi2[next] - floor > 10 * level_above_floor && s.defect.empty())
+          s.defect = "the profile jumps from χ² " + describe(chi2[k]) + " to " + describe(chi2[next]) + " between " +
+                     describe(values[k]) + " and " + describe(values[next]) +
+                     " (a discontinuity of the model, not a curvature the points resolve)";
+      } else if (crossed && chi2[next] <= level && s.defect.empty()) {
+        s.defect = "the profile has a second minimum at " + describe(values[next]) + " (χ² " + describe(chi2[next]) +
+                   ", within the level " + describe(level) + ")";
+      }
+      k = next;
+    }
+  }
+  return s;
 }
 
 CoupleCurvature couple_curvature(const std::vector<ProfileObservation>& profiles, const double mean_radius) {
@@ -524,6 +580,7 @@ std::vector<double> observe(const WindowProfiles& model, const std::vector<doubl
 
 CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files) {
   CalibrationData d;
+  d.run_id = run.run_id;
   d.cell_length = run.cell_length;
   d.pressure = run.pressure;
   d.shear_velocity = run.shear_velocity;
@@ -547,7 +604,13 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
   d.dilation_fit_to = d.strain_max;
   d.critical_state_from = run.critical_state_start_strain;
   for (const std::string& path : fields_files) {
-    const homogenization::FieldsFile f = homogenization::read_fields_file(path);
+    homogenization::FieldsFile f;
+    try {
+      f = homogenization::read_fields_file(path);
+    } catch (const std::exception& e) {
+      throw io::InputError("FIELDS.h5 " + path + ": " + e.what());
+    }
+    io::require_same_run({"RUN.h5", run.path.string(), run.run_id}, {"FIELDS.h5", path, f.run_id}, true);
     using homogenization::Field;
     homogenization::require_fields(
         f, {Field::velocity_x, Field::spin, Field::cosserat_rotation, Field::stress_antisymmetric}, path,
@@ -928,97 +991,102 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       break;
     }
   }
-  result.free = layout.free;
-  result.converged = best.converged;
-  result.message = best.message;
-  result.chi2 = best.chi2;
-  result.chi2_initial = best.chi2_initial;
-  result.iterations = best.iterations;
-  result.material = layout.material(best.x.data());
-  const std::size_t n = layout.free.size();
-  const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
-  result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
-  if (best.covariance_ok) {
-    result.covariance = best.covariance;
-    for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;
-    result.correlation.assign(n * n, nan);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j)
-        result.correlation[i * n + j] =
-            result.covariance[i * n + j] / std::sqrt(result.covariance[i * n + i] * result.covariance[j * n + j]);
-  }
-  if (best.jacobian.size() > 0) {
-    // Scaled Jacobian: the change of the weighted residuals per relative change of each
-    // parameter (per scale where the value is near 0).
-    Eigen::MatrixXd J = best.jacobian;
+  // The fit's result, its covariance, identifiability and the sensitivity to each held
+  // parameter, from a fit and its layout (again when a held value is moved below).
+  const auto adopt = [&](const Fit& best, const Layout& layout) {
+    result.free = layout.free;
+    result.converged = best.converged;
+    result.message = best.message;
+    result.chi2 = best.chi2;
+    result.chi2_initial = best.chi2_initial;
+    result.iterations = best.iterations;
+    result.material = layout.material(best.x.data());
+    const std::size_t n = layout.free.size();
+    const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
+    result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
+    if (best.covariance_ok) {
+      result.covariance = best.covariance;
+      for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;
+      result.correlation.assign(n * n, nan);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+          result.correlation[i * n + j] =
+              result.covariance[i * n + j] / std::sqrt(result.covariance[i * n + i] * result.covariance[j * n + j]);
+    }
+    if (best.jacobian.size() > 0) {
+      // Scaled Jacobian: the change of the weighted residuals per relative change of each
+      // parameter (per scale where the value is near 0).
+      Eigen::MatrixXd J = best.jacobian;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double value = best.x[i] * layout.scale[i];
+        J.col(i) *= std::max(std::abs(value), 0.01 * layout.scale[i]) / layout.scale[i];
+      }
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+      for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
+        result.singular_values.push_back(svd.singularValues()(k));
+      const Eigen::Index last = svd.matrixV().cols() - 1;
+      for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k) result.weakest_direction.push_back(svd.matrixV()(k, last));
+    }
+    for (const ParameterInfo& i : parameter_table) {
+      ParameterResult& r = result.parameters[index(i.id)];
+      r.value = value_of(result.material, i.id);
+      r.lower = bound[index(i.id)].lower;
+      r.upper = bound[index(i.id)].upper;
+      r.error = nan;
+      r.note = why[index(i.id)];
+      r.profile_lower = r.profile_upper = nan;
+    }
     for (std::size_t i = 0; i < n; ++i) {
-      const double value = best.x[i] * layout.scale[i];
-      J.col(i) *= std::max(std::abs(value), 0.01 * layout.scale[i]) / layout.scale[i];
+      ParameterResult& r = result.parameters[index(layout.free[i])];
+      r.fitted = true;
+      r.identified = best.covariance_ok;
+      r.error = best.covariance_ok ? std::sqrt(std::max(0.0, result.covariance[i * n + i])) : nan;
+      r.note = "fitted";
+      // At a bound the optimum is the bound, not a stationary point: its error is one-sided
+      // and the value is not identified by the data (it would go beyond).
+      const double margin = 1e-3 * (r.upper - r.lower);
+      if (r.value <= r.lower + margin || r.value >= r.upper - margin) {
+        r.identified = false;
+        r.note = std::string("fitted, at its ") + (r.value <= r.lower + margin ? "lower" : "upper") + " bound " +
+                 number(r.value <= r.lower + margin ? r.lower : r.upper) +
+                 ": the data push it there (the error is one-sided)";
+      }
     }
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
-    for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
-      result.singular_values.push_back(svd.singularValues()(k));
-    const Eigen::Index last = svd.matrixV().cols() - 1;
-    for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k) result.weakest_direction.push_back(svd.matrixV()(k, last));
-  }
-  for (const ParameterInfo& i : parameter_table) {
-    ParameterResult& r = result.parameters[index(i.id)];
-    r.value = value_of(result.material, i.id);
-    r.lower = bound[index(i.id)].lower;
-    r.upper = bound[index(i.id)].upper;
-    r.error = nan;
-    r.note = why[index(i.id)];
-    r.profile_lower = r.profile_upper = nan;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    ParameterResult& r = result.parameters[index(layout.free[i])];
-    r.fitted = true;
-    r.identified = best.covariance_ok;
-    r.error = best.covariance_ok ? std::sqrt(std::max(0.0, result.covariance[i * n + i])) : nan;
-    r.note = "fitted";
-    // At a bound the optimum is the bound, not a stationary point: its error is one-sided
-    // and the value is not identified by the data (it would go beyond).
-    const double margin = 1e-3 * (r.upper - r.lower);
-    if (r.value <= r.lower + margin || r.value >= r.upper - margin) {
-      r.identified = false;
-      r.note = std::string("fitted, at its ") + (r.value <= r.lower + margin ? "lower" : "upper") + " bound " +
-               number(r.value <= r.lower + margin ? r.lower : r.upper) +
-               ": the data push it there (the error is one-sided)";
+    if (result.material.friction_hardening == 0.0) {
+      ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
+      r.value = result.material.friction_angle;
+      r.note = "no softening (friction hardening 0): the floor does not act; set equal to the friction angle";
     }
-  }
-  if (result.material.friction_hardening == 0.0) {
-    ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
-    r.value = result.material.friction_angle;
-    r.note = "no softening (friction hardening 0): the floor does not act; set equal to the friction angle";
-  }
-  result.model = simulate(result.material, forward);
-  ++result.forward_solves;
-  result.residuals.resize(result.residual_count);
-  weighted_residuals(data, result.model, result.residuals.data());
-  const CoupleCurvature model_bending = model_couple_curvature(data, result.model);
-  result.model_couple_slope = model_bending.slope.value;
-  result.model_couple_stress = model_bending.mean.value;
+    result.model = simulate(result.material, forward);
+    ++result.forward_solves;
+    result.residuals.resize(result.residual_count);
+    weighted_residuals(data, result.model, result.residuals.data());
+    const CoupleCurvature model_bending = model_couple_curvature(data, result.model);
+    result.model_couple_slope = model_bending.slope.value;
+    result.model_couple_stress = model_bending.mean.value;
 
-  // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
-  // (or by half its value), the others at the fit.
-  for (const ParameterInfo& i : parameter_table) {
-    if (result.parameters[index(i.id)].fitted) continue;
-    if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
-    const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
-    const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
-    double worst = 0;
-    for (const double moved : {v - step, v + step}) {
-      if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
-      MaterialParameters m = result.material;
-      value_of(m, i.id) = moved;
-      ++result.forward_solves;
-      const double chi2 = chi2_of(data, forward, m);
-      if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2);
+    // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
+    // (or by half its value), the others at the fit.
+    for (const ParameterInfo& i : parameter_table) {
+      if (result.parameters[index(i.id)].fitted) continue;
+      if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
+      const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
+      const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
+      double worst = 0;
+      for (const double moved : {v - step, v + step}) {
+        if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
+        MaterialParameters m = result.material;
+        value_of(m, i.id) = moved;
+        ++result.forward_solves;
+        const double chi2 = chi2_of(data, forward, m);
+        if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2);
+      }
+      std::ostringstream w;
+      w << "; moving it by " << number(step) << " changes χ² by " << number(worst);
+      result.parameters[index(i.id)].note += w.str();
     }
-    std::ostringstream w;
-    w << "; moving it by " << number(step) << " changes χ² by " << number(worst);
-    result.parameters[index(i.id)].note += w.str();
-  }
+  };
+  adopt(best, layout);
 
   // Profile likelihood for the length and the softening modulus: χ² minimised over the
   // other free parameters with it held at each point of a grid.
@@ -1043,59 +1111,119 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       std::array<bool, parameter_count> h = held;
       h[index(p)] = true;
       // The grid's refits are independent: they run on every core.
+      const auto refits = [&](const std::vector<double>& values) {
+        std::vector<double> chi2(values.size(), nan);
+        std::vector<unsigned int> solves(values.size(), 0);
+        std::vector<std::future<void>> tasks;
+        const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
+        for (std::size_t k = 0; k < values.size(); ++k) {
+          MaterialParameters base = result.material;
+          value_of(base, p) = values[k];
+          const Layout l = layout_of(base, h);
+          tasks.push_back(std::async(std::launch::async, [&, l, k] {
+            chi2[k] = fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
+          }));
+          if (tasks.size() == cores || k + 1 == values.size()) {
+            for (auto& task : tasks) task.get();
+            tasks.clear();
+          }
+        }
+        for (const unsigned int n : solves) result.forward_solves += n;
+        return chi2;
+      };
       const unsigned int points = settings.profile_points;
-      r.profile_values.resize(points);
-      r.profile_chi2.resize(points);
-      std::vector<unsigned int> solves(points, 0);
-      std::vector<std::future<void>> tasks;
-      const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
       for (unsigned int k = 0; k < points; ++k) {
         const double t = static_cast<double>(k) / (points - 1);
-        const double v = p == Parameter::internal_length ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
-        MaterialParameters base = result.material;
-        value_of(base, p) = v;
-        r.profile_values[k] = v;
-        const Layout l = layout_of(base, h);
-        tasks.push_back(std::async(std::launch::async, [&, l, k] {
-          r.profile_chi2[k] =
-              fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
-        }));
-        if (tasks.size() == cores || k + 1 == points) {
-          for (auto& task : tasks) task.get();
-          tasks.clear();
-        }
+        r.profile_values.push_back(p == Parameter::internal_length ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo));
       }
-      for (const unsigned int n : solves) result.forward_solves += n;
+      r.profile_chi2 = refits(r.profile_values);
       // The fit itself is a point of the profile (the others are at their optimum for its
       // value): without it a coarse grid can put the interval beside the value.
       const double at = value_of(result.material, p);
-      const auto place = std::lower_bound(r.profile_values.begin(), r.profile_values.end(), at);
-      const auto offset = place - r.profile_values.begin();
-      r.profile_values.insert(place, at);
-      r.profile_chi2.insert(r.profile_chi2.begin() + offset, result.chi2);
-      // The Δχ² = 1 crossings on either side of the grid's minimum.
-      const auto m = std::min_element(r.profile_chi2.begin(), r.profile_chi2.end()) - r.profile_chi2.begin();
-      if (r.profile_chi2[m] < result.chi2 - 1) {
+      const auto insert = [&r](const double v, const double chi2) {
+        const auto place = std::lower_bound(r.profile_values.begin(), r.profile_values.end(), v);
+        const auto offset = place - r.profile_values.begin();
+        r.profile_values.insert(place, v);
+        r.profile_chi2.insert(r.profile_chi2.begin() + offset, chi2);
+      };
+      insert(at, result.chi2);
+      const double level_above_floor = result.birge_ratio * result.birge_ratio;
+      // A crossing of the level between two grid points far apart in χ² is not resolved
+      // by interpolation: the points between them are refitted (bisection, a few rounds),
+      // so that a smooth profile's interval is read where it crosses and a jump is seen as
+      // a jump.
+      for (int round = 0; round < 6; ++round) {
+        double floor = result.chi2;
+        for (const double c : r.profile_chi2)
+          if (std::isfinite(c)) floor = std::min(floor, c);
+        const double level = floor + level_above_floor;
+        std::vector<double> between;
+        for (std::size_t k = 0; k + 1 < r.profile_values.size(); ++k) {
+          const double a = r.profile_chi2[k], b = r.profile_chi2[k + 1];
+          const bool crossing = std::isfinite(a) && std::isfinite(b) && ((a <= level) != (b <= level));
+          if (crossing && std::max(a, b) - floor > 10 * level_above_floor)
+            between.push_back(p == Parameter::internal_length
+                                  ? std::sqrt(r.profile_values[k] * r.profile_values[k + 1])
+                                  : 0.5 * (r.profile_values[k] + r.profile_values[k + 1]));
+        }
+        if (between.empty()) break;
+        const std::vector<double> chi2 = refits(between);
+        for (std::size_t k = 0; k < between.size(); ++k) insert(between[k], chi2[k]);
+      }
+      const ProfileShape shape = profile_shape(r.profile_values, r.profile_chi2, result.chi2, level_above_floor);
+      r.profile_lower = shape.lower;
+      r.profile_upper = shape.upper;
+      if (shape.better_elsewhere) {
         // A better point than the fit's: its optimum is local. Said, not hidden.
-        const std::string warning = "the profile found χ² lower by " + number(result.chi2 - r.profile_chi2[m]) +
-                                    " at " + number(r.profile_values[m]) + ": the joint fit's optimum is local";
+        const std::string warning = "the profile found χ² lower by " + number(result.chi2 - shape.minimum_chi2) +
+                                    " at " + number(shape.minimum_at) + ": the joint fit's optimum is local";
         r.note += "; " + warning;
         say("warning: " + std::string(info(p).name) + ": " + warning);
       }
-      const double floor = std::min(r.profile_chi2[m], result.chi2);
-      const double level = floor + result.birge_ratio * result.birge_ratio;
-      for (std::size_t k = m; k-- > 0;)
-        if (r.profile_chi2[k] > level) {
-          const double t = (level - r.profile_chi2[k + 1]) / (r.profile_chi2[k] - r.profile_chi2[k + 1]);
-          r.profile_lower = r.profile_values[k + 1] + t * (r.profile_values[k] - r.profile_values[k + 1]);
-          break;
+      // Identified only where the profile backs the linearised error: a smooth, single
+      // minimum whose interval holds the value (docs/coupling.md, "Stage 3").
+      std::string doubt = shape.defect;
+      if (doubt.empty() && !shape.contains(at))
+        doubt = "its value " + number(at) + " lies outside its profile interval [" + number(shape.lower) + ", " +
+                number(shape.upper) + "]";
+      if (!doubt.empty()) {
+        if (r.identified) {
+          r.identified = false;
+          r.note += "; not identified: " + doubt;
+        } else {
+          r.note += "; profile: " + doubt;
         }
-      for (std::size_t k = m + 1; k < r.profile_chi2.size(); ++k)
-        if (r.profile_chi2[k] > level) {
-          const double t = (level - r.profile_chi2[k - 1]) / (r.profile_chi2[k] - r.profile_chi2[k - 1]);
-          r.profile_upper = r.profile_values[k - 1] + t * (r.profile_values[k] - r.profile_values[k - 1]);
-          break;
+      }
+      // A held parameter is held at a stated value; where its own smooth profile rejects
+      // that value, it is held at the profile's minimum instead and the rest refitted
+      // (the profile's point there is that refit). A value the profile still rejects
+      // makes the calibration a failed fit, not a result.
+      if (!r.fitted && shape.defect.empty() && !shape.contains(at) && std::isfinite(shape.minimum_at)) {
+        std::array<ParameterResult, parameter_count> profiled = result.parameters;
+        MaterialParameters moved = result.material;
+        value_of(moved, p) = shape.minimum_at;
+        value_of(start, p) = shape.minimum_at;
+        why[index(p)] += "; moved from " + number(at) + " to its profile's minimum " + number(shape.minimum_at) +
+                         " (the start lay outside the profile interval [" + number(shape.lower) + ", " +
+                         number(shape.upper) + "])";
+        say(std::string(info(p).name) + ": " + why[index(p)]);
+        layout = layout_of(moved, held);
+        best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
+        adopt(best, layout);
+        // The profiles already computed stay what they were (each point minimises over the others).
+        for (std::size_t i = 0; i < parameter_count; ++i) {
+          ParameterResult& now = result.parameters[i];
+          if (profiled[i].profile_values.empty() && i != index(p)) continue;
+          now.profile_values = profiled[i].profile_values;
+          now.profile_chi2 = profiled[i].profile_chi2;
+          now.profile_lower = profiled[i].profile_lower;
+          now.profile_upper = profiled[i].profile_upper;
         }
+        if (!shape.contains(value_of(result.material, p)))
+          result.failures.push_back(std::string(info(p).name) + " is held at " +
+                                    number(value_of(result.material, p)) + ", outside its own profile interval [" +
+                                    number(shape.lower) + ", " + number(shape.upper) + "]");
+      }
     }
   }
   say("done: χ² " + number(result.chi2) + " over " + std::to_string(result.residual_count) + " residuals, " +

@@ -6,6 +6,7 @@
 // fix is held at a stated value and reported as held, never invented. Plain data in,
 // plain data out: the command (apps/calibrate_command.cpp) reads the files.
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ struct ProfileObservation {
 };
 
 struct CalibrationData {
+  std::string run_id;  // the DEM run's identity (io/run_identity.hpp), shared by every fields file
   double cell_length = 0, pressure = 0, shear_velocity = 0, mean_radius = 1, initial_gap = 0;
   double strain_max = 0;
   BinnedCurve mu;                  // μ*(γ)
@@ -121,7 +123,29 @@ struct CalibrationResult {
   // the DEM's (direct.couple_slope, direct.couple_stress); NaN without couple stress data.
   double model_couple_slope = 0, model_couple_stress = 0;
   std::vector<double> residuals;  // weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window)
+  // Why the calibration is a failed fit although the solver converged (e.g. a held
+  // parameter outside its own profile interval): the command exits 3 when not empty.
+  std::vector<std::string> failures;
 };
+
+// What a profile likelihood says (docs/coupling.md, "Stage 3"): the interval where
+// χ² − χ²_min ≤ `level_above_floor` (the Birge ratio², 1 for a fit that explains its
+// data), linearly interpolated between the points around each crossing (NaN where the
+// curve does not rise above the level on that side), and what makes it untrustworthy:
+// a refit that failed, a second minimum below the level outside the interval, or a jump
+// across a crossing larger than 10 levels that the points do not resolve (the model
+// changing branch). `values` ascending, `chi2` at them; `fit_chi2` the joint fit's.
+struct ProfileShape {
+  double lower = 0, upper = 0;
+  double minimum_at = 0, minimum_chi2 = 0;
+  bool better_elsewhere = false;  // the profile's minimum lies below the fit's χ² by more than 1
+  std::string defect;             // empty: a smooth profile with one minimum
+  bool contains(double v) const {
+    return !(std::isfinite(lower) && v < lower) && !(std::isfinite(upper) && v > upper);
+  }
+};
+ProfileShape profile_shape(const std::vector<double>& values, const std::vector<double>& chi2, double fit_chi2,
+                           double level_above_floor);
 
 // The DEM data of the calibration from a run and its fields files (their windows).
 CalibrationData calibration_data(const DemRun& run, const std::vector<std::string>& fields_files);

@@ -9,6 +9,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 
 namespace gouge::coupling {
 
@@ -52,11 +53,10 @@ std::string file_hash(const std::filesystem::path& path) {
 
 void write_calibration_file(const std::filesystem::path& path, const CalibrationInputs& inputs,
                             const CalibrationData& data, const CalibrationSettings& settings,
-                            const CalibrationResult& result) {
-  io::write_atomically(path, [&](const std::filesystem::path& tmp) {
-    const io::Hdf5Object file = io::create_file(tmp);
-    file.set_attribute("format", std::string("gouge-calibration 1"));
+                            const CalibrationResult& result, const SceneCheck& scene_check) {
+  io::write_hdf5_atomically(path, "gouge-calibration 1", [&](const io::Hdf5Object& file) {
     file.set_attribute("run", inputs.run);
+    file.set_attribute(io::run_id_attribute, data.run_id);
     file.set_attribute("run_hash", file_hash(inputs.run));
     file.set_attribute("fields", join(inputs.fields, "\n"));
     std::vector<std::string> hashes;
@@ -64,6 +64,19 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     file.set_attribute("fields_hash", join(hashes, "\n"));
     file.set_attribute("options", inputs.command_line);
     file.set_attribute("converged", static_cast<std::int64_t>(result.converged));
+    file.set_attribute("failures", join(result.failures, "\n"));
+    {
+      // How calibrated.prm was checked before it was handed over (docs/data-format-calibration.md).
+      const io::Hdf5Object g = file.create_group("scene_check");
+      g.set_attribute("passed", static_cast<std::int64_t>(scene_check.passed));
+      g.set_attribute("fe_checked", static_cast<std::int64_t>(scene_check.fe_checked));
+      g.set_attribute("load_steps", static_cast<std::int64_t>(scene_check.load.steps));
+      g.set_attribute("cells_y", static_cast<std::int64_t>(scene_check.load.cells_y));
+      g.set_attribute("final_strain", scene_check.load.final_strain);
+      g.set_attribute("required_strain", scene_check.load.required_strain);
+      g.set_attribute("attempts", join(scene_check.attempts, "\n"));
+      g.set_attribute("reason", scene_check.reason);
+    }
     file.set_attribute("message", result.message);
     file.set_attribute("chi2", result.chi2);
     file.set_attribute("chi2_initial", result.chi2_initial);
@@ -179,16 +192,10 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
 }
 
 std::string calibrated_scene(const CalibrationData& data, const CalibrationSettings& settings,
-                             const CalibrationResult& result) {
-  const ForwardSettings f = forward_settings(data, settings);
+                             const CalibrationResult& result, const SceneLoad& load) {
   const MaterialParameters& m = result.material;
-  // The column's cells may be fewer than the 2D layer needs: gouge fe asks for a nodal
-  // spacing h/p <= l_c/2 with l_c = min(l, 1/k) (its mesh warning), so the scene gets
-  // at least that many cells across the gap.
-  const double lc = std::min(m.internal_length, constitutive_law(m).elasticity().boundary_layer_length());
   const double height = unloaded_height(m, data.initial_gap, data.pressure);
-  const auto resolving = static_cast<unsigned int>(std::ceil(2.0 * height / lc / settings.degree));
-  const unsigned int cells_y = std::max(settings.cells, resolving);
+  const unsigned int cells_y = load.cells_y;
   std::ostringstream s;
   s << std::setprecision(10);
   s << "# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).\n"
@@ -209,8 +216,9 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "end\n"
     << "subsection Loading\n"
     << "  set Normal pressure        = " << data.pressure << "\n"
-    << "  set Final top displacement = " << f.strain_max * f.height << "\n"
-    << "  set Load steps             = " << f.steps << "\n"
+    << "  set Final top displacement = " << load.final_strain * data.initial_gap << "\n"
+    << "  set Load steps             = " << load.steps << "\n"
+    << "  set Maximum step cuts      = " << load.max_cuts << "\n"
     << "  set Rotation at plates     = fixed\n"
     << "  set Top velocity           = " << 2 * data.shear_velocity << "\n"
     << "end\n"
@@ -233,6 +241,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "subsection Output\n"
     << "  set HDF5         = true\n"
     << "  set VTU interval = 0\n"
+    << "  set Source run id = " << data.run_id << "\n"
     << "end\n";
   return s.str();
 }
@@ -284,6 +293,7 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
     for (const double s : result.singular_values) out << " " << std::setprecision(3) << s;
     out << "\n";
   }
+  for (const std::string& f : result.failures) out << "  FAILED: " << f << "\n";
 }
 
 }  // namespace gouge::coupling

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coupling/calibration.hpp"
+#include "coupling/scene_check.hpp"
 
 namespace gouge::coupling {
 
@@ -22,13 +23,13 @@ std::string file_hash(const std::filesystem::path& path);
 
 void write_calibration_file(const std::filesystem::path& path, const CalibrationInputs& inputs,
                             const CalibrationData& data, const CalibrationSettings& settings,
-                            const CalibrationResult& result);
+                            const CalibrationResult& result, const SceneCheck& scene_check);
 
 // The `gouge fe` scene: the DEM's cell (L, its gap at the shear's start as H, p0, the plates'
 // displacement over the run's strain, ω = 0 at the plates, top velocity 2 v0 so that the
 // FE's rates are the DEM's) with the calibrated material.
 std::string calibrated_scene(const CalibrationData& data, const CalibrationSettings& settings,
-                             const CalibrationResult& result);
+                             const CalibrationResult& result, const SceneLoad& load);
 
 // parameter | value ± error | identified | note, and the direct estimates.
 void print_calibration_table(std::ostream& out, const CalibrationResult& result);

@@ -16,6 +16,7 @@
 #include "homogenization/profile_noise.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 #include "observation.hpp"
 
 namespace gouge::coupling {
@@ -120,8 +121,7 @@ void binned_series(const std::vector<double>& strain, const std::vector<double>&
 DemRunSeries read_dem_series(const fs::path& path) {
   const std::string name = path.string();
   if (!fs::exists(path))
-    throw io::InputError("no such run file: " + name +
-                         " (the fields file's 'source' attribute; give the run with --run RUN.h5)");
+    throw io::InputError("no such run file: " + name);
   DemRunSeries r;
   r.path = fs::absolute(path).string();
   try {
@@ -129,6 +129,7 @@ DemRunSeries read_dem_series(const fs::path& path) {
     if (!file.has_attribute("format") || file.attribute_string("format") != "gouge-dem-run 1")
       throw io::InputError(name + " is not a Gouge run file (no root attribute format = 'gouge-dem-run 1')");
     if (!file.exists("timeseries")) throw io::InputError(name + " has no /timeseries");
+    r.run_id = io::run_id_of(file);
     const io::Hdf5Object ts = file.open_group("timeseries");
     for (const char* a : {"shear_velocity", "pressure", "cell_length"})
       if (!ts.has_attribute(a))
@@ -308,6 +309,9 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
   r.fields_path = fields_name;
   r.fe_path = fe_name;
   r.run_path = run.path;
+  r.run_id = dem.run_id;
+  r.fe_run_id = fe.run_id;
+  r.cross_cell = options.cross_cell;
   r.kernel = dem.kernel;
   r.width = dem.width;
   r.support = dem.support_1d;
@@ -566,12 +570,13 @@ CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries&
 // --- Output.
 
 void write_compare_h5(const fs::path& path, const CompareResult& r, const std::string& command_line) {
-  io::write_atomically(path, [&](const fs::path& tmp) {
-    const io::Hdf5Object file = io::create_file(tmp);
-    file.set_attribute("format", std::string("gouge-compare 1"));
+  io::write_hdf5_atomically(path, "gouge-compare 1", [&](const io::Hdf5Object& file) {
     file.set_attribute("fe", r.fe_path);
     file.set_attribute("fields", r.fields_path);
     file.set_attribute("run", r.run_path);
+    file.set_attribute(io::run_id_attribute, r.run_id);
+    file.set_attribute("fe_run_id", r.fe_run_id);
+    file.set_attribute("cross_cell", static_cast<std::int64_t>(r.cross_cell ? 1 : 0));
     file.set_attribute("command", command_line);
     file.set_attribute("kernel", r.kernel);
     file.set_attribute("width", r.width);

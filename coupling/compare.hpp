@@ -30,6 +30,7 @@ namespace gouge::coupling {
 // The DEM run's shear stage (run.h5 /timeseries, stage 2) and what it says of the cell.
 struct DemRunSeries {
   std::string path;
+  std::string run_id;  // the run's identity (io/run_identity.hpp); empty in files before it
   std::vector<double> shear_strain, mu_eff, plate_top_y, plate_bottom_y;
   double shear_velocity = 0, pressure = 0, cell_length = 0;  // v0, p0, L
 };
@@ -106,11 +107,14 @@ struct CompareOptions {
   double gap_tolerance = 0.05;       // |H_FE − gap_DEM| / gap_DEM allowed
   double length_tolerance = 1e-6;    // |L_FE − L_DEM| / L_DEM allowed
   std::string fields_path, fe_path;  // names for the messages and the record
+  bool cross_cell = false;           // the FE scene was calibrated from another run, on purpose
 };
 
 struct CompareResult {
   // Inputs and the operator's choices.
   std::string fields_path, fe_path, run_path, kernel;
+  std::string run_id, fe_run_id;  // the fields' (and run's) identity; the FE scene's source run (empty: none)
+  bool cross_cell = false;
   double width = 0, support = 0, grain_diameter = 0;
   double cell_length = 0, dem_gap = 0, dem_wall_bottom = 0, dem_wall_top = 0, fe_height = 0, fe_gap = 0, offset = 0;
   double dem_velocity = 0, fe_velocity = 0, dem_pressure = 0, fe_pressure = 0;  // V (relative) and p0

@@ -41,6 +41,7 @@ DemRun load_dem_run(const std::filesystem::path& path) {
   const std::string name = path.string();
   DemRun run;
   run.path = path;
+  run.run_id = series.run_id;
   run.cell_length = series.cell_length;
   run.pressure = series.pressure;
   run.shear_velocity = series.shear_velocity;

@@ -20,6 +20,7 @@ struct ElasticProbe {
 
 struct DemRun {
   std::filesystem::path path;
+  std::string run_id;  // the run's identity (io/run_identity.hpp); empty in files before it
   std::string status;  // the run's /summary@status
   double cell_length = 0, pressure = 0, shear_velocity = 0, mean_radius = 1;
   bool rotation = true;

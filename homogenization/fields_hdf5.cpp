@@ -4,6 +4,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 
 namespace gouge::homogenization {
 namespace {
@@ -32,11 +33,10 @@ Fields read_fields(const io::Hdf5Object& group, std::size_t size, const std::str
 }  // namespace
 
 void write_fields_file(const std::filesystem::path& path, const CoarseGrainResult& r, const std::string& source,
-                       const std::string& options_text) {
-  io::write_atomically(path, [&](const std::filesystem::path& tmp) {
-    const io::Hdf5Object file = io::create_file(tmp);
-    file.set_attribute("format", std::string("gouge-cg-fields 1"));
+                       const std::string& run_id, const std::string& options_text) {
+  io::write_hdf5_atomically(path, "gouge-cg-fields 1", [&](const io::Hdf5Object& file) {
     file.set_attribute("source", source);
+    file.set_attribute(io::run_id_attribute, run_id);
     file.set_attribute("options", options_text);
     file.set_attribute("fields", field_list(r.fields));
     file.set_attribute("kernel", std::string(kernel_name(r.kernel.type())));
@@ -89,7 +89,7 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
       write_fields(error, noise.standard_error, 1, r.fields);
       error.write("correlation_time",
                   std::vector<double>(noise.correlation_time.begin(), noise.correlation_time.end()));
-      error.set_attribute("method", std::string("moving-block bootstrap over the window's snapshots"));
+      error.set_attribute("method", noise.method);
       error.set_attribute("snapshots", static_cast<std::int64_t>(noise.snapshots));
       std::vector<std::int64_t> blocks(noise.block_length.begin(), noise.block_length.end());
       error.write("block_length", blocks);
@@ -97,7 +97,8 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
       error.set_attribute("seed", static_cast<std::int64_t>(noise.seed));
     }
 
-    for (std::size_t k = 0; k < r.grid_snapshots.size(); ++k) {
+    // The in-run fields keep the profile of each batch, not its 2D fields.
+    for (std::size_t k = 0; k < r.profile_snapshots.size(); ++k) {
       char name[32];
       std::snprintf(name, sizeof name, "snapshots/%06zu", k);
       const io::Hdf5Object g = file.create_group(name);
@@ -106,7 +107,7 @@ void write_fields_file(const std::filesystem::path& path, const CoarseGrainResul
       g.set_attribute("step", static_cast<std::int64_t>(s.step));
       g.set_attribute("time", s.time);
       g.set_attribute("shear_strain", s.shear_strain);
-      write_fields(g, r.grid_snapshots[k], columns, r.fields);
+      if (k < r.grid_snapshots.size()) write_fields(g, r.grid_snapshots[k], columns, r.fields);
       write_fields(g.create_group("profile"), r.profile_snapshots[k], 1, r.fields);
     }
   });
@@ -120,6 +121,7 @@ FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapsho
     throw io::InputError(name + " is not a Gouge fields file (no root attribute format = 'gouge-cg-fields 1')");
   FieldsFile f;
   f.source = file.attribute_string("source");
+  f.run_id = io::run_id_of(file);
   f.options = file.attribute_string("options");
   // A file written before the selection was recorded holds every field.
   f.fields = all_fields();
@@ -171,13 +173,18 @@ FieldsFile read_fields_file(const std::filesystem::path& path, bool with_snapsho
     for (std::size_t f = 0; f < field_count; ++f) noise.block_length[f] = static_cast<std::size_t>(blocks[f]);
     noise.replicates = static_cast<std::size_t>(error.attribute_int("replicates"));
     noise.seed = static_cast<std::uint64_t>(error.attribute_int("seed"));
+    if (error.has_attribute("method")) noise.method = error.attribute_string("method");
     f.has_profile_noise = true;
   }
   if (with_snapshots && file.exists("snapshots")) {
     const io::Hdf5Object snapshots = file.open_group("snapshots");
     for (const std::string& child : snapshots.children()) {
       const io::Hdf5Object g = snapshots.open_group(child);
-      f.grid_snapshots.push_back(read_fields(g, f.grid.size(), name, f.fields));
+      // A group with the profile alone (in-run batches) leaves grid_snapshots empty.
+      bool grid_fields = false;
+      for (std::size_t k = 0; k < field_count && !grid_fields; ++k)
+        grid_fields = f.fields[k] && g.exists(std::string(field_table[k].name));
+      if (grid_fields) f.grid_snapshots.push_back(read_fields(g, f.grid.size(), name, f.fields));
       f.profile_snapshots.push_back(read_fields(g.open_group("profile"), f.profile.size(), name, f.fields));
     }
   }

@@ -9,14 +9,16 @@
 
 namespace gouge::homogenization {
 
-// Written atomically. `source` and `options_text` are stored as root attributes.
+// Written atomically. `source` (the run file), `run_id` (its identity,
+// io/run_identity.hpp) and `options_text` are stored as root attributes.
 void write_fields_file(const std::filesystem::path& path, const CoarseGrainResult& result, const std::string& source,
-                       const std::string& options_text);
+                       const std::string& run_id, const std::string& options_text);
 
 // Everything fields.h5 holds, in the shapes of CoarseGrainResult: 2D fields are
 // ny × nx, row-major, as `grid`; profiles have `profile.n` bins.
 struct FieldsFile {
   std::string source, options;     // the run file and the command line that made it
+  std::string run_id;              // the run's identity; empty in files written before it
   FieldSet fields = all_fields();  // those in the file (root attribute fields; all if absent); the others are empty
   std::string kernel;              // "gaussian", "lucy", "heaviside"
   double width = 0, gaussian_cutoff = 0, support_2d = 0, support_1d = 0;

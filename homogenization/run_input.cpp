@@ -5,6 +5,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "io/run_identity.hpp"
 #include "dem/io/run_file.hpp"
 
 namespace gouge::homogenization {
@@ -18,6 +19,7 @@ RunInput read_run_input(const std::filesystem::path& run_file, bool contacts) {
       throw io::InputError(run_file.string() + " is not a Gouge DEM run file (no /timeseries@cell_length)");
     const io::Hdf5Object ts = file.open_group("timeseries");
     r.cell_length = ts.attribute_double("cell_length");
+    r.run_id = io::run_id_of(file);
     if (ts.has_attribute("pressure")) r.pressure = ts.attribute_double("pressure");
     if (ts.has_attribute("shear_velocity")) r.shear_velocity = ts.attribute_double("shear_velocity");
     r.density_recorded = ts.has_attribute("density");

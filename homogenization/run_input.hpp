@@ -12,6 +12,7 @@ namespace gouge::homogenization {
 
 struct RunInput {
   std::filesystem::path path;
+  std::string run_id;  // the run's identity (io/run_identity.hpp); empty in files before it
   std::vector<dem::Snapshot> snapshots;  // in file order (index = /snapshots/NNNNNN)
   double cell_length = 0;
   double density = 1;                       // /timeseries@density

@@ -94,13 +94,14 @@ predict quick quick fe_quick
 predict quick tall fe_tall
 predict quick dense fe_dense
 predict dense dense fe_dense_self
-compare() {  # compare FE FIELDS NAME
-  [ -f "$out/$3/compare.h5" ] || "$gouge" compare "$out/$1/fe.h5" "$2" --output "$out/$3" --quiet
+compare() {  # compare FE FIELDS NAME [--cross-cell]
+  [ -f "$out/$3/compare.h5" ] || "$gouge" compare "$out/$1/fe.h5" "$2" --output "$out/$3" --quiet "${@:4}"
 }
 compare fe_quick "$out/quick/cg/fields.h5" cmp_quick
-compare fe_tall "$out/tall/cg/fields.h5" cmp_tall
-compare fe_dense "$out/dense/cg_peak/fields.h5" cmp_dense_peak
-compare fe_dense "$out/dense/cg/fields.h5" cmp_dense
+# The quick cell's model predicting other runs: a cross-cell comparison, said so.
+compare fe_tall "$out/tall/cg/fields.h5" cmp_tall --cross-cell
+compare fe_dense "$out/dense/cg_peak/fields.h5" cmp_dense_peak --cross-cell
+compare fe_dense "$out/dense/cg/fields.h5" cmp_dense --cross-cell
 compare fe_dense_self "$out/dense/cg_peak/fields.h5" cmp_dense_self_peak
 end=$(date +%s)
 /usr/bin/python3 scripts/transfer_table.py table "$out" --wall-time "$((end - start))" --dem-wall-time "$((dem_end - start))"

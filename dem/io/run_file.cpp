@@ -151,6 +151,7 @@ void write_snapshot(const Hdf5Object& g, const dem::Snapshot& s) {
   c.write("tangential_force", s.tangential_force);
   c.write("tangential_displacement", s.tangential_displacement);
   c.write("sliding", s.sliding);
+  if (!s.contact_moment.empty()) c.write("moment", s.contact_moment);
   if (!s.cosserat_rotation.empty()) {
     p.write("cosserat_rotation", s.cosserat_rotation);
     c.write("objective_velocity", interleave(s.objective_i, s.objective_j), 2);
@@ -186,6 +187,7 @@ dem::Snapshot read_snapshot(const Hdf5Object& g, SnapshotParts parts) {
   s.tangential_force = c.read<double>("tangential_force");
   s.tangential_displacement = c.read<double>("tangential_displacement");
   s.sliding = c.read<std::uint8_t>("sliding");
+  if (c.exists("moment")) s.contact_moment = c.read<double>("moment");
   if (p.exists("cosserat_rotation")) {
     s.cosserat_rotation = p.read<double>("cosserat_rotation");
     split(c.read<double>("objective_velocity"), s.objective_i, s.objective_j);
@@ -219,10 +221,10 @@ RunSummary summarize(const dem::Protocol& run, std::string status) {
 }
 
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
-                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    const Hdf5Object file = create_file(tmp);
-    file.set_attribute("format", std::string("gouge-dem-run 1"));
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots,
+                    const std::string& run_id) {
+  write_hdf5_atomically(path, "gouge-dem-run 1", [&](const Hdf5Object& file) {
+    file.set_attribute(run_id_attribute, run_id);
     file.set_attribute("parameters", parameters_text);
 
     const auto& sc = run.scene();
@@ -299,10 +301,10 @@ dem::TimeSeries read_time_series(const std::filesystem::path& run_file) {
   return read_series(file.open_group("timeseries"));
 }
 
-void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    const Hdf5Object file = create_file(tmp);
-    file.set_attribute("format", std::string("gouge-dem-checkpoint 1"));
+void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
+                      const std::string& run_id, const std::function<void(const Hdf5Object& file)>& extra) {
+  write_hdf5_atomically(path, "gouge-dem-checkpoint 1", [&](const Hdf5Object& file) {
+    file.set_attribute(run_id_attribute, run_id);
     file.set_attribute("parameters", parameters_text);
     const dem::CellState& st = run.cell().state();
 
@@ -389,6 +391,7 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
     }
 
     write_series(file.create_group("timeseries"), run.series(), true, true);
+    if (extra) extra(file);
   });
 }
 
@@ -398,6 +401,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     throw std::runtime_error(path.string() + " is not a Gouge DEM checkpoint");
   Checkpoint c;
   c.parameters_text = file.attribute_string("parameters");
+  c.run_id = run_id_of(file);
   dem::CellState& st = c.cell;
 
   const Hdf5Object p = file.open_group("cell/particles");

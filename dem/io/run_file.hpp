@@ -2,11 +2,13 @@
 // The run file (run.h5) and the checkpoint (checkpoint.h5) of a DEM run. Layout:
 // docs/data-format.md. Both are written atomically.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "dem/critical_state.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/run_identity.hpp"
 #include "dem/protocol.hpp"
 #include "dem/snapshot.hpp"
 
@@ -30,8 +32,10 @@ RunSummary summarize(const dem::Protocol& run, std::string status);
 std::string snapshot_name(std::size_t index);
 void write_snapshot(const Hdf5Object& group, const dem::Snapshot& s);
 
+// `run_id`: the run's identity (io/run_identity.hpp), a root attribute of both files.
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
-                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots);
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots,
+                    const std::string& run_id);
 
 // What read_snapshots reads of each snapshot: everything, or the disks' positions,
 // radii, velocities, spins and kinds alone (no displacements, no contacts).
@@ -40,11 +44,15 @@ std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file,
                                           SnapshotParts parts = SnapshotParts::all);
 dem::TimeSeries read_time_series(const std::filesystem::path& run_file);
 
-// The full state of a run, enough to continue it bit for bit.
-void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run);
+// The full state of a run, enough to continue it bit for bit. `extra` writes into the same
+// file, inside its atomic write, the state of what observes the run (the in-run fields,
+// homogenization/in_run_fields_hdf5.hpp): groups of its own, read by its own functions.
+void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
+                      const std::string& run_id, const std::function<void(const Hdf5Object& file)>& extra = {});
 
 struct Checkpoint {
   std::string parameters_text;
+  std::string run_id;  // empty in checkpoints written before run ids
   dem::CellState cell;
   dem::ProtocolState protocol;
   dem::TimeSeries series;

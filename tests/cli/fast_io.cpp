@@ -79,10 +79,14 @@ TEST(Checkpoint, RoundTripRestoresEveryArray) {
                                                             io::parse_override("Cell/Cell length=20")});
   dem::Protocol run(parsed.scene);
   run.advance(3000);
-  io::write_checkpoint(dir / "c.h5", parsed.used_text, run);
+  const std::string id = io::new_run_id();
+  io::write_checkpoint(dir / "c.h5", parsed.used_text, run, id);
   const io::Checkpoint c = io::read_checkpoint(dir / "c.h5");
   const auto& a = run.cell().state();
   EXPECT_EQ(c.parameters_text, parsed.used_text);
+  EXPECT_EQ(c.run_id, id);
+  EXPECT_EQ(id.size(), 32u);
+  EXPECT_NE(io::new_run_id(), id);
   EXPECT_EQ(c.cell.particles.x, a.particles.x);
   EXPECT_EQ(c.cell.particles.vy, a.particles.vy);
   EXPECT_EQ(c.cell.particles.torque, a.particles.torque);

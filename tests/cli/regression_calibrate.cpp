@@ -102,6 +102,10 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   EXPECT_EQ(f.attribute_string("format"), "gouge-calibration 1");
   EXPECT_EQ(f.attribute_int("converged"), 1);
   EXPECT_EQ(f.attribute_string("run_hash").size(), 16u);
+  // The run's identity, carried into calibration.h5 and into the scene for gouge fe.
+  const std::string id = io::open_file_read(run_file).attribute_string("run_id");
+  EXPECT_EQ(id.size(), 32u);
+  EXPECT_EQ(f.attribute_string("run_id"), id);
   // Every parameter is either fitted with an error or held with its reason; the
   // calibrated column's μ* lies near the run's μ_s.
   for (const char* name : {"shear_modulus", "poisson_ratio", "coupling_modulus", "internal_length", "friction_angle",
@@ -119,17 +123,21 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   const auto model_mu = f.open_group("model").read<double>("mu");
   const double mu_s = io::open_file_read(run_file).open_group("summary").attribute_double("mu_s");
   EXPECT_NEAR(model_mu.back(), mu_s, 0.15 * mu_s) << "the calibrated column's μ* at the end against μ_s";
-  // The profile likelihood was computed for the internal length: the grid of 3 and the
-  // fit's own value, in order.
+  // The profile likelihood was computed for the internal length: the grid of 3, the
+  // fit's own value and the refits that resolve each crossing of the level, in order.
   const io::Hdf5Object length = f.open_group("parameters/internal_length");
   const auto profile_chi2 = length.read<double>("profile_chi2"), profile_values = length.read<double>("profile_values");
-  EXPECT_EQ(profile_chi2.size(), 4u);
+  EXPECT_GE(profile_chi2.size(), 4u);
+  EXPECT_EQ(profile_chi2.size(), profile_values.size());
+  // The calibrated scene was run through the window before it was handed over.
+  EXPECT_EQ(f.open_group("scene_check").attribute_int("passed"), 1);
   EXPECT_TRUE(std::is_sorted(profile_values.begin(), profile_values.end()));
   // calibrated.prm names the cell and the calibrated angle.
   std::ifstream prm(out / "calibrated.prm");
   const std::string text((std::istreambuf_iterator<char>(prm)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("set Length            = 40"), std::string::npos) << text;
   EXPECT_NE(text.find("set Friction angle"), std::string::npos) << text;
+  EXPECT_NE(text.find("set Source run id = " + id), std::string::npos) << text;
 #if GOUGE_TEST_FE_SCENE
   // ... and a mesh that resolves the calibrated length: gouge fe has no mesh warning for it.
   dealii::ParameterHandler handler;
@@ -165,6 +173,29 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   fs::copy_file(fields, other);
   set_attribute(other, "/", "cell_length", "30");
   refused({run_file.string(), other.string()}, "L = 40", "other_cell");
+  // Fields of another run of the same cell (its id differs), or of no known run: exit 2
+  // naming both files (docs/data-format.md, "Run identity").
+  const fs::path foreign = dir / "foreign_run.h5";
+  fs::copy_file(fields, foreign);
+  set_attribute(foreign, "/", "run_id", "0123456789abcdef0123456789abcdef");
+  refused({run_file.string(), foreign.string()}, "different runs", "foreign_run");
+  refused({run_file.string(), foreign.string()}, foreign.string(), "foreign_run_named");
+  const fs::path anonymous = dir / "anonymous.h5";
+  fs::copy_file(fields, anonymous);
+  set_attribute(anonymous, "/", "run_id", "");
+  refused({run_file.string(), anonymous.string()}, "run_id", "no_run_id");
+  // An unreadable fields file names its role; the missing-run message offers no option
+  // that calibrate does not have.
+  const fs::path garbage = dir / "garbage.h5";
+  std::ofstream(garbage) << "not an HDF5 file";
+  refused({run_file.string(), garbage.string()}, "FIELDS.h5 " + garbage.string(), "garbage_fields");
+  refused({garbage.string()}, "RUN.h5 " + garbage.string(), "garbage_run");
+  {
+    const CommandResult r = calibrate({(dir / "missing.h5").string(), "--profile-points", "0"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("RUN.h5"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("--run"), std::string::npos) << r.err;
+  }
   // An unfinished run.
   const fs::path unfinished = dir / "unfinished.h5";
   fs::copy_file(run_file, unfinished);

@@ -1,6 +1,7 @@
 // The calibration's building blocks on closed forms: York's errors-in-variables line,
 // the binned curves' errors, the forward model's elastic limit and its height under p0,
-// its refusal of a non-unique rate problem, and the bending check's couple-curvature line.
+// its refusal of a non-unique rate problem, the bending check's couple-curvature line, and
+// the reading of a profile likelihood.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -182,6 +183,47 @@ TEST(CoupleCurvature, RecoversTheSlopeOfAnExactRelation) {
   const CoupleCurvature none = couple_curvature({o}, R0);
   EXPECT_TRUE(std::isnan(none.slope.value));
   EXPECT_NE(none.slope.source.find("not measured"), std::string::npos);
+}
+
+// The profile likelihood's reading (coupling::profile_shape): a parabola
+// χ² = χ²₀ + L (x − x₀)²/σ² crosses χ²₀ + L at x₀ ± σ (the linear interpolation between
+// grid points errs by at most the grid's curvature); a jump across a crossing, a second
+// minimum, a failed refit and a value outside the interval are each reported.
+TEST(ProfileShape, ReadsTheIntervalAndSaysWhenItCannotBeTrusted) {
+  const double x0 = 2, sigma = 0.1, level = 4;  // level: a Birge ratio of 2
+  std::vector<double> x, chi2;
+  for (int k = -20; k <= 20; ++k) {
+    x.push_back(x0 + 0.01 * k);
+    chi2.push_back(100 + level * (x.back() - x0) * (x.back() - x0) / (sigma * sigma));
+  }
+  const ProfileShape smooth = profile_shape(x, chi2, 100, level);
+  EXPECT_TRUE(smooth.defect.empty()) << smooth.defect;
+  EXPECT_NEAR(smooth.lower, x0 - sigma, 1e-3);
+  EXPECT_NEAR(smooth.upper, x0 + sigma, 1e-3);
+  EXPECT_TRUE(smooth.contains(x0));
+  EXPECT_FALSE(smooth.contains(x0 + 2 * sigma));
+  EXPECT_FALSE(smooth.better_elsewhere);
+  // The fit's χ² above the profile's minimum by more than 1: its optimum is local.
+  EXPECT_TRUE(profile_shape(x, chi2, 105, level).better_elsewhere);
+  // A jump of the model between two neighbours across the crossing.
+  std::vector<double> jump = chi2;
+  for (std::size_t k = 28; k < jump.size(); ++k) jump[k] += 2400;
+  EXPECT_NE(profile_shape(x, jump, 100, level).defect.find("jumps"), std::string::npos);
+  // A second minimum beyond the crossing.
+  std::vector<double> twice = chi2;
+  twice.back() = 100;
+  EXPECT_NE(profile_shape(x, twice, 100, level).defect.find("second minimum"), std::string::npos);
+  // A refit that failed.
+  std::vector<double> failed = chi2;
+  failed[3] = std::nan("");
+  EXPECT_NE(profile_shape(x, failed, 100, level).defect.find("failed"), std::string::npos);
+  // A curve that does not rise on one side leaves that side open.
+  std::vector<double> flat = chi2;
+  for (std::size_t k = 0; k < 20; ++k) flat[k] = 100;
+  const ProfileShape open = profile_shape(x, flat, 100, level);
+  EXPECT_TRUE(std::isnan(open.lower));
+  EXPECT_NEAR(open.upper, x0 + sigma, 1e-3);
+  EXPECT_TRUE(open.contains(0));
 }
 
 }  // namespace

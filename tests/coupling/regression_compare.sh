@@ -68,4 +68,34 @@ set -e
 if [ "$code" != 2 ]; then echo "another cell: exit $code, expected 2"; cat other.log; exit 1; fi
 grep -q "different cells" other.log || { cat other.log; exit 1; }
 if [ -e cmp_other ]; then echo "another cell: output written"; exit 1; fi
+# Inputs of different runs (docs/data-format.md, "Run identity"): an FE scene calibrated
+# from another run is refused unless --cross-cell says it is meant; fields whose run is
+# not RUN.h5 always; an unreadable input names its role. Each: exit 2, nothing written.
+refused() {  # NAME EXPECTED_TEXT ARGS...
+  local name=$1 text=$2
+  shift 2
+  set +e
+  "$gouge" compare "$@" --output "cmp_$name" > "$name.log" 2>&1
+  local code=$?
+  set -e
+  if [ "$code" != 2 ]; then echo "$name: exit $code, expected 2"; cat "$name.log"; exit 1; fi
+  grep -qF -- "$text" "$name.log" || { echo "$name: no '$text' in:"; cat "$name.log"; exit 1; }
+  if [ -e "cmp_$name" ]; then echo "$name: output written"; exit 1; fi
+}
+"$gouge" fe fe.prm --output fe_foreign --set "Output/Source run id=0123456789abcdef0123456789abcdef" > fe_foreign.log
+refused foreign_fe "--cross-cell" fe_foreign/fe.h5 dem/cg/fields.h5
+"$gouge" compare fe_foreign/fe.h5 dem/cg/fields.h5 --cross-cell --output cmp_cross --replicates 20 --quiet
+/usr/bin/python3 - <<'PY'
+import sys, h5py
+a = h5py.File("cmp_cross/compare.h5", "r").attrs
+text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+if not (int(a["cross_cell"]) == 1 and text(a["fe_run_id"]) == "0123456789abcdef0123456789abcdef"):
+    sys.exit("cross-cell comparison not recorded: cross_cell %s, fe_run_id %s" % (a["cross_cell"], text(a["fe_run_id"])))
+PY
+"$gouge" dem "$source_dir/examples/shear_cell_quick.prm" --output dem2 --set "Cell/Number of disks=100" \
+  --set "Cell/Cell length=20" --set "Protocol/Shear strain=0.05" --set "Output/VTK=false" > dem2.log
+refused other_run "different runs" fe/fe.h5 dem/cg/fields.h5 --run dem2/run.h5
+echo "not an HDF5 file" > garbage.h5
+refused garbage_fields "FIELDS.h5 garbage.h5" fe/fe.h5 garbage.h5
+refused garbage_fe "FE.h5 garbage.h5" garbage.h5 dem/cg/fields.h5
 echo "regression_compare: ok"

@@ -86,6 +86,7 @@ void write_minimal_run_file(const std::filesystem::path& path, const std::vector
                             double length, const std::string& parameters, double density) {
   const io::Hdf5Object f = io::create_file(path);
   f.set_attribute("format", std::string("gouge-dem-run 1"));
+  f.set_attribute("run_id", std::string("minimal-test-run"));
   f.set_attribute("parameters", parameters);
   const io::Hdf5Object ts = f.create_group("timeseries");
   ts.set_attribute("cell_length", length);
@@ -139,7 +140,7 @@ const SharedRun& shared_run() {
     std::filesystem::create_directories(r.file.parent_path());
     // Unique temporary name, then rename: safe if two test processes make it at once.
     const auto tmp = r.file.parent_path() / ("run." + std::to_string(::getpid()) + ".h5");
-    io::write_run_file(tmp, text, protocol, io::summarize(protocol, "finished"), snapshots);
+    io::write_run_file(tmp, text, protocol, io::summarize(protocol, "finished"), snapshots, "shared-test-run");
     std::filesystem::rename(tmp, r.file);
     return r;
   }();

@@ -230,7 +230,7 @@ TEST(FieldSelection, TheFileHoldsOnlyTheSelectionAndRecordsIt) {
   const std::vector<dem::Snapshot> snapshots = moving_snapshots(3);
   const FieldSet selected = parse_field_list("kinematics,stress_yy");
   const CoarseGrainResult r = coarse_grain_fields(snapshots, selected);
-  write_fields_file(dir / "fields.h5", r, "run.h5", "gouge cg run.h5 --fields kinematics,stress_yy");
+  write_fields_file(dir / "fields.h5", r, "run.h5", "test-run", "gouge cg run.h5 --fields kinematics,stress_yy");
   {
     const io::Hdf5Object file = io::open_file_read(dir / "fields.h5");
     EXPECT_EQ(file.attribute_string("fields"), field_list(selected));

@@ -48,10 +48,11 @@ CoarseGrainResult two_snapshots() {
 TEST(FieldsFile, RoundTripsEveryFieldBitForBit) {
   const auto dir = fresh_directory("fields_file");
   const CoarseGrainResult r = two_snapshots();
-  write_fields_file(dir / "fields.h5", r, "run.h5", "gouge cg run.h5");
+  write_fields_file(dir / "fields.h5", r, "run.h5", "test-run", "gouge cg run.h5");
   const FieldsFile f = read_fields_file(dir / "fields.h5", true);
   EXPECT_EQ(f.source, "run.h5");
   EXPECT_EQ(f.options, "gouge cg run.h5");
+  EXPECT_EQ(f.run_id, "test-run");
   EXPECT_EQ(f.kernel, "lucy");
   EXPECT_EQ(f.width, 1.5);
   EXPECT_EQ(f.density, 2.0);
@@ -81,7 +82,7 @@ TEST(FieldsFile, RefusesAFileThatIsNotOneOrLacksAField) {
     EXPECT_NE(std::string(e.what()).find("not a Gouge fields file"), std::string::npos) << e.what();
   }
   const CoarseGrainResult r = two_snapshots();
-  write_fields_file(dir / "fields.h5", r, "run.h5", "");
+  write_fields_file(dir / "fields.h5", r, "run.h5", "test-run", "");
   {  // as written by a version without the spin profile
     const hid_t file = H5Fopen((dir / "fields.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0);
