@@ -97,6 +97,7 @@ class DemRun {
                   << ")\n";
         return exit_bad_input;
       }
+      io::validate_checkpoint(c, parsed_.scene, checkpoint);
       const std::int64_t step = c.cell.totals.steps;
       // A checkpoint from before run ids starts an identity here: what was derived from
       // the run before carries none, and is matched to nothing.

@@ -1,8 +1,11 @@
 #include "in_run_recorder.hpp"
 
 #include <cstdio>
+#include <stdexcept>
+#include <utility>
 
 #include "homogenization/in_run_fields_hdf5.hpp"
+#include "io/input_error.hpp"
 #include "homogenization/profile_csv.hpp"
 #ifdef GOUGE_WITH_VTK
 #include "homogenization/fields_vtk.hpp"
@@ -21,10 +24,18 @@ std::unique_ptr<InRunRecorder> InRunRecorder::attach(dem::Protocol& run, const f
   std::unique_ptr<InRunRecorder> r;
   if (checkpoint != nullptr && fs::exists(*checkpoint)) {
     const io::Hdf5Object file = io::open_file_read(*checkpoint);
-    if (file.exists(in_run_state_group))
-      r.reset(new InRunRecorder(
-          InRunFields(options, length, density, read_in_run_state(file.open_group(in_run_state_group)))));
-    else if (run.stage() == dem::Stage::finished ||
+    if (file.exists(in_run_state_group)) {
+      // A state HDF5 cannot read (a dataset missing) is a corrupt checkpoint too (exit 2).
+      InRunFieldState state;
+      try {
+        state = read_in_run_state(file.open_group(in_run_state_group));
+      } catch (const io::InputError&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        throw io::InputError("cannot resume the in-run fields from " + checkpoint->string() + ": " + e.what());
+      }
+      r.reset(new InRunRecorder(InRunFields(options, length, density, std::move(state))));
+    } else if (run.stage() == dem::Stage::finished ||
              (run.stage() == dem::Stage::shear && run.cell().state().totals.shear_strain > options.strain_from))
       std::printf(
           "gouge dem: warning: %s holds no in-run field state (written without 'In-run fields'); the in-run fields "

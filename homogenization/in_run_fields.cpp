@@ -52,7 +52,7 @@ InRunFields::InRunFields(InRunFieldOptions options, double cell_length, double d
             state_.batch_profiles.size() == state_.batch_counts.size() &&
             state_.batch_profiles.size() == state_.batch_info.size();
   for (const FieldSums& b : state_.batch_profiles) ok = ok && fits(b, l.profile.size());
-  if (!ok) throw std::runtime_error("the in-run field state does not fit its grid and profile sizes");
+  if (!ok) throw io::InputError("the in-run field state does not fit its grid and profile sizes");
 }
 
 CoarseGrainLayout InRunFields::layout() const {

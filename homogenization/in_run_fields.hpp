@@ -59,7 +59,7 @@ struct InRunFieldState {
 class InRunFields {
  public:
   InRunFields(InRunFieldOptions options, double cell_length, double density);
-  // A run resumed from a checkpoint's state. Throws std::runtime_error for a state that
+  // A run resumed from a checkpoint's state. Throws io::InputError for a state that
   // does not fit the options (sizes of the sums).
   InRunFields(InRunFieldOptions options, double cell_length, double density, InRunFieldState state);
 

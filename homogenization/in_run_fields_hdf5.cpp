@@ -1,5 +1,7 @@
 #include "in_run_fields_hdf5.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -23,6 +25,20 @@ FieldSums read_sums(const io::Hdf5Object& g, const std::string& name, std::size_
                          std::to_string(nodes) + " nodes x " + std::to_string(sum_count) + " sums expected");
   s.sliding_velocity_known = g.attribute_int(name + "_sliding_velocity_known") != 0;
   return s;
+}
+
+// A count of the state out of its range: a corrupt checkpoint (exit 2).
+[[noreturn]] void bad(const std::string& where, std::int64_t value, const std::string& expected) {
+  throw io::InputError(where + " = " + std::to_string(value) + ": expected " + expected);
+}
+
+std::int64_t count(const io::Hdf5Object& g, const std::string& name, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t v = g.attribute_int(name);
+  if (v < lo || v > hi)
+    bad(g.where() + "/" + name, v,
+        hi == std::numeric_limits<std::int64_t>::max() ? ">= " + std::to_string(lo)
+                                                       : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
 }
 
 }  // namespace
@@ -83,10 +99,10 @@ InRunFieldState read_in_run_state(const io::Hdf5Object& g) {
   if (st.nx < 1 || st.nx > 4096 || st.ny < 1 || st.ny > 4096 || st.profile_bins < 1 || st.profile_bins > 100000 ||
       !(st.y_hi > st.y_lo) || !(st.width > 0))
     throw io::InputError(g.where() + ": the grid attributes (nx, ny, profile_bins, y_lo, y_hi, width) are out of range");
-  st.samples = g.attribute_int("samples");
-  st.grid_samples = g.attribute_int("grid_samples");
-  st.batch = g.attribute_int("batch");
-  st.batch_samples = g.attribute_int("batch_samples");
+  st.samples = count(g, "samples", 0, std::numeric_limits<std::int64_t>::max());
+  st.grid_samples = count(g, "grid_samples", 0, st.samples);
+  st.batch = count(g, "batch", -1, std::numeric_limits<std::int64_t>::max());
+  st.batch_samples = count(g, "batch_samples", 0, st.samples);
   st.batch_step = g.attribute_double("batch_step");
   st.batch_time = g.attribute_double("batch_time");
   st.batch_strain = g.attribute_double("batch_strain");
@@ -107,6 +123,18 @@ InRunFieldState read_in_run_state(const io::Hdf5Object& g) {
     throw io::InputError(b.where() + ": the batches' datasets disagree in length (" + std::to_string(n) +
                          " counts, " + std::to_string(closed.size()) + " profile sums for " + std::to_string(bins) +
                          " bins)");
+  // Every sample is in one batch: the closed ones' counts and the open one's add up.
+  std::int64_t in_batches = st.batch_samples;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (st.batch_counts[k] < 1 || st.batch_counts[k] > st.samples)
+      bad(b.where() + "/count[" + std::to_string(k) + "]", st.batch_counts[k],
+          "in [1, samples = " + std::to_string(st.samples) + "]");
+    if (index[k] < 0) bad(b.where() + "/index[" + std::to_string(k) + "]", index[k], ">= 0");
+    in_batches += st.batch_counts[k];
+  }
+  if (in_batches != st.samples)
+    bad(g.where() + "/samples", st.samples,
+        "the samples of the batches, " + std::to_string(in_batches) + " (batches/count and batch_samples)");
   for (std::size_t k = 0; k < n; ++k) {
     FieldSums s(bins);
     std::copy(closed.begin() + static_cast<std::ptrdiff_t>(k * bins * sum_count),

@@ -1,12 +1,16 @@
 #include "run_file.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <string>
 
+#include "dem/contact_laws.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/input_error.hpp"
 
 namespace gouge::io {
 namespace {
@@ -25,10 +29,12 @@ void write_series(const Hdf5Object& group, const dem::TimeSeries& series, bool k
 
 dem::TimeSeries read_series(const Hdf5Object& group) {
   dem::TimeSeries series;
+  bool first = true;
   for (const auto& f : series_fields) {
     if ((f.kinematics || f.rolling) && !group.exists(std::string(f.name))) continue;
     const std::vector<double> c = group.read<double>(std::string(f.name));
-    if (series.empty()) series.resize(c.size());
+    if (first) series.resize(c.size());
+    first = false;
     if (c.size() != series.size()) throw std::runtime_error("time series columns differ in length in " + group.where());
     for (std::size_t i = 0; i < c.size(); ++i) series[i].*(f.member) = c[i];
   }
@@ -108,16 +114,62 @@ void write_probe_holds(const Hdf5Object& g, const std::array<dem::ProbeHold, dem
   g.write("hold_coordination", coordination);
 }
 
+// A checkpoint that does not hold together (DESIGN.md, "A reader trusts nothing"): exit 2,
+// naming the file and the dataset or attribute ("FILE:cell/particles/free_count"), its
+// value and what was expected.
+[[noreturn]] void corrupt(const std::string& where, const std::string& value, const std::string& expected) {
+  throw InputError("the checkpoint's " + where + " = " + value + ": expected " + expected);
+}
+
+// A number as a message shows it: enough digits to tell values apart, nan and inf as such.
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+std::string range_text(std::int64_t lo, std::int64_t hi) {
+  if (hi == std::numeric_limits<std::int64_t>::max()) return ">= " + std::to_string(lo);
+  return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+// An integer attribute, checked to lie in [lo, hi] before it is cast or used.
+std::int64_t int_attribute(const Hdf5Object& g, const std::string& name, std::int64_t lo,
+                           std::int64_t hi = std::numeric_limits<std::int64_t>::max(), const std::string& why = "") {
+  const std::int64_t v = g.attribute_int(name);
+  if (v < lo || v > hi) corrupt(g.where() + "/" + name, std::to_string(v), range_text(lo, hi) + why);
+  return v;
+}
+
 void read_probe_holds(const Hdf5Object& g, std::array<dem::ProbeHold, dem::probe_hold_count>& holds) {
   const auto stress = g.read<double>("hold_stress"), stress_err = g.read<double>("hold_stress_err");
   const auto gap = g.read<double>("hold_gap"), gap_err = g.read<double>("hold_gap_err");
   const auto stress_blocks = g.read<std::int64_t>("hold_stress_blocks");
   const auto gap_blocks = g.read<std::int64_t>("hold_gap_blocks");
   const auto void_ratio = g.read<double>("hold_void_ratio"), coordination = g.read<double>("hold_coordination");
-  if (stress.size() != holds.size() || gap.size() != holds.size() || void_ratio.size() != holds.size())
-    throw std::runtime_error("the elastic probe's holds in " + g.where() + " are not " + std::to_string(holds.size()) +
-                             " rows");
+  const std::pair<const char*, std::size_t> lengths[] = {{"hold_stress", stress.size()},
+                                                         {"hold_stress_err", stress_err.size()},
+                                                         {"hold_gap", gap.size()},
+                                                         {"hold_gap_err", gap_err.size()},
+                                                         {"hold_stress_blocks", stress_blocks.size()},
+                                                         {"hold_gap_blocks", gap_blocks.size()},
+                                                         {"hold_void_ratio", void_ratio.size()},
+                                                         {"hold_coordination", coordination.size()}};
+  for (const auto& [name, size] : lengths)
+    if (size != holds.size())
+      corrupt(g.where() + "/" + name + " length", std::to_string(size),
+              std::to_string(holds.size()) + " rows, one per hold of the elastic probe");
   for (std::size_t k = 0; k < holds.size(); ++k) {
+    for (const auto& [name, value] :
+         {std::pair{"hold_stress", stress[k]}, std::pair{"hold_stress_err", stress_err[k]},
+          std::pair{"hold_gap", gap[k]}, std::pair{"hold_gap_err", gap_err[k]},
+          std::pair{"hold_void_ratio", void_ratio[k]}, std::pair{"hold_coordination", coordination[k]}})
+      if (!std::isfinite(value))
+        corrupt(g.where() + "/" + name + "[" + std::to_string(k) + "]", number(value), "a finite number");
+    for (const auto& [name, value] :
+         {std::pair{"hold_stress_blocks", stress_blocks[k]}, std::pair{"hold_gap_blocks", gap_blocks[k]}})
+      if (value < 0)
+        corrupt(g.where() + "/" + name + "[" + std::to_string(k) + "]", std::to_string(value), ">= 0 blocks");
     holds[k].stress = {stress[k], stress_err[k], static_cast<std::size_t>(stress_blocks[k])};
     holds[k].gap = {gap[k], gap_err[k], static_cast<std::size_t>(gap_blocks[k])};
     holds[k].void_ratio = void_ratio[k];
@@ -395,18 +447,180 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
   });
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& path) {
+namespace {
+
+// Every length, index, count and enum of a checkpoint against the others (the scene's
+// part is validate_checkpoint's). `file` prefixes the names of the datasets.
+void check_consistent(const Checkpoint& c, const std::string& file) {
+  const auto name = [&file](const std::string& dataset) { return file + ":" + dataset; };
+  const dem::CellState& st = c.cell;
+  const dem::Particles& q = st.particles;
+  const std::size_t n = q.size();
+  const auto length_is = [&](const std::string& dataset, std::size_t size, std::size_t expected, const char* what) {
+    if (size != expected)
+      corrupt(name(dataset) + " length", std::to_string(size), std::to_string(expected) + " " + what);
+  };
+  const auto each = [&](const std::string& dataset, const std::vector<double>& v, bool positive) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]) || (positive && !(v[i] > 0)))
+        corrupt(name(dataset) + "[" + std::to_string(i) + "]", number(v[i]),
+                positive ? "a finite number > 0" : "a finite number");
+  };
+  const auto finite = [&](const std::string& attribute, double v) {
+    if (!std::isfinite(v)) corrupt(name(attribute), number(v), "a finite number");
+  };
+  const auto positive = [&](const std::string& attribute, double v) {
+    if (!(std::isfinite(v) && v > 0)) corrupt(name(attribute), number(v), "a finite number > 0");
+  };
+
+  // The disks: every per-disk array has the length of x, kinds in the order free, bottom, top.
+  const std::pair<const char*, const std::vector<double>*> per_disk[] = {
+      {"x", &q.x},           {"y", &q.y},       {"vx", &q.vx},           {"vy", &q.vy},
+      {"spin", &q.spin},     {"fx", &q.fx},     {"fy", &q.fy},           {"torque", &q.torque},
+      {"radius", &q.radius}, {"mass", &q.mass}, {"inertia", &q.inertia}, {"rest_offset", &q.rest_offset}};
+  for (const auto& [dataset, v] : per_disk) {
+    const std::string full = std::string("cell/particles/") + dataset;
+    length_is(full, v->size(), n, "values, one per disk (the length of cell/particles/x)");
+    const std::string d = dataset;
+    each(full, *v, d == "radius" || d == "mass" || d == "inertia");
+  }
+  length_is("cell/particles/image", q.image.size(), n, "values, one per disk (the length of cell/particles/x)");
+  length_is("cell/particles/kind", q.kind.size(), n, "values, one per disk (the length of cell/particles/x)");
+  for (std::size_t i = 0; i < n; ++i) {
+    const dem::DiskKind expected = i < q.bottom_begin() ? dem::DiskKind::free
+                                   : i < q.top_begin()  ? dem::DiskKind::bottom_plate
+                                                        : dem::DiskKind::top_plate;
+    if (q.kind[i] != expected)
+      corrupt(name("cell/particles/kind[" + std::to_string(i) + "]"), std::to_string(static_cast<int>(q.kind[i])),
+              std::to_string(static_cast<int>(expected)) +
+                  " (0 free below free_count = " + std::to_string(q.free_count) +
+                  ", then 1 for bottom_count = " + std::to_string(q.bottom_count) + " bottom plate disks, then 2)");
+  }
+
+  // The neighbour list: CSR rows of a half list, partner > i, ascending within a row,
+  // no pair of two plate disks (dem/neighbor_list.hpp).
+  const dem::NeighborList& l = st.list;
+  length_is("cell/list/offsets", l.offsets.size(), n + 1, "offsets, one per disk and one more");
+  if (l.offsets[0] != 0) corrupt(name("cell/list/offsets[0]"), std::to_string(l.offsets[0]), "0");
+  for (std::size_t i = 0; i < n; ++i)
+    if (l.offsets[i + 1] < l.offsets[i] || l.offsets[i + 1] > l.partner.size())
+      corrupt(name("cell/list/offsets[" + std::to_string(i + 1) + "]"), std::to_string(l.offsets[i + 1]),
+              "offsets ascending from " + std::to_string(l.offsets[i]) + " to at most the " +
+                  std::to_string(l.partner.size()) + " pairs of cell/list/partner");
+  if (l.offsets[n] != l.partner.size())
+    corrupt(name("cell/list/offsets[" + std::to_string(n) + "]"), std::to_string(l.offsets[n]),
+            "the length of cell/list/partner, " + std::to_string(l.partner.size()));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {
+      const std::uint32_t j = l.partner[k];
+      const std::uint32_t after = k > l.offsets[i] ? l.partner[k - 1] : static_cast<std::uint32_t>(i);
+      if (j <= after || j >= n)
+        corrupt(name("cell/list/partner[" + std::to_string(k) + "]"), std::to_string(j),
+                "a disk index in (" + std::to_string(after) + ", " + std::to_string(n) + ") in the row of disk " +
+                    std::to_string(i) + " (a half list, rows ascending)");
+      if (q.kind[i] != dem::DiskKind::free && q.kind[j] != dem::DiskKind::free)
+        corrupt(name("cell/list/partner[" + std::to_string(k) + "]"), std::to_string(j),
+                "no pair of two plate disks (disk " + std::to_string(i) + " is a plate disk too)");
+    }
+  length_is("cell/list/history", l.history.size(), l.partner.size() * l.history_size,
+            "values, history_size per pair of cell/list/partner");
+  each("cell/list/history", l.history, false);
+  length_is("cell/list/x_at_build", l.x_at_build.size(), n, "values, one per disk");
+  length_is("cell/list/y_at_build", l.y_at_build.size(), n, "values, one per disk");
+  each("cell/list/x_at_build", l.x_at_build, false);
+  each("cell/list/y_at_build", l.y_at_build, false);
+  positive("cell/list/skin", l.skin);
+  if (!(std::isfinite(l.displacement_rate) && l.displacement_rate >= 0))
+    corrupt(name("cell/list/displacement_rate"), number(l.displacement_rate), "a finite number >= 0");
+  if (l.pairs_within_half_skin > l.partner.size())
+    corrupt(name("cell/list/pairs_within_half_skin"), std::to_string(l.pairs_within_half_skin),
+            "at most the " + std::to_string(l.partner.size()) + " pairs of cell/list/partner");
+  if (l.built_at_step < -1 || l.built_at_step > st.totals.steps)
+    corrupt(name("cell/list/built_at_step"), std::to_string(l.built_at_step),
+            "-1 (unknown) to the step count cell/totals/steps = " + std::to_string(st.totals.steps));
+
+  // The walls and the totals.
+  const dem::Walls& w = st.walls;
+  for (const auto& [attribute, v] :
+       {std::pair{"bottom_y", w.bottom_y}, std::pair{"top_y", w.top_y}, std::pair{"top_velocity", w.top_velocity},
+        std::pair{"top_force", w.top_force}, std::pair{"load", w.load}, std::pair{"drive_velocity", w.drive_velocity}})
+    finite(std::string("cell/walls/") + attribute, v);
+  positive("cell/walls/top_mass", w.top_mass);
+  if (!(w.gap() > 0))
+    corrupt(name("cell/walls/top_y"), number(w.top_y), "above cell/walls/bottom_y = " + number(w.bottom_y));
+  const dem::Totals& t = st.totals;
+  for (const auto& [attribute, v] :
+       {std::pair{"frictional_dissipation", t.frictional_dissipation},
+        std::pair{"rolling_dissipation", t.rolling_dissipation},
+        std::pair{"viscous_dissipation", t.viscous_dissipation}, std::pair{"drive_work", t.drive_work},
+        std::pair{"shear_strain", t.shear_strain}, std::pair{"plate_offset", t.plate_offset}, std::pair{"time", t.time},
+        std::pair{"body_viscosity", st.body_viscosity}, std::pair{"sum_tangential", st.plate_sums.tangential},
+        std::pair{"sum_normal", st.plate_sums.normal}})
+    finite(std::string("cell/totals/") + attribute, v);
+  if (t.time < 0) corrupt(name("cell/totals/time"), number(t.time), ">= 0");
+  if (st.body_viscosity < 0) corrupt(name("cell/totals/body_viscosity"), number(st.body_viscosity), ">= 0");
+
+  // The protocol: the next sample lies within one interval after the step count (the
+  // run samples at equality, so a step count past it would never sample again).
+  const dem::ProtocolState& ps = c.protocol;
+  finite("protocol/stage_start_time", ps.stage_start_time);
+  if (ps.stage_start_time > t.time)
+    corrupt(name("protocol/stage_start_time"), number(ps.stage_start_time),
+            "at most cell/totals/time = " + number(t.time));
+  finite("protocol/initial_top_y", ps.initial_top_y);
+  if (ps.stage != dem::Stage::finished &&
+      (ps.next_sample_step <= t.steps || ps.next_sample_step - t.steps > ps.sample_interval))
+    corrupt(name("protocol/next_sample_step"), std::to_string(ps.next_sample_step),
+            "in (" + std::to_string(t.steps) + ", " + std::to_string(t.steps) + " + sample_interval " +
+                std::to_string(ps.sample_interval) + "]: cell/totals/steps = " + std::to_string(t.steps));
+  if (c.series.empty()) corrupt(name("timeseries length"), "0", "at least the run's first sample");
+  if (static_cast<std::uint64_t>(ps.samples_in_stage) >= c.series.size())
+    corrupt(name("protocol/samples_in_stage"), std::to_string(ps.samples_in_stage),
+            "fewer than the " + std::to_string(c.series.size()) + " rows of /timeseries");
+  if (ps.tracer >= q.free_count)
+    corrupt(name("protocol/tracer"), std::to_string(ps.tracer),
+            "a free disk, below free_count = " + std::to_string(q.free_count));
+  const bool sheared = ps.stage == dem::Stage::shear || ps.stage == dem::Stage::finished;
+  const std::size_t references = ps.reference_x.size();
+  if (sheared ? references != n : references != 0 && references != n)
+    corrupt(name("protocol/reference_x length"), std::to_string(ps.reference_x.size()),
+            std::to_string(n) + " (one per disk)" + (sheared ? "" : " or 0"));
+  length_is("protocol/reference_y", ps.reference_y.size(), ps.reference_x.size(),
+            "values, as many as protocol/reference_x");
+  each("protocol/reference_x", ps.reference_x, false);
+  each("protocol/reference_y", ps.reference_y, false);
+  if (ps.stage == dem::Stage::probe) {
+    constexpr std::int64_t probe_samples = dem::probe_phases * dem::probe_samples_per_phase;
+    if (ps.samples_in_stage >= probe_samples)
+      corrupt(name("protocol/samples_in_stage"), std::to_string(ps.samples_in_stage),
+              "fewer than the elastic probe's " + std::to_string(probe_samples) + " samples");
+    if (ps.probe_start_step < 0 || ps.probe_start_step > t.steps ||
+        ps.next_sample_step != ps.probe_start_step + (ps.samples_in_stage + 1) * ps.sample_interval)
+      corrupt(name("protocol/probe/start_step"), std::to_string(ps.probe_start_step),
+              "the step the probe began: protocol/next_sample_step - (samples_in_stage + 1) x sample_interval = " +
+                  std::to_string(ps.next_sample_step - (ps.samples_in_stage + 1) * ps.sample_interval));
+    positive("protocol/probe/load", ps.probe_load);
+  }
+}
+
+// The file's contents, each integer range-checked before it is cast, then check_consistent.
+Checkpoint read_and_check(const std::filesystem::path& path) {
   const Hdf5Object file = open_file_read(path);
   if (!file.has_attribute("format") || file.attribute_string("format") != "gouge-dem-checkpoint 1")
-    throw std::runtime_error(path.string() + " is not a Gouge DEM checkpoint");
+    throw InputError(path.string() + " is not a Gouge DEM checkpoint");
   Checkpoint c;
   c.parameters_text = file.attribute_string("parameters");
   c.run_id = run_id_of(file);
   dem::CellState& st = c.cell;
 
+  // The disks index with 32 bits (the neighbour list); counts are checked before they are cast.
+  constexpr std::int64_t max_disks = std::numeric_limits<std::uint32_t>::max() - 1;
   const Hdf5Object p = file.open_group("cell/particles");
   dem::Particles& q = st.particles;
   q.x = p.read<double>("x");
+  if (q.x.empty() || q.x.size() > static_cast<std::size_t>(max_disks))
+    corrupt(p.where() + "/x length", std::to_string(q.x.size()), "1 to " + std::to_string(max_disks) + " disks");
+  const auto n = static_cast<std::int64_t>(q.x.size());
   q.y = p.read<double>("y");
   q.vx = p.read<double>("vx");
   q.vy = p.read<double>("vy");
@@ -420,8 +634,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   q.rest_offset = p.read<double>("rest_offset");
   q.image = p.read<std::int32_t>("image");
   for (auto k : p.read<std::uint8_t>("kind")) q.kind.push_back(static_cast<dem::DiskKind>(k));
-  q.free_count = static_cast<std::size_t>(p.attribute_int("free_count"));
-  q.bottom_count = static_cast<std::size_t>(p.attribute_int("bottom_count"));
+  q.free_count = static_cast<std::size_t>(int_attribute(p, "free_count", 1, n, " (the disks of cell/particles/x)"));
+  q.bottom_count = static_cast<std::size_t>(int_attribute(
+      p, "bottom_count", 0, n - static_cast<std::int64_t>(q.free_count), " (the disks after the free ones)"));
 
   const Hdf5Object w = file.open_group("cell/walls");
   st.walls.bottom_y = w.attribute_double("bottom_y");
@@ -432,68 +647,122 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   st.walls.load = w.attribute_double("load");
   st.walls.drive_velocity = w.attribute_double("drive_velocity");
 
-  const Hdf5Object l = file.open_group("cell/list");
-  st.list.offsets = l.read<std::uint32_t>("offsets");
-  st.list.partner = l.read<std::uint32_t>("partner");
-  if (l.exists("history")) {
-    st.list.history = l.read<double>("history");
-    st.list.history_size = static_cast<std::size_t>(l.attribute_int("history_size"));
-  } else {  // files before the contact-law seam: Δx_t alone
-    st.list.history = l.read<double>("tangential_displacement");
-    st.list.history_size = 1;
-  }
-  if (st.list.history_size < 1 || st.list.history.size() != st.list.partner.size() * st.list.history_size)
-    throw std::runtime_error(path.string() + ": the contact history holds " + std::to_string(st.list.history.size()) +
-                             " values for " + std::to_string(st.list.partner.size()) + " pairs of " +
-                             std::to_string(st.list.history_size) + " each");
-  st.list.x_at_build = l.read<double>("x_at_build");
-  st.list.y_at_build = l.read<double>("y_at_build");
-  st.list.skin = l.attribute_double("skin");
-  st.list.builds = static_cast<std::uint64_t>(l.attribute_int("builds"));
-  if (l.has_attribute("built_at_step")) {  // files before the adaptive skin start it afresh
-    st.list.pairs_within_half_skin = static_cast<std::uint64_t>(l.attribute_int("pairs_within_half_skin"));
-    st.list.built_at_step = l.attribute_int("built_at_step");
-    st.list.displacement_rate = l.attribute_double("displacement_rate");
-  }
-
   const Hdf5Object t = file.open_group("cell/totals");
   st.totals.frictional_dissipation = t.attribute_double("frictional_dissipation");
-  if (t.has_attribute("rolling_dissipation")) st.totals.rolling_dissipation = t.attribute_double("rolling_dissipation");
+  if (t.has_attribute("rolling_dissipation"))
+    st.totals.rolling_dissipation = t.attribute_double("rolling_dissipation");
   st.totals.viscous_dissipation = t.attribute_double("viscous_dissipation");
   st.totals.drive_work = t.attribute_double("drive_work");
   st.totals.shear_strain = t.attribute_double("shear_strain");
   st.totals.plate_offset = t.attribute_double("plate_offset");
   st.totals.time = t.attribute_double("time");
-  st.totals.steps = t.attribute_int("steps");
+  // Bounded so that the step arithmetic (steps + intervals) cannot overflow.
+  constexpr std::int64_t max_steps = std::int64_t{1} << 52;
+  st.totals.steps = int_attribute(t, "steps", 0, max_steps);
   st.body_viscosity = t.attribute_double("body_viscosity");
   st.plate_sums.tangential = t.attribute_double("sum_tangential");
   st.plate_sums.normal = t.attribute_double("sum_normal");
-  st.plate_sums.steps = t.attribute_int("sum_steps");
+  st.plate_sums.steps = int_attribute(t, "sum_steps", 0, max_steps);
+
+  const Hdf5Object l = file.open_group("cell/list");
+  st.list.offsets = l.read<std::uint32_t>("offsets");
+  st.list.partner = l.read<std::uint32_t>("partner");
+  if (l.exists("history")) {
+    st.list.history = l.read<double>("history");
+    st.list.history_size = static_cast<std::size_t>(int_attribute(l, "history_size", 1, 64));
+  } else {  // files before the contact-law seam: Δx_t alone
+    st.list.history = l.read<double>("tangential_displacement");
+    st.list.history_size = 1;
+  }
+  st.list.x_at_build = l.read<double>("x_at_build");
+  st.list.y_at_build = l.read<double>("y_at_build");
+  st.list.skin = l.attribute_double("skin");
+  st.list.builds = static_cast<std::uint64_t>(int_attribute(l, "builds", 0));
+  if (l.has_attribute("built_at_step")) {  // files before the adaptive skin start it afresh
+    st.list.pairs_within_half_skin = static_cast<std::uint64_t>(int_attribute(l, "pairs_within_half_skin", 0));
+    st.list.built_at_step = int_attribute(l, "built_at_step", -1, max_steps);
+    st.list.displacement_rate = l.attribute_double("displacement_rate");
+  }
 
   const Hdf5Object g = file.open_group("protocol");
   dem::ProtocolState& ps = c.protocol;
-  ps.stage = static_cast<dem::Stage>(g.attribute_int("stage"));
+  ps.stage = static_cast<dem::Stage>(int_attribute(g, "stage", 0, static_cast<std::int64_t>(dem::Stage::probe),
+                                                   " (0 compression, 1 relaxation, 2 shear, 3 finished, 4 probe)"));
   ps.stage_start_time = g.attribute_double("stage_start_time");
-  ps.next_sample_step = g.attribute_int("next_sample_step");
-  ps.sample_interval = g.attribute_int("sample_interval");
-  ps.samples_in_stage = g.attribute_int("samples_in_stage");
-  ps.samples_per_snapshot = g.attribute_int("samples_per_snapshot");
+  ps.next_sample_step = int_attribute(g, "next_sample_step", 1, 2 * max_steps);
+  ps.sample_interval = int_attribute(g, "sample_interval", 1, max_steps);
+  ps.samples_in_stage = int_attribute(g, "samples_in_stage", 0, max_steps);
+  ps.samples_per_snapshot = int_attribute(g, "samples_per_snapshot", 1, max_steps);
   ps.record_contacts_next = g.attribute_int("record_contacts_next") != 0;
   ps.initial_top_y = g.attribute_double("initial_top_y");
-  ps.tracer = static_cast<std::uint32_t>(g.attribute_int("tracer"));
+  ps.tracer = static_cast<std::uint32_t>(int_attribute(g, "tracer", 0, n - 1, " (a disk)"));
   ps.relaxed = g.attribute_int("relaxed") != 0;
   ps.reference_x = g.read<double>("reference_x");
   ps.reference_y = g.read<double>("reference_y");
   if (g.exists("probe")) {  // checkpoints without it: no probe (or one from before it existed)
-    const Hdf5Object probe = g.open_group("probe");
-    ps.probe_start_step = probe.attribute_int("start_step");
+    const Hdf5Object probe = file.open_group("protocol/probe");
+    ps.probe_start_step = int_attribute(probe, "start_step", 0, max_steps);
     ps.probe_load = probe.attribute_double("load");
     read_probe_holds(probe, ps.probe_holds);
     if (probe.attribute_int("measured") != 0) ps.probe = read_probe(probe.open_group("result"));
+  } else if (ps.stage == dem::Stage::probe) {
+    corrupt(g.where() + "/stage", "4 (probe)", "a group protocol/probe with the probe's state");
   }
 
   c.series = read_series(file.open_group("timeseries"));
+  check_consistent(c, path.string());
   return c;
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  // Whatever HDF5 cannot read in it (a dataset missing, a type that does not convert)
+  // makes the file bad input too (exit 2).
+  try {
+    return read_and_check(path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw InputError("cannot resume from the checkpoint " + path.string() + ": " + e.what());
+  }
+}
+
+void validate_checkpoint(const Checkpoint& c, const dem::SceneParameters& scene, const std::filesystem::path& path) {
+  const auto name = [&path](const std::string& dataset) { return path.string() + ":" + dataset; };
+  const dem::Particles& q = c.cell.particles;
+  if (q.free_count != static_cast<std::size_t>(scene.cell.disk_count))
+    corrupt(name("cell/particles/free_count"), std::to_string(q.free_count),
+            "the scene's 'Cell/Number of disks' = " + std::to_string(scene.cell.disk_count));
+  const double L = scene.cell.length;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!(q.x[i] >= 0 && q.x[i] < L))
+      corrupt(name("cell/particles/x[" + std::to_string(i) + "]"), number(q.x[i]),
+              "in [0, " + number(L) + "), the scene's 'Cell/Cell length'");
+  // Radii are drawn in [min, max] x R0 (dem/packing.cpp); a little slack for the rounding.
+  const double R0 = scene.material.contact.mean_radius;
+  const double r_min = scene.cell.min_radius_factor * R0, r_max = scene.cell.max_radius_factor * R0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!(q.radius[i] >= r_min * (1 - 1e-9) && q.radius[i] <= r_max * (1 + 1e-9)))
+      corrupt(name("cell/particles/radius[" + std::to_string(i) + "]"), number(q.radius[i]),
+              "in [" + number(r_min) + ", " + number(r_max) + "], the scene's radius factors x 'Mean radius'");
+  // The disks stay between the walls (plate disks' centres within a radius of theirs).
+  const dem::Walls& w = c.cell.walls;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!(q.y[i] >= w.bottom_y - 2 * r_max && q.y[i] <= w.top_y + 2 * r_max))
+      corrupt(name("cell/particles/y[" + std::to_string(i) + "]"), number(q.y[i]),
+              "between the walls cell/walls/bottom_y = " + number(w.bottom_y) + " and top_y = " + number(w.top_y));
+  // The gap never grows far beyond the loose packing's height (its start).
+  const double loose =
+      static_cast<double>(q.free_count) * dem::pi * r_max * r_max / (scene.cell.initial_solid_fraction * L) + 4 * r_max;
+  if (!(w.gap() <= 10 * loose))
+    corrupt(name("cell/walls/top_y"), number(w.top_y),
+            "a gap of at most 10 x the loose packing's height " + number(loose));
+  const dem::NeighborList& l = c.cell.list;
+  if (!l.partner.empty() && l.history_size != dem::contact_history_size(scene.material))
+    corrupt(name("cell/list/history_size"), std::to_string(l.history_size),
+            std::to_string(dem::contact_history_size(scene.material)) + ", the history of the scene's contact law (" +
+                dem::contact_law_name(scene.material) + ")");
 }
 
 }  // namespace gouge::io

@@ -57,6 +57,14 @@ struct Checkpoint {
   dem::ProtocolState protocol;
   dem::TimeSeries series;
 };
+// Trusts nothing in the file (DESIGN.md, "Files and processes"): every count, length,
+// index and enum is checked against the others before it is used, and a file that does
+// not hold together throws io::InputError naming the file, the dataset or attribute, its
+// value and what was expected (docs/stability.md, "Files and processes").
 Checkpoint read_checkpoint(const std::filesystem::path& path);
+// What the scene a checkpoint is resumed with determines, checked likewise: the number
+// of free disks, x inside the cell, radii from the scene's range, the disks between the
+// walls, a gap not beyond the loose packing's, the contact law's history size.
+void validate_checkpoint(const Checkpoint& c, const dem::SceneParameters& scene, const std::filesystem::path& path);
 
 }  // namespace gouge::io

@@ -1,6 +1,7 @@
 # Tests of the output layer and the gouge command line, driven in-process.
 gouge_add_test(NAME cli_fast_tests LABELS fast
-  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp fast_reliability.cpp cli_helpers.cpp
+  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp fast_reliability.cpp fast_corrupt_checkpoint.cpp
+  cli_helpers.cpp
   LIBS gouge_cli_dem gouge_cli_cg gouge_command_line)
 gouge_add_test(NAME cli_advise_tests LABELS fast SOURCES fast_advise.cpp LIBS gouge_cli_advise)
 gouge_add_test(NAME cli_resume_tests LABELS regression
