@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "command_line.hpp"
@@ -44,6 +45,49 @@ Parameter parameter_of(const std::string& flag, const std::string& name) {
   return *p;
 }
 
+// The physical range of each parameter (docs/stability.md, "Files and processes"): a --hold value or a
+// --bounds end outside it is refused (exit 2) naming the flag, the value and the range.
+struct PhysicalRange {
+  double lower, upper;
+  bool lower_open, upper_open;
+  const char* why;
+};
+
+PhysicalRange physical_range(const Parameter p) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  switch (p) {
+    case Parameter::shear_modulus:
+      return {0, inf, true, true, "a modulus"};
+    case Parameter::poisson_ratio:
+      return {0, 0.5, false, true, "a granular layer's Poisson ratio; 0.5 is incompressible"};
+    case Parameter::coupling_modulus:
+      return {0, inf, true, true, "a modulus"};
+    case Parameter::internal_length:
+      return {0, inf, true, true, "a length"};
+    case Parameter::friction_angle:
+    case Parameter::residual_friction_angle:
+      return {0, 90, true, true, "an angle in degrees"};
+    case Parameter::friction_hardening:
+      return {-inf, 0, true, false, "softening from the peak to the residual friction"};
+    case Parameter::dilatancy_angle:
+      return {0, 90, false, true, "an angle in degrees"};
+  }
+  return {-inf, inf, true, true, ""};
+}
+
+double physical(const std::string& flag, const Parameter p, const std::string& text, const double v) {
+  const PhysicalRange r = physical_range(p);
+  const bool above = r.lower_open ? v > r.lower : v >= r.lower;
+  const bool below = r.upper_open ? v < r.upper : v <= r.upper;
+  if (!(above && below)) {
+    std::ostringstream range;
+    range << "outside the physical range " << (r.lower_open ? "(" : "[") << r.lower << ", " << r.upper
+          << (r.upper_open ? ")" : "]") << " of " << info(p).name << " (" << r.why << ")";
+    throw io::InputError("flag", flag, text, range.str());
+  }
+  return v;
+}
+
 CommandLine command_line(CalibrateOptions& o) {
   CommandLine c;
   c.name = "calibrate";
@@ -68,16 +112,19 @@ CommandLine command_line(CalibrateOptions& o) {
       {"--hold", "NAME=VALUE", "hold a parameter at a value (repeatable); names: --print-parameters",
        [&s](const std::string& v) {
          const auto [name, value] = split_pair("--hold", v, '=', "NAME=VALUE");
-         s.hold.emplace_back(parameter_of("--hold", name), parse_number("--hold " + name, value, -1e300, 1e300));
+         const Parameter p = parameter_of("--hold", name);
+         s.hold.emplace_back(
+             p, physical("--hold " + name, p, value, parse_number("--hold " + name, value, -1e300, 1e300)));
        }},
       {"--bounds", "NAME=LO:HI", "bounds of a fitted parameter (repeatable) [docs/coupling.md]",
        [&s](const std::string& v) {
          const auto [name, range] = split_pair("--bounds", v, '=', "NAME=LO:HI");
          const auto [lo, hi] = split_pair("--bounds " + name, range, ':', "LO:HI");
-         const double a = parse_number("--bounds " + name, lo, -1e300, 1e300);
-         const double b = parse_number("--bounds " + name, hi, -1e300, 1e300);
+         const Parameter p = parameter_of("--bounds", name);
+         const double a = physical("--bounds " + name, p, range, parse_number("--bounds " + name, lo, -1e300, 1e300));
+         const double b = physical("--bounds " + name, p, range, parse_number("--bounds " + name, hi, -1e300, 1e300));
          if (!(a < b)) throw io::InputError("flag", "--bounds " + name, range, "LO < HI");
-         s.bounds.emplace_back(parameter_of("--bounds", name), std::make_pair(a, b));
+         s.bounds.emplace_back(p, std::make_pair(a, b));
        }},
       {"--cells", "N", "elements of the column, in [2, 512] [16]",
        [&s](const std::string& v) { s.cells = static_cast<unsigned int>(parse_integer("--cells", v, 2, 512)); }},
@@ -103,6 +150,14 @@ CommandLine command_line(CalibrateOptions& o) {
        [&o](const std::string& v) {
          o.scene_check_output = v;
          o.scene_check_output_given = true;
+       }},
+      {"--plate-rotation", "auto|fixed|free",
+       "the plates' rotation condition: omega = 0 at the plates, no couple there, or the one the\n"
+       "data prefer (the lower chi2 of a fit from the same start) [auto]",
+       [&s](const std::string& v) {
+         if (v != "auto" && v != "fixed" && v != "free")
+           throw io::InputError("flag", "--plate-rotation", v, "one of auto, fixed, free");
+         s.plate_rotation = v;
        }},
       {"--quiet", "", "no progress lines or table", [&s](const std::string&) { s.verbose = false; }},
   };

@@ -684,6 +684,7 @@ ForwardSettings forward_settings(const CalibrationData& data, const CalibrationS
       settings.steps > 0 ? settings.steps : std::max(10u, static_cast<unsigned int>(std::ceil(data.strain_max / 0.04)));
   s.cells = settings.cells;
   s.degree = settings.degree;
+  s.rotation_fixed = settings.plate_rotation != "free";
   for (const ProfileObservation& o : data.profiles) s.windows.push_back({o.strain_from, o.strain_to});
   return s;
 }
@@ -892,13 +893,14 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
     if (!held[index(i.id)]) value_of(start, i.id) = std::clamp(v, b.lower, b.upper);
   }
 
-  const ForwardSettings forward = forward_settings(data, settings);
+  ForwardSettings forward = forward_settings(data, settings);
   result.residual_count = residual_count(data);
   // χ² need not have one minimum in the length (the boundary layers and the band trade
   // against each other): the fit starts from the best of a log scan over its range.
-  if (!held[index(Parameter::internal_length)]) {
-    const Bound& b = bound[index(Parameter::internal_length)];
+  const auto scan_length = [&](const ForwardSettings& f) {
     double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
+    if (held[index(Parameter::internal_length)]) return std::pair{best_length, chi2_of(data, f, start)};
+    const Bound& b = bound[index(Parameter::internal_length)];
     for (int k = 0; k < 7; ++k) {
       MaterialParameters m = start;
       // From a quarter radius: below it a softening column localises into one element.
@@ -906,12 +908,11 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
       if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
       ++result.forward_solves;
-      const double chi2 = chi2_of(data, forward, m);
+      const double chi2 = chi2_of(data, f, m);
       if (chi2 < best_chi2) best_chi2 = chi2, best_length = m.internal_length;
     }
-    start.internal_length = best_length;
-    say("start of the internal length from a scan of its range: " + number(best_length));
-  }
+    return std::pair{best_length, best_chi2};
+  };
   const bool coupling_follows = coupling_follows_default(settings);
   auto layout_of = [&](const MaterialParameters& base, const std::array<bool, parameter_count>& h) {
     Layout l;
@@ -929,7 +930,36 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
     for (const Parameter p : l.free) b.emplace_back(bound[index(p)].lower, bound[index(p)].upper);
     return b;
   };
-
+  // The plates' rotation condition, where the data choose it: a fit from each one's own
+  // length scan, the lower χ² wins (both have the same parameters: ΔAIC = Δχ²).
+  result.chi2_rotation_fixed = result.chi2_rotation_free = nan;
+  if (settings.plate_rotation == "auto" && !data.profiles.empty()) {
+    double best_chi2 = std::numeric_limits<double>::infinity();
+    double best_length = start.internal_length;
+    for (const bool fixed : {true, false}) {
+      ForwardSettings f = forward;
+      f.rotation_fixed = fixed;
+      MaterialParameters m = start;
+      m.internal_length = scan_length(f).first;
+      const Layout l = layout_of(m, held);
+      const double chi2 =
+          fit(data, f, l, bounds_of(l), std::min(15u, settings.max_iterations), result.forward_solves, false).chi2;
+      (fixed ? result.chi2_rotation_fixed : result.chi2_rotation_free) = chi2;
+      if (chi2 < best_chi2) {
+        best_chi2 = chi2;
+        best_length = m.internal_length;
+        forward.rotation_fixed = fixed;
+      }
+    }
+    start.internal_length = best_length;
+    say("plates' rotation: " + std::string(forward.rotation_fixed ? "fixed" : "free") + " (χ² from the same start " +
+        number(result.chi2_rotation_fixed) + " fixed, " + number(result.chi2_rotation_free) + " free)");
+  } else if (!held[index(Parameter::internal_length)]) {
+    start.internal_length = scan_length(forward).first;
+  }
+  if (!held[index(Parameter::internal_length)])
+    say("start of the internal length from a scan of its range: " + number(start.internal_length));
+  result.plate_rotation = forward.rotation_fixed ? "fixed" : "free";
   // Fit with every candidate free; then decide from the scaled Jacobian at the optimum
   // which parameters the data cannot fix: while the smallest singular value is below
   // 1e-8 of the largest, hold the parameter that dominates its direction; while a

@@ -76,6 +76,10 @@ struct CalibrationSettings {
   std::vector<std::pair<Parameter, double>> hold;                       // held by the user at these values
   std::vector<std::pair<Parameter, std::pair<double, double>>> bounds;  // replace the default bounds
   double identified_relative_error = 0.5;                               // above it a parameter is not identified
+  // The plates' rotation condition: "fixed" (ω = 0, the plates' disks do not rotate),
+  // "free" (no couple at the plates), or "auto": the one the data prefer (lower χ² of a
+  // fit from the same start; the same parameters, so ΔAIC = Δχ²).
+  std::string plate_rotation = "auto";
   bool verbose = true;
 };
 
@@ -123,6 +127,10 @@ struct CalibrationResult {
   // the DEM's (direct.couple_slope, direct.couple_stress); NaN without couple stress data.
   double model_couple_slope = 0, model_couple_stress = 0;
   std::vector<double> residuals;  // weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window)
+  // The plates' rotation condition used ("fixed" or "free") and, when chosen by the data
+  // ("auto"), χ² of the fit from the common start under each (NaN: not tried).
+  std::string plate_rotation = "fixed";
+  double chi2_rotation_fixed = 0, chi2_rotation_free = 0;
   // Why the calibration is a failed fit although the solver converged (e.g. a held
   // parameter outside its own profile interval): the command exits 3 when not empty.
   std::vector<std::string> failures;

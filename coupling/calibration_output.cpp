@@ -65,6 +65,10 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     file.set_attribute("options", inputs.command_line);
     file.set_attribute("converged", static_cast<std::int64_t>(result.converged));
     file.set_attribute("failures", join(result.failures, "\n"));
+    file.set_attribute("plate_rotation", result.plate_rotation);
+    file.set_attribute("plate_rotation_setting", settings.plate_rotation);
+    file.set_attribute("chi2_rotation_fixed", result.chi2_rotation_fixed);
+    file.set_attribute("chi2_rotation_free", result.chi2_rotation_free);
     {
       // How calibrated.prm was checked before it was handed over (docs/data-format-calibration.md).
       const io::Hdf5Object g = file.create_group("scene_check");
@@ -219,7 +223,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "  set Final top displacement = " << load.final_strain * data.initial_gap << "\n"
     << "  set Load steps             = " << load.steps << "\n"
     << "  set Maximum step cuts      = " << load.max_cuts << "\n"
-    << "  set Rotation at plates     = fixed\n"
+    << "  set Rotation at plates     = " << result.plate_rotation << "\n"
     << "  set Top velocity           = " << 2 * data.shear_velocity << "\n"
     << "end\n"
     << "subsection Material\n"
@@ -293,6 +297,10 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
     for (const double s : result.singular_values) out << " " << std::setprecision(3) << s;
     out << "\n";
   }
+  if (std::isfinite(result.chi2_rotation_fixed) || std::isfinite(result.chi2_rotation_free))
+    out << "  plates' rotation: " << result.plate_rotation << " (chi2 of a fit from the same start: fixed "
+        << std::setprecision(6) << result.chi2_rotation_fixed << ", free " << result.chi2_rotation_free
+        << "; delta AIC = delta chi2)\n";
   for (const std::string& f : result.failures) out << "  FAILED: " << f << "\n";
 }
 

@@ -73,7 +73,7 @@ ForwardResult simulate(const MaterialParameters& material, const ForwardSettings
   cs.cells = settings.cells;
   cs.displacement_degree = cs.rotation_degree = settings.degree;
   cs.normal_pressure = settings.pressure;
-  cs.rotation_fixed = true;
+  cs.rotation_fixed = settings.rotation_fixed;
   cs.relative_tolerance = 1e-11;
   continuum::CosseratColumn column(constitutive_law(material), cs);
   unsigned int iterations = 0;

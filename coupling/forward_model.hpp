@@ -36,6 +36,7 @@ struct ForwardSettings {
   unsigned int cells = 16;    // column elements
   unsigned int degree = 2;    // of u and ω
   unsigned int max_cuts = 8;  // halvings of a step whose Newton fails
+  bool rotation_fixed = true; // ω = 0 at both plates (gouge fe's 'Rotation at plates' = fixed), else free
   std::vector<StrainWindow> windows;
 };
 

@@ -36,13 +36,14 @@ SceneLoad default_scene_load(const CalibrationData& data, const CalibrationSetti
 }
 
 SceneTry column_try(const CalibrationData& data, const CalibrationSettings& settings, const MaterialParameters& m,
-                    const SceneLoad& load) {
+                    const bool rotation_fixed, const SceneLoad& load) {
   // The fit's cell and load, at the scene's resolution and load path.
   ForwardSettings f = forward_settings(data, settings);
   f.strain_max = load.final_strain;
   f.steps = load.steps;
   f.cells = load.cells_y;
   f.max_cuts = load.max_cuts;
+  f.rotation_fixed = rotation_fixed;
   const ForwardResult r = simulate(m, f);
   SceneTry t;
   t.ran = true;
@@ -82,7 +83,7 @@ SceneCheck check_scene(const CalibrationData& data, const CalibrationSettings& s
     SceneLoad load = first;
     load.steps = first.steps * factor;
     c.load = load;
-    const SceneTry column = column_try(data, settings, result.material, load);
+    const SceneTry column = column_try(data, settings, result.material, result.plate_rotation == "fixed", load);
     c.attempts.push_back(describe("column at the scene's resolution", load, column));
     if (!covers(column, load)) {
       last_failure = c.attempts.back();

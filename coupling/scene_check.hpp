@@ -41,9 +41,10 @@ struct SceneTry {
 };
 
 // The calibrated material through the scene's load path in the column at the scene's
-// resolution (cells_y, the calibration's degree, `load.steps`, `load.max_cuts`).
+// resolution (cells_y, the calibration's degree, `load.steps`, `load.max_cuts`), with
+// the plates' rotation condition `rotation_fixed`.
 SceneTry column_try(const CalibrationData& data, const CalibrationSettings& settings, const MaterialParameters& m,
-                    const SceneLoad& load);
+                    bool rotation_fixed, const SceneLoad& load);
 
 struct SceneCheck {
   bool passed = false;

@@ -129,6 +129,12 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   const auto profile_chi2 = length.read<double>("profile_chi2"), profile_values = length.read<double>("profile_values");
   EXPECT_GE(profile_chi2.size(), 4u);
   EXPECT_EQ(profile_chi2.size(), profile_values.size());
+  // The plates' rotation condition the data chose: the one with the lower χ² from the
+  // same start, written into the scene.
+  const double chi2_fixed = f.attribute_double("chi2_rotation_fixed"), chi2_free = f.attribute_double("chi2_rotation_free");
+  ASSERT_TRUE(std::isfinite(chi2_fixed) && std::isfinite(chi2_free));
+  const std::string rotation = f.attribute_string("plate_rotation");
+  EXPECT_EQ(rotation, chi2_fixed <= chi2_free ? "fixed" : "free");
   // The calibrated scene was run through the window before it was handed over.
   EXPECT_EQ(f.open_group("scene_check").attribute_int("passed"), 1);
   EXPECT_TRUE(std::is_sorted(profile_values.begin(), profile_values.end()));
@@ -138,6 +144,7 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   EXPECT_NE(text.find("set Length            = 40"), std::string::npos) << text;
   EXPECT_NE(text.find("set Friction angle"), std::string::npos) << text;
   EXPECT_NE(text.find("set Source run id = " + id), std::string::npos) << text;
+  EXPECT_NE(text.find("set Rotation at plates     = " + rotation), std::string::npos) << text;
 #if GOUGE_TEST_FE_SCENE
   // ... and a mesh that resolves the calibrated length: gouge fe has no mesh warning for it.
   dealii::ParameterHandler handler;
@@ -167,6 +174,14 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   refused({run_file.string(), "--bounds", "friction_angle=30:10"}, "LO < HI", "reversed_bounds");
   refused({run_file.string(), "--hold", "friction_angle=95"}, "friction_angle", "held_outside");
   refused({run_file.string(), "--hold", "angle=30"}, "a parameter name", "unknown_name");
+  // Values outside a parameter's physical range, named with the flag, the value and the range.
+  refused({run_file.string(), "--bounds", "friction_angle=-90:1000"}, "--bounds friction_angle -90:1000: outside "
+          "the physical range (0, 90)", "bounds_unphysical");
+  refused({run_file.string(), "--bounds", "poisson_ratio=0.1:0.6"}, "[0, 0.5)", "poisson_unphysical");
+  refused({run_file.string(), "--bounds", "internal_length=0:2"}, "internal_length", "length_unphysical");
+  refused({run_file.string(), "--hold", "friction_hardening=2"}, "(-inf, 0]", "hardening_unphysical");
+  refused({run_file.string(), "--hold", "shear_modulus=-1"}, "--hold shear_modulus -1", "modulus_unphysical");
+  refused({run_file.string(), "--plate-rotation", "spinning"}, "auto, fixed, free", "plate_rotation");
   refused({run_file.string(), "--bounds", "friction_angle=70:80"}, "exclude", "bounds_exclude");
   // Fields of another cell.
   const fs::path other = dir / "other_cell.h5";
