@@ -186,11 +186,7 @@ SceneTry run_fe(const std::string& scene, const fs::path& dir) {
   }
   fs::create_directories(dir);
   const fs::path prm = dir / "calibrated.prm", log = dir / "fe.log";
-  {
-    std::ofstream out(prm);
-    out << scene;
-    if (!out) throw std::runtime_error("cannot write " + prm.string());
-  }
+  io::write_text_atomically(prm, scene);
   // Everything the child needs is made before the fork: after it, only system calls.
   const std::string exe = fe_executable(), out = dir.string(), path = prm.string(), log_path = log.string();
   const pid_t child = fork();
@@ -251,11 +247,7 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
   write_calibration_file(o.output / "calibration.h5", {run_file.string(), command_text, fields}, data, o.settings,
                          result, check);
   const std::string scene = calibrated_scene(data, o.settings, result, check.load);
-  io::write_atomically(o.output / "calibrated.prm", [&](const fs::path& tmp) {
-    std::ofstream out(tmp);
-    out << scene;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  });
+  io::write_text_atomically(o.output / "calibrated.prm", scene);
   if (o.settings.verbose) {
     print_calibration_table(std::cout, result);
     std::cout << "calibrate: wrote " << (o.output / "calibration.h5").string() << " and "

@@ -112,15 +112,8 @@ int run_compare(const fs::path& fe_file, CompareCommandOptions& o, const std::st
   const fs::path dir = o.output_given ? o.output : fs::absolute(fe_file).parent_path();
   fs::create_directories(dir);
   coupling::write_compare_h5(dir / "compare.h5", r, command_text);
-  const auto write_text = [](const fs::path& path, const std::string& text) {
-    io::write_atomically(path, [&](const fs::path& tmp) {
-      std::ofstream out(tmp);
-      out << text;
-      if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    });
-  };
-  write_text(dir / "compare.md", coupling::compare_markdown(r));
-  write_text(dir / "compare.csv", coupling::compare_csv(r));
+  io::write_text_atomically(dir / "compare.md", coupling::compare_markdown(r));
+  io::write_text_atomically(dir / "compare.csv", coupling::compare_csv(r));
   if (!o.quiet) {
     std::printf("gouge compare: window %.4g..%.4g (%zu snapshots, %zu FE steps), kernel %s w = %.4g\n",
                 r.window_strain_lo, r.window_strain_hi, r.snapshots, r.fe_steps.size(), r.kernel.c_str(), r.width);

@@ -74,6 +74,10 @@ Hdf5Object open_file_read(const std::filesystem::path& path);
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
 
+// A text file written atomically: the stream is closed before its state is checked, so
+// that a failed flush of its last buffer (a full disk) is an error, not a short file.
+void write_text_atomically(const std::filesystem::path& target, const std::string& text);
+
 // Writes the HDF5 file `target` atomically and checked: `fill` writes the file in
 // memory, whose root attribute `format` is `format`; it is flushed and closed (checked);
 // the folder's free space is compared with its size and a shortfall refused; it is
