@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <fstream>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
@@ -192,9 +194,9 @@ void Hdf5Object::write(const std::string& name, const std::vector<T>& data, std:
   const hsize_t dims[2] = {static_cast<hsize_t>(columns > 0 ? data.size() / columns : 0),
                            static_cast<hsize_t>(columns)};
   Hdf5Object space(check(H5Screate_simple(columns > 1 ? 2 : 1, dims, nullptr), "create dataspace", w), H5Sclose, w);
-  Hdf5Object set = created(
-      H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-      "create dataset", w);
+  Hdf5Object set =
+      created(H5Dcreate2(id_, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Dclose, "create dataset", w);
   if (!data.empty())
     check_write(H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write dataset", w);
   set.close();
@@ -206,6 +208,15 @@ std::vector<T> Hdf5Object::read(const std::string& name) const {
   Hdf5Object set(check(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), "open dataset", w), H5Dclose, w);
   Hdf5Object space(check(H5Dget_space(set.id()), "get dataspace", w), H5Sclose, w);
   const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  // A corrupt file may declare extents it does not hold (an unallocated dataset reads as
+  // its fill value): its size is checked against what is stored before it is allocated.
+  // This layer writes contiguous, uncompressed datasets: every element is stored.
+  Hdf5Object type(check(H5Dget_type(set.id()), "get dataset type", w), H5Tclose, w);
+  const double declared = static_cast<double>(n) * static_cast<double>(H5Tget_size(type.id()));
+  if (n < 0 || (n > 0 && static_cast<double>(H5Dget_storage_size(set.id())) < declared))
+    throw std::runtime_error("HDF5: " + w + " declares " + std::to_string(n) + " elements (" +
+                             std::to_string(static_cast<long long>(declared)) + " bytes) but stores " +
+                             std::to_string(static_cast<long long>(H5Dget_storage_size(set.id()))) + " bytes");
   std::vector<T> data(static_cast<std::size_t>(n));
   if (n > 0 && H5Dread(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail("read dataset", w);
@@ -237,6 +248,29 @@ std::string trimmed(std::string value) {
   if (end != std::string::npos) value.resize(end);
   return value;
 }
+
+// One string, of an attribute or a dataset whose type is `type` and dataspace `space`,
+// read by `read(memory_type, buffer)`: fixed-length as this layer writes it, or
+// variable-length as other writers (h5py) do, its memory given back to HDF5. Anything
+// else (a number, an array of strings) is an error naming the object, never a read
+// into a buffer of the wrong size.
+template <class Read>
+std::string read_text(hid_t type, hid_t space, Read read, const std::string& where) {
+  if (H5Tget_class(type) != H5T_STRING) throw std::runtime_error("HDF5: " + where + " is not a string");
+  if (H5Sget_simple_extent_npoints(space) != 1) throw std::runtime_error("HDF5: " + where + " is not one string");
+  if (H5Tis_variable_str(type) > 0) {
+    Hdf5Object memory(check(H5Tcopy(H5T_C_S1), "copy string type", where), H5Tclose, where);
+    if (H5Tset_size(memory.id(), H5T_VARIABLE) < 0) fail("make string type", where);
+    char* text = nullptr;
+    if (read(memory.id(), &text) < 0) fail("read string", where);
+    std::string value = text ? text : "";
+    H5free_memory(text);
+    return value;
+  }
+  std::string value(H5Tget_size(type), '\0');
+  if (read(type, value.data()) < 0) fail("read string", where);
+  return trimmed(std::move(value));
+}
 }  // namespace
 
 void Hdf5Object::write_string(const std::string& name, const std::string& value) const {
@@ -244,7 +278,7 @@ void Hdf5Object::write_string(const std::string& name, const std::string& value)
   const Hdf5Object type = string_type(value, w);
   Hdf5Object space(check(H5Screate(H5S_SCALAR), "create dataspace", w), H5Sclose, w);
   Hdf5Object set = created(H5Dcreate2(id_, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                            H5Dclose, "create dataset", w);
+                           H5Dclose, "create dataset", w);
   check_write(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write dataset", w);
   set.close();
 }
@@ -253,9 +287,10 @@ std::string Hdf5Object::read_string(const std::string& name) const {
   const std::string w = where_ + ":" + name;
   Hdf5Object set(check(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), "open dataset", w), H5Dclose, w);
   Hdf5Object type(check(H5Dget_type(set.id()), "get dataset type", w), H5Tclose, w);
-  std::string value(H5Tget_size(type.id()), '\0');
-  if (H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.data()) < 0) fail("read dataset", w);
-  return trimmed(std::move(value));
+  Hdf5Object space(check(H5Dget_space(set.id()), "get dataspace", w), H5Sclose, w);
+  return read_text(
+      type.id(), space.id(),
+      [&](hid_t memory, void* buffer) { return H5Dread(set.id(), memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer); }, w);
 }
 
 #define GOUGE_HDF5_INSTANTIATE(T)                                                                   \
@@ -284,6 +319,9 @@ template <class T>
 T read_scalar_attribute(hid_t loc, const std::string& name, const std::string& where) {
   const std::string w = where + "@" + name;
   Hdf5Object attr(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute", w), H5Aclose, w);
+  Hdf5Object space(check(H5Aget_space(attr.id()), "get attribute dataspace", w), H5Sclose, w);
+  // A corrupt file's attribute may be an array: read into one number it would overflow.
+  if (H5Sget_simple_extent_npoints(space.id()) != 1) throw std::runtime_error("HDF5: " + w + " is not one number");
   T value{};
   if (H5Aread(attr.id(), native_type<T>(), &value) < 0) fail("read attribute", w);
   return value;
@@ -317,17 +355,16 @@ std::string Hdf5Object::attribute_string(const std::string& name) const {
   const std::string w = where_ + "@" + name;
   Hdf5Object attr(check(H5Aopen(id_, name.c_str(), H5P_DEFAULT), "open attribute", w), H5Aclose, w);
   Hdf5Object type(check(H5Aget_type(attr.id()), "get attribute type", w), H5Tclose, w);
-  std::string value(H5Tget_size(type.id()), '\0');
-  if (H5Aread(attr.id(), type.id(), value.data()) < 0) fail("read attribute", w);
-  return trimmed(std::move(value));
+  Hdf5Object space(check(H5Aget_space(attr.id()), "get attribute dataspace", w), H5Sclose, w);
+  return read_text(
+      type.id(), space.id(), [&](hid_t memory, void* buffer) { return H5Aread(attr.id(), memory, buffer); }, w);
 }
 bool Hdf5Object::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
 
 Hdf5Object create_file(const std::filesystem::path& path) {
   // Closing the file fails while objects in it are open (instead of closing it later,
   // when the last one goes, where no error can be seen).
-  Hdf5Object access(check(H5Pcreate(H5P_FILE_ACCESS), "create property list", path.string()), H5Pclose,
-                    path.string());
+  Hdf5Object access(check(H5Pcreate(H5P_FILE_ACCESS), "create property list", path.string()), H5Pclose, path.string());
   if (H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI) < 0) fail("set the close degree", path.string());
   return created(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose, "create file",
                  path.string());
@@ -444,8 +481,111 @@ void write_atomically(const std::filesystem::path& target,
   }
 }
 
+namespace {
+
+std::string number_text(double v) { return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"); }
+
+// The first non-finite element of a floating-point dataset or attribute `id` with
+// dataspace `space`, read as doubles: its index, or -1.
+template <class Read>
+std::int64_t first_bad(hid_t space, Read read, double& value) {
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n <= 0) return -1;
+  std::vector<double> data(static_cast<std::size_t>(n));
+  if (read(data.data()) < 0) return -1;
+  for (std::size_t i = 0; i < data.size(); ++i)
+    if (!std::isfinite(data[i])) {
+      value = data[i];
+      return static_cast<std::int64_t>(i);
+    }
+  return -1;
+}
+
+struct NonFiniteWalk {
+  std::string found;
+};
+
+std::string attribute_non_finite(hid_t object, const std::string& path) {
+  struct Walk {
+    std::string path, found;
+  } walk{path, {}};
+  hsize_t index = 0;
+  H5Aiterate2(
+      object, H5_INDEX_NAME, H5_ITER_INC, &index,
+      [](hid_t location, const char* name, const H5A_info_t*, void* data) -> herr_t {
+        auto& w = *static_cast<Walk*>(data);
+        const hid_t attr = H5Aopen(location, name, H5P_DEFAULT);
+        if (attr < 0) return 0;
+        const hid_t type = H5Aget_type(attr);
+        if (type >= 0 && H5Tget_class(type) == H5T_FLOAT) {
+          const hid_t space = H5Aget_space(attr);
+          double value = 0;
+          const std::int64_t at = first_bad(
+              space, [&](double* d) { return H5Aread(attr, H5T_NATIVE_DOUBLE, d); }, value);
+          if (at >= 0)
+            w.found = "attribute " + w.path + "@" + name +
+                      (H5Sget_simple_extent_npoints(space) > 1 ? "[" + std::to_string(at) + "]" : std::string()) +
+                      " = " + number_text(value);
+          H5Sclose(space);
+        }
+        if (type >= 0) H5Tclose(type);
+        H5Aclose(attr);
+        return w.found.empty() ? 0 : 1;
+      },
+      &walk);
+  return walk.found;
+}
+
+}  // namespace
+
+std::string message_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+std::string extents_text(const std::vector<std::size_t>& extents) {
+  if (extents.empty()) return "of a scalar";
+  std::string t;
+  for (std::size_t k = 0; k < extents.size(); ++k) t += (k > 0 ? " x " : "") + std::to_string(extents[k]);
+  return t;
+}
+
+std::string first_non_finite(const Hdf5Object& file) {
+  NonFiniteWalk walk;
+  walk.found = attribute_non_finite(file.id(), "/");
+  if (!walk.found.empty()) return walk.found;
+  H5Ovisit(
+      file.id(), H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t root, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        auto& w = *static_cast<NonFiniteWalk*>(data);
+        if (std::strcmp(name, ".") == 0) return 0;
+        const std::string path = std::string("/") + name;
+        const hid_t object = H5Oopen(root, name, H5P_DEFAULT);
+        if (object < 0) return 0;
+        w.found = attribute_non_finite(object, path);
+        if (w.found.empty() && info->type == H5O_TYPE_DATASET) {
+          const hid_t type = H5Dget_type(object);
+          if (type >= 0 && H5Tget_class(type) == H5T_FLOAT) {
+            const hid_t space = H5Dget_space(object);
+            double value = 0;
+            const std::int64_t at = first_bad(
+                space, [&](double* d) { return H5Dread(object, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d); },
+                value);
+            if (at >= 0) w.found = "dataset " + path + "[" + std::to_string(at) + "] = " + number_text(value);
+            H5Sclose(space);
+          }
+          if (type >= 0) H5Tclose(type);
+        }
+        H5Oclose(object);
+        return w.found.empty() ? 0 : 1;
+      },
+      &walk);
+  return walk.found;
+}
+
 void write_hdf5_atomically(const std::filesystem::path& target, const std::string& format,
-                           const std::function<void(const Hdf5Object& file)>& fill) {
+                           const std::function<void(const Hdf5Object& file)>& fill, Finite finite) {
   std::filesystem::path temporary = target;
   temporary += ".partial";
   try {
@@ -463,6 +603,12 @@ void write_hdf5_atomically(const std::filesystem::path& target, const std::strin
                                 "create file", temporary.string());
       file.set_attribute("format", format);
       fill(file);
+      if (finite == Finite::required) {
+        const std::string bad = first_non_finite(file);
+        if (!bad.empty())
+          throw NonFiniteOutputError(target.string() + " was not written (the previous file is kept): its " + bad +
+                                     " is not finite");
+      }
       image = file_image(file);
     }
     require_space(target, image.size());
@@ -478,6 +624,9 @@ void write_hdf5_atomically(const std::filesystem::path& target, const std::strin
     if (!reason.empty())
       throw std::runtime_error("HDF5: " + temporary.string() + " does not read back after writing: " + reason);
     commit(temporary, target);
+  } catch (const NonFiniteOutputError&) {
+    remove_quietly(temporary);
+    throw;
   } catch (const std::exception& e) {
     remove_quietly(temporary);
     throw std::runtime_error("cannot write " + target.string() + " (the previous file is kept): " + e.what());

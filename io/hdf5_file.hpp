@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -85,8 +86,33 @@ void write_text_atomically(const std::filesystem::path& target, const std::strin
 // and its `format` read back, and only then renamed over `target`. Any failure throws
 // std::runtime_error naming the file and the reason, removes the partial file and
 // leaves `target` as it was.
+// With `finite` = Finite::required (run.h5, checkpoint.h5, fe.h5: files whose every
+// number is a state or a measurement), the file is walked after `fill` and before it
+// reaches the disk: a NaN or Inf in any floating-point dataset or attribute throws
+// NonFiniteOutputError naming it, and `target` is left as it was. Files that mark an
+// undefined value NaN by their documented format (fields, calibration, comparison) pass
+// Finite::not_required.
+enum class Finite { required, not_required };
 void write_hdf5_atomically(const std::filesystem::path& target, const std::string& format,
-                           const std::function<void(const Hdf5Object& file)>& fill);
+                           const std::function<void(const Hdf5Object& file)>& fill,
+                           Finite finite = Finite::not_required);
+
+// A file that would have held a NaN or Inf, refused before it was written. Its message
+// names the file, the dataset or attribute, and the first offending element.
+class NonFiniteOutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// For the messages of readers that trust nothing: a number with enough digits to tell
+// values apart ("%.10g", nan and inf as such), and a dataset's extents ("2 x 60", "of
+// a scalar").
+std::string message_number(double v);
+std::string extents_text(const std::vector<std::size_t>& extents);
+
+// The first NaN or Inf in an open file: "dataset /timeseries/load_work[17] = inf" or
+// "attribute /summary@mu_h = nan"; empty when every floating-point number is finite.
+std::string first_non_finite(const Hdf5Object& file);
 
 // For tests of the failure paths: the n-th checked write operation from now (n >= 1;
 // each create, write, delete, flush, close, the reopening that verifies a file, its

@@ -1,7 +1,10 @@
 // The HDF5 layer: round trips, atomic writes, checkpoints.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <tuple>
 
 #include "cli_helpers.hpp"
 #include "dem/io/run_file.hpp"
@@ -71,6 +74,46 @@ TEST(AtomicWrite, InterruptedWriteLeavesThePreviousFileValid) {
                std::runtime_error);
   EXPECT_EQ(io::open_file_read(target).attribute_int("generation"), 1);
   EXPECT_FALSE(std::filesystem::exists(dir / "checkpoint.h5.partial"));
+}
+
+// The last check before the disk (docs/stability.md, "Never NaN or Inf"): a file that
+// must be finite and holds a NaN or an Inf anywhere is not written, and names where.
+TEST(AtomicWrite, ANonFiniteNumberInAFileThatMustBeFiniteKeepsThePreviousFile) {
+  const auto dir = fresh_directory("finite");
+  const auto target = dir / "run.h5";
+  const auto write = [&](double dataset_value, double attribute_value, io::Finite finite) {
+    io::write_hdf5_atomically(
+        target, "test 1",
+        [&](const io::Hdf5Object& file) {
+          file.set_attribute("generation", std::int64_t{2});
+          const io::Hdf5Object g = file.create_group("timeseries");
+          g.create_group("deep").write("load_work", std::vector<double>{1, 2, dataset_value, 4});
+          g.write("steps", std::vector<std::int64_t>{1, 2, 3});
+          g.set_attribute("h0", attribute_value);
+        },
+        finite);
+  };
+  write(3, 1, io::Finite::required);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const auto& [value, attribute, where] :
+       {std::tuple{nan, 1.0, std::string("dataset /timeseries/deep/load_work[2] = nan")},
+        std::tuple{-inf, 1.0, std::string("dataset /timeseries/deep/load_work[2] = -inf")},
+        std::tuple{3.0, inf, std::string("attribute /timeseries@h0 = inf")}}) {
+    try {
+      write(value, attribute, io::Finite::required);
+      ADD_FAILURE() << "written: " << where;
+    } catch (const io::NonFiniteOutputError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("the previous file is kept"), std::string::npos) << e.what();
+    }
+    const io::Hdf5Object kept = io::open_file_read(target);
+    EXPECT_EQ(kept.open_group("timeseries").open_group("deep").read<double>("load_work")[2], 3.0);
+    EXPECT_FALSE(std::filesystem::exists(dir / "run.h5.partial"));
+  }
+  // A format that marks an undefined value NaN (fields, calibration) writes it.
+  write(nan, 1, io::Finite::not_required);
+  EXPECT_TRUE(std::isnan(io::open_file_read(target).open_group("timeseries/deep").read<double>("load_work")[2]));
+  EXPECT_EQ(io::first_non_finite(io::open_file_read(target)), "dataset /timeseries/deep/load_work[2] = nan");
 }
 
 TEST(Checkpoint, RoundTripRestoresEveryArray) {
