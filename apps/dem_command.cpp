@@ -86,6 +86,21 @@ class DemRun {
   int run() {
     // Held until the run returns: a second writer into the folder is refused (exit 2).
     const io::OutputLock lock(options_.output);
+    try {
+      return run_locked();
+    } catch (const io::NonFiniteOutputError& e) {
+      // The last check before the disk (docs/stability.md): a state or a figure that is
+      // not finite is never written, and what was written before stays.
+      std::fflush(stdout);
+      std::cerr << "gouge dem: the run was stopped: " << e.what() << "\n"
+                << "gouge dem: a NaN or Inf reached the output; the last good run.h5 and checkpoint.h5 in "
+                << options_.output.string() << " are kept (report the scene: validation should have refused it)\n";
+      return exit_stopped;
+    }
+  }
+
+ private:
+  int run_locked() {
     const fs::path run_file = options_.output / "run.h5";
     const fs::path checkpoint = options_.output / "checkpoint.h5";
     std::unique_ptr<dem::Protocol> protocol;
@@ -169,15 +184,26 @@ class DemRun {
         }
       }
     } catch (const dem::InstabilityError& e) {
-      io::write_run_file(run_file, parsed_.used_text, run, io::summarize(run, std::string("unstable: ") + e.what()),
-                         snapshots_, run_id_);
-      // The failed state for inspection, unless it already holds NaN or Inf: no output
-      // file carries a non-finite number (docs/stability.md, item B).
+      // No output file carries a non-finite number (docs/stability.md, item B): run.h5
+      // is rewritten with the series up to here unless a sample already holds NaN or
+      // Inf, and the failed state is written for inspection only if it is finite.
+      std::string series_note = " holds the series up to here; ";
+      try {
+        io::write_run_file(run_file, parsed_.used_text, run, io::summarize(run, std::string("unstable: ") + e.what()),
+                           snapshots_, run_id_);
+      } catch (const io::NonFiniteOutputError& bad) {
+        series_note =
+            " was not rewritten (" + std::string(bad.what()) + "); it holds the series up to the last checkpoint; ";
+      }
       const fs::path failed = options_.output / "checkpoint_unstable.h5";
-      const bool finite_state = state_is_finite(run.cell().state().particles);
-      if (finite_state) io::write_checkpoint(failed, parsed_.used_text, run, run_id_);
+      bool finite_state = state_is_finite(run.cell().state().particles);
+      if (finite_state) try {
+          io::write_checkpoint(failed, parsed_.used_text, run, run_id_);
+        } catch (const io::NonFiniteOutputError&) {
+          finite_state = false;
+        }
       std::cerr << "gouge dem: the run became unstable and was stopped: " << e.what() << "\n"
-                << "gouge dem: " << run_file.string() << " holds the series up to here; "
+                << "gouge dem: " << run_file.string() << series_note
                 << (fs::exists(checkpoint) ? "the last good checkpoint is " + checkpoint.string()
                                            : std::string("no checkpoint was written before the failure"))
                 << (finite_state ? ", the state at the failure " + failed.string()
@@ -195,7 +221,6 @@ class DemRun {
     return report(run);
   }
 
- private:
   void save(const dem::Protocol& run, const std::string& status) {
     io::write_run_file(options_.output / "run.h5", parsed_.used_text, run, io::summarize(run, status), snapshots_,
                        run_id_);
@@ -319,7 +344,7 @@ class DemRun {
   Options options_;
   io::ParsedScene parsed_;
   std::vector<dem::Snapshot> snapshots_;
-  std::string run_id_;  // the run's identity (io/run_identity.hpp), kept through --resume
+  std::string run_id_;                     // the run's identity (io/run_identity.hpp), kept through --resume
   std::unique_ptr<InRunRecorder> in_run_;  // with Output/In-run fields
 };
 

@@ -129,7 +129,24 @@ Sweep read_sweep(const fs::path& path, const std::vector<io::Override>& override
   return s;
 }
 
-std::vector<RunSpec> combinations(const Sweep& s) {
+// The most runs one sweep takes: each is a gouge dem run of minutes to hours, and every
+// combination is built and validated before the first starts (a 3000 x 3000 sweep took
+// the memory in building its 9 million combinations).
+constexpr double max_runs = 100000;
+
+std::vector<RunSpec> combinations(const fs::path& path, const Sweep& s) {
+  double count = 1;
+  std::string sizes;
+  for (const Axis& axis : s.axes) {
+    count *= static_cast<double>(axis.values.size());
+    sizes += (sizes.empty() ? "" : " x ") + std::to_string(axis.values.size());
+  }
+  if (count > max_runs) {
+    std::ostringstream text;
+    text << path.string() << ": the axes' values (" << sizes << ") make " << count << " runs, more than the "
+         << max_runs << " one sweep takes; split it into several sweeps, each with its own --output";
+    throw io::InputError(text.str());
+  }
   std::vector<RunSpec> runs{RunSpec{}};
   for (const Axis& axis : s.axes) {
     std::vector<RunSpec> next;
@@ -315,7 +332,7 @@ int sweep(const fs::path& file, fs::path output, int jobs, const std::vector<std
   for (const std::string& set : sets) (set.starts_with("Sweep/") ? sweep_sets : common_sets).push_back(set);
   Sweep sweep = read_sweep(file, io::parse_overrides(sweep_sets));
   sweep.common.insert(sweep.common.end(), common_sets.begin(), common_sets.end());
-  const std::vector<RunSpec> runs = combinations(sweep);
+  const std::vector<RunSpec> runs = combinations(file, sweep);
   // Every combination must make a valid scene before any run starts.
   for (const RunSpec& r : runs) io::read_scene(sweep.scene, io::parse_overrides(r.overrides));
   if (output.empty()) output = file.parent_path() / file.stem();

@@ -92,10 +92,14 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   double fn = 0;
   for (std::size_t i = cs.first_sample; i < series.size(); ++i) fn += series[i].force_normal;
   cs.mean_force_normal = fn / static_cast<double>(cs.samples);
-  std::vector<double> q;
-  for (std::size_t i = cs.first_sample; i < series.size(); ++i)
-    q.push_back(series[i].power / (cs.mean_force_normal * 2 * shear_velocity));
-  cs.mu_h = block_average(q);
+  // A plate that carried no load (a wall too heavy to reach the layer in the
+  // preparation) has no mu_h: it stays 0, as mu_s of a stage too short for averages.
+  if (cs.mean_force_normal > 0) {
+    std::vector<double> q;
+    for (std::size_t i = cs.first_sample; i < series.size(); ++i)
+      q.push_back(series[i].power / (cs.mean_force_normal * 2 * shear_velocity));
+    cs.mu_h = block_average(q);
+  }
   auto window_of = [&](double Sample::*member) {
     std::vector<double> w;
     for (std::size_t i = cs.first_sample; i < series.size(); ++i) w.push_back(series[i].*member);

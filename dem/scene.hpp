@@ -110,6 +110,16 @@ struct StabilityParameters {
 // plates hold several disks and the periodic neighbour search sees each pair once.
 inline double largest_skin(double length, double r_max) { return length / 3 - 2 * r_max; }
 
+// The range every scale of a scene keeps to (docs/stability.md, "Representable
+// scales"). A run multiplies a few scales together (an energy m v², a work p0 L times a
+// distance, a variance the square of a stress), and within 1e±100 no such product
+// leaves double precision. The entries that are scales are declared up to largest_scale.
+inline constexpr double largest_scale = 1e100, smallest_scale = 1e-100;
+// Steps of one stage at most: beyond, the step counters and sample intervals (int64)
+// lose their meaning, and the run would outlast any machine (1e15 steps of 400 disks
+// take about 300 years at 1e7 particle-steps per second).
+inline constexpr double largest_stage_steps = 1e15;
+
 struct SceneParameters {
   CellParameters cell;
   MaterialParameters material;
@@ -122,6 +132,25 @@ struct SceneParameters {
   // Throws ParameterError for combinations that cannot run.
   void validate() const;
 };
+
+// What a run of the scene holds in memory at its largest, in bytes (docs/stability.md,
+// "Memory"): the disks' state and neighbour list, the snapshots kept for run.h5 (twice:
+// in memory and in the file's image), the time series, and the in-run fields' grid.
+struct MemoryEstimate {
+  double disks = 0, plate_disks = 0;  // free and plate disks, and the plates' alone
+  double state_bytes = 0, series_bytes = 0, field_bytes = 0;
+  double stage_snapshot_bytes = 0;  // the snapshots at the ends of the stages
+  double snapshot_bytes = 0;        // those of 'Snapshots per unit strain'
+  double total() const;
+  // The entry that the largest part grows with, and that part's name.
+  std::string parameter() const;
+  std::string describe() const;  // "12.3 GiB (disks 0.2, snapshots 12.0, ...)"
+};
+MemoryEstimate estimate_memory(const SceneParameters& scene);
+
+// Refuses (ParameterError naming the entry the largest part grows with) a scene whose
+// estimate exceeds `available_bytes`, the machine's memory.
+void check_memory(const SceneParameters& scene, double available_bytes);
 
 // The duration t_n = π sqrt(m0 / (2 kn)) of a contact between two mean disks.
 double contact_duration(const SceneParameters& scene);

@@ -32,7 +32,7 @@ TEST(BadInput, ValueOutOfRangeNamesParameterValueAndRange) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("Friction coefficient"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("-0.5"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("[Double 0...1.8e308"), std::string::npos) << r.err;  // MAX_DOUBLE, readable
+  EXPECT_NE(r.err.find("[Double 0...1e+100 (inclusive)]"), std::string::npos) << r.err;  // dem::largest_scale
 }
 
 TEST(BadInput, DisksThatCannotFitTheCell) {

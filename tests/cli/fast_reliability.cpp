@@ -40,7 +40,8 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 struct GoodRun {
   fs::path dir, scene, out;
   std::vector<std::string> args;
-  explicit GoodRun(const std::string& name) : dir(fresh_directory(name)), scene(write_scene(dir, "")), out(dir / "run") {
+  explicit GoodRun(const std::string& name)
+      : dir(fresh_directory(name)), scene(write_scene(dir, "")), out(dir / "run") {
     args = with({scene.string(), "--output", out.string()}, small_cell_arguments("20"));
     const CommandResult r = run_dem(with(args, {"--stop-after-steps", "200"}));
     EXPECT_EQ(r.code, 0) << r.err;
@@ -264,12 +265,79 @@ TEST(ParameterFiles, EveryRealEntryAtASubnormalValueExitsTwoNamingIt) {
 
 TEST(ParameterFiles, AStiffnessBeyondTheTimeStepNamesTheStiffness) {
   const auto dir = fresh_directory("stiff");
-  const CommandResult r = dem_of(write_scene(dir, ""), dir, {"--set", "Material/Normal stiffness=1e308"});
+  // 1e308 itself is beyond the entry's declared range (dem::largest_scale) now.
+  const CommandResult r = dem_of(write_scene(dir, ""), dir, {"--set", "Material/Normal stiffness=1e99"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(has(r.err, "(0, 0)")) << r.err;
-  EXPECT_TRUE(has(r.err, "must be in (0, 1.2533141373155")) << r.err;
-  EXPECT_TRUE(has(r.err, "e-154)")) << r.err;
-  EXPECT_TRUE(has(r.err, "for 'Normal stiffness' kn = 1e+308")) << r.err;
+  EXPECT_TRUE(has(r.err, "must be in (0, 3.963327297606")) << r.err;
+  EXPECT_TRUE(has(r.err, "e-50)")) << r.err;
+  EXPECT_TRUE(has(r.err, "for 'Normal stiffness' kn = 1e+99")) << r.err;
+}
+
+// Entries inside their declared ranges whose products the run cannot carry (issue: a
+// density, a pressure or a shear velocity of 1e308 left Inf and NaN in run.h5; a plate
+// of mass 1e308 "finished" with mu_h = NaN): refused before the run, each naming the
+// entry, its value and the scale it makes (docs/stability.md, "Representable scales").
+TEST(RepresentableScales, EntriesWhoseScalesOverflowAreRefusedNamingThem) {
+  const auto dir = fresh_directory("scales");
+  const fs::path scene = write_scene(dir, "");
+  struct Case {
+    std::string set, entry, says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"Material/Density=1e308", "Density", "pattern: [Double 0...1e+100"},
+           {"Loading/Pressure=1e308", "Pressure", "pattern: [Double 0...1e+100"},
+           {"Loading/Shear velocity=1e308", "Shear velocity", "pattern: [Double 0...1e+100"},
+           {"Loading/Plate mass=1e308", "Plate mass", "pattern: [Double 0...1e+100"},
+           {"Loading/Pressure=1e99", "'Pressure' = 1e+99", "makes the plate's load p0 L = "},
+           {"Loading/Shear velocity=1e50", "'Shear velocity' = 1e+50", "the kinetic energy m_max v0^2"},
+           {"Loading/Shear velocity=1e-300", "'Shear velocity' = 1e-300", "outside [1e-100, 1e+100]"},
+           {"Material/Density=1e-101", "'Density' = 1e-101", "the smallest disk's mass"},
+           {"Loading/Plate mass=1e90", "'Plate mass' = 1e+90", "does not move one mean radius under its load"},
+           {"Integration/Time step=1e-101", "'Time step' = 1e-101", "makes the time step = 1e-101"},
+           {"Integration/Time step=1e-99", "'Compression time' = 2000", "time steps of 'Time step' = 1e-99"},
+           {"Protocol/Shear strain=1e30", "'Shear strain' = 1e+30", "time steps of 'Time step' = 0.05"},
+           {"Cell/Cell length=1e9", "'Cell length' = 1e+09", "each plate is a row of L / (2 r_min) disks"},
+           {"Output/Samples per unit strain=1e99", "'Samples per unit strain' = 1e+99",
+            "must be at most 1e15 times 'Snapshots per unit strain'"},
+       }) {
+    const CommandResult r = dem_of(scene, dir, {"--set", c.set});
+    EXPECT_EQ(r.code, 2) << c.set << ": " << r.err;
+    EXPECT_TRUE(has(r.err, c.entry)) << c.set << ": " << r.err;
+    EXPECT_TRUE(has(r.err, c.says)) << c.set << ": " << r.err;
+    EXPECT_FALSE(has(r.err, "nan") || has(r.err, "inf ")) << r.err;
+  }
+}
+
+// A scene whose run would exhaust the memory is refused with the estimate, naming the
+// entry its largest part grows with (issue: 'Cell length' = 1e308 and a million disks
+// with many snapshots ran until the machine ran out).
+TEST(RepresentableScales, ARunBeyondTheMachinesMemoryIsRefusedWithTheEstimate) {
+  const auto dir = fresh_directory("memory");
+  const fs::path scene = write_scene(dir, "");
+  struct Case {
+    std::string set, snapshots, entry;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"Cell/Number of disks=100000000", "50", "'Snapshots per unit strain' = 50"},
+           {"Cell/Number of disks=30000000", "0.001", "'Number of disks' = 30000000"},
+           {"Cell/Cell length=1e8", "0.001", "'Cell length' = 1e+08"},
+       }) {
+    const CommandResult r =
+        dem_of(scene, dir, {"--set", c.set, "--set", "Output/Snapshots per unit strain=" + c.snapshots});
+    EXPECT_EQ(r.code, 2) << c.set << ": " << r.err;
+    EXPECT_TRUE(has(r.err, c.entry)) << c.set << ": " << r.err;
+    EXPECT_TRUE(has(r.err, "of memory, more than this machine's")) << r.err;
+  }
+  // The estimate itself: 1600 disks and 100 snapshots are far below a gigabyte, and the
+  // snapshots grow with their number.
+  dem::SceneParameters s;
+  const dem::MemoryEstimate small = dem::estimate_memory(s);
+  EXPECT_LT(small.total(), 1e9);
+  s.output.snapshots_per_strain *= 100;
+  EXPECT_NEAR(dem::estimate_memory(s).snapshot_bytes / small.snapshot_bytes, 100, 2);
+  EXPECT_NO_THROW(dem::check_memory(dem::SceneParameters{}, 1e9));
+  EXPECT_THROW(dem::check_memory(dem::SceneParameters{}, 1e6), dem::ParameterError);
 }
 
 }  // namespace

@@ -57,6 +57,15 @@ rm -rf "$dir/tiny"
 if "$gouge" sweep "$dir/tiny.prm" 2> "$dir/err"; then fail "a negative friction was accepted"; fi
 grep -q "Friction coefficient" "$dir/err" || fail "the error does not name the parameter: $(cat "$dir/err")"
 [ ! -d "$dir/tiny/run_0000" ] || fail "a run started despite the bad value"
+# A sweep too large to build (3000 x 3000 values built 9 million combinations before
+# validating any): refused at once, naming the axes' sizes, with nothing started.
+values=$(seq -s, 1 3000)
+if timeout 60 "$gouge" sweep "$dir/tiny.prm" --output "$dir/huge" --set "Sweep/Values 1=$values" \
+    --set "Sweep/Parameter 2=Cell/Seed" --set "Sweep/Values 2=$values" 2> "$dir/err"; then
+  fail "a sweep of 9 million runs was accepted"
+fi
+grep -q "(3000 x 3000) make 9e+06 runs, more than the 100000 one sweep takes" "$dir/err" || fail "huge sweep: $(cat "$dir/err")"
+[ ! -d "$dir/huge/run_0000" ] || fail "a run of the huge sweep started"
 # The example sweep itself, cut down to two tiny runs.
 sed -e 's/^  set Values 1 = .*/  set Values 1 = 0.5/' -e 's/^  set Values 3 = .*/  set Values 3 = 1/' \
     -e 's/^  set Common overrides = \(.*\)/  set Common overrides = \1; Cell\/Number of disks=150; Cell\/Cell length=24; Protocol\/Compression time=300; Protocol\/Relaxation maximum time=1500; Protocol\/Shear strain=0.05/' \
