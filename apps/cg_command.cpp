@@ -1,9 +1,11 @@
 #include "cg_command.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -29,26 +31,68 @@ using namespace homogenization;
 // Unbounded: the library checks the ranges that depend on the run.
 constexpr double lowest = std::numeric_limits<double>::lowest(), highest = std::numeric_limits<double>::max();
 constexpr long long any_min = std::numeric_limits<long long>::min(), any_max = std::numeric_limits<long long>::max();
+constexpr long long max_grid = 4096, max_bins = 100000, max_replicates = 100000;
+
+// A value of `flag` outside its range, refused with the range in words (parse_number's
+// and parse_integer's own errors know only their bounds): "'abc': not a number: allowed
+// ...", "9: out of range: allowed ...". A text strtod reads whole but cannot hold (1e-320,
+// 1e999) is a number out of range.
+io::InputError out_of(const std::string& flag, const std::string& text, const io::InputError& e, bool integer,
+                      const std::string& allowed) {
+  bool numeric = !text.empty() && text != "-";
+  if (integer) {
+    for (std::size_t k = 0; k < text.size(); ++k)
+      numeric = numeric && (std::isdigit(static_cast<unsigned char>(text[k])) || (k == 0 && text[k] == '-'));
+  } else {
+    const char* begin = text.c_str();
+    char* end = nullptr;
+    std::strtod(begin, &end);
+    numeric = numeric && end == begin + text.size();
+  }
+  const char* kind = integer ? "an integer" : "a number";
+  const bool not_one = e.allowed().rfind("not a", 0) == 0 && !numeric;
+  return io::InputError("flag", flag, not_one ? e.value() : text,
+                        (not_one ? std::string("not ") + kind + ": allowed " : "out of range: allowed ") + allowed);
+}
+double number_in(const std::string& flag, const std::string& text, double lo, double hi, const std::string& allowed) {
+  try {
+    return parse_number(flag, text, lo, hi);
+  } catch (const io::InputError& e) {
+    throw out_of(flag, text, e, false, allowed);
+  }
+}
+long long integer_in(const std::string& flag, const std::string& text, long long lo, long long hi,
+                     const std::string& allowed) {
+  try {
+    return parse_integer(flag, text, lo, hi);
+  } catch (const io::InputError& e) {
+    throw out_of(flag, text, e, true, allowed);
+  }
+}
 
 struct CgOptions {
   fs::path output;
   bool output_given = false, vtk = true, quiet = false, print_parameters = false;
   CoarseGrainOptions cg;
+  std::map<std::string, std::string> given;  // flag -> its value as typed
 };
 
 // The flag of each CoarseGrainOptions field the library names in its errors.
 const std::map<std::string, std::string> flag_of_field = {
-    {"width", "--width"},   {"gaussian_cutoff", "--cutoff"},      {"nx", "--grid NX"},
-    {"ny", "--grid NY"},    {"profile_bins", "--profile-bins"},   {"y_range", "--y-range"},
-    {"window", "--window"}, {"strain_window", "--strain-window"}, {"fields", "--fields"},
+    {"width", "--width"},   {"gaussian_cutoff", "--cutoff"},         {"nx", "--grid NX"},
+    {"ny", "--grid NY"},    {"profile_bins", "--profile-bins"},      {"y_range", "--y-range"},
+    {"window", "--window"}, {"strain_window", "--strain-window"},    {"fields", "--fields"},
+    {"grid", "--grid"},     {"bootstrap_replicates", "--bootstrap"},
 };
 
-// A library error in the words of the command line.
-io::InputError as_flag_error(const io::InputError& e) {
+// A library error in the words of the command line, with the value as typed when the
+// flag was given (the library prints what it parsed: "5:-1" for "--window 5:").
+io::InputError as_flag_error(const io::InputError& e, const std::map<std::string, std::string>& given) {
   if (e.kind() != "option") return e;
   const auto flag = flag_of_field.find(e.name());
   if (flag == flag_of_field.end()) return e;
-  return io::InputError("flag", flag->second, e.value(), e.allowed());
+  const auto typed = given.find(flag->second);
+  return io::InputError("flag", flag->second, typed != given.end() ? typed->second : e.value(), e.allowed());
 }
 
 // The groups from field_groups, so that the help cannot miss one.
@@ -96,33 +140,44 @@ CommandLine command_line(CgOptions& o) {
        "kernel standard deviation w, > 0.1 x mean radius and with\n"
        "support below L/2 [mean radius of the free disks]",
        [&cg](const std::string& v) {
-         cg.width = parse_number("--width", v, lowest, highest);
-         if (!(cg.width > 0)) throw io::InputError("flag", "--width", v, "out of range: the width must be > 0");
+         cg.width = number_in("--width", v, lowest, highest,
+                              "a number > 0 (at least 0.1 x the mean disk radius, the kernel's support below L/2)");
+         if (!(cg.width > 0))
+           throw io::InputError("flag", "--width", v,
+                                "out of range: allowed a number > 0 (at least 0.1 x the mean disk radius, the "
+                                "kernel's support below L/2)");
        }},
       {"--cutoff", "K", "Gaussian cut off at K w, K in [2, 6] [3]",
-       [&cg](const std::string& v) { cg.gaussian_cutoff = parse_number("--cutoff", v, lowest, highest); }},
+       [&cg](const std::string& v) { cg.gaussian_cutoff = number_in("--cutoff", v, 2, 6, "[2, 6]"); }},
       {"--grid", "NXxNY",
-       "2D grid nodes, each in [1, 4096]; w must be >= half the\n"
+       "2D grid nodes, each in [1, 4096], and the memory the grid needs\n"
+       "(estimated first) below the machine's; w must be >= half the\n"
        "spacing [spacing <= w/2]",
        [&cg](const std::string& v) {
          const auto [nx, ny] = split_pair("--grid", v, 'x', "NXxNY, e.g. 100x50");
-         const long long x = parse_integer("--grid NX", nx, any_min, any_max);
-         const long long y = parse_integer("--grid NY", ny, any_min, any_max);
-         if (x < 1 || x > 4096 || y < 1 || y > 4096)
-           throw io::InputError("flag", "--grid", v, "out of range: NX and NY must each be in [1, 4096]");
+         const std::string allowed = "out of range: allowed NXxNY, NX and NY integers in [1, 4096]";
+         long long x = 0, y = 0;
+         try {
+           x = parse_integer("--grid NX", nx, any_min, any_max);
+           y = parse_integer("--grid NY", ny, any_min, any_max);
+         } catch (const io::InputError&) {
+           throw io::InputError("flag", "--grid", "'" + v + "'", allowed);
+         }
+         if (x < 1 || x > max_grid || y < 1 || y > max_grid) throw io::InputError("flag", "--grid", v, allowed);
          cg.nx = static_cast<int>(x);
          cg.ny = static_cast<int>(y);
        }},
       {"--profile-bins", "N", "bins across the layer, in [1, 100000] [bin <= w/4]",
        [&cg](const std::string& v) {
-         cg.profile_bins = static_cast<int>(parse_integer("--profile-bins", v, 1, 100000));
+         cg.profile_bins = static_cast<int>(integer_in("--profile-bins", v, 1, max_bins, "an integer in [1, 100000]"));
        }},
       {"--window", "FIRST:LAST", "snapshot indices (inclusive; LAST may be empty = to the end)",
        [&cg](const std::string& v) {
          const auto [f, l] = split_pair("--window", v, ':', "FIRST:LAST (snapshot indices)");
+         const std::string allowed = "FIRST:LAST, snapshot indices >= 0 (LAST may be empty: to the end)";
          cg.window.kind = TimeWindow::Kind::indices;
-         cg.window.first = static_cast<long>(parse_integer("--window FIRST", f, 0, any_max));
-         cg.window.last = l.empty() ? -1 : static_cast<long>(parse_integer("--window LAST", l, 0, any_max));
+         cg.window.first = static_cast<long>(integer_in("--window FIRST", f, 0, any_max, allowed));
+         cg.window.last = l.empty() ? -1 : static_cast<long>(integer_in("--window LAST", l, 0, any_max, allowed));
          if (!l.empty() && cg.window.last < cg.window.first)
            throw io::InputError("flag", "--window", v, "empty (FIRST must not exceed LAST)");
        }},
@@ -132,31 +187,42 @@ CommandLine command_line(CgOptions& o) {
        [&cg](const std::string& v) {
          const auto [lo, hi] = split_pair("--strain-window", v, ':', "A:B (shear strains)");
          cg.window.kind = TimeWindow::Kind::strain;
-         cg.window.strain_lo = parse_number("--strain-window A", lo, lowest, highest);
-         cg.window.strain_hi = parse_number("--strain-window B", hi, lowest, highest);
+         const std::string allowed = "A:B, finite shear strains with A <= B";
+         cg.window.strain_lo = number_in("--strain-window A", lo, lowest, highest, allowed);
+         cg.window.strain_hi = number_in("--strain-window B", hi, lowest, highest, allowed);
          if (cg.window.strain_hi < cg.window.strain_lo)
            throw io::InputError("flag", "--strain-window", v, "empty: A must not exceed B");
        }},
-      {"--y-range", "LO:HI", "layer extent [the disks' extent over the window +- support]",
+      {"--y-range", "LO:HI",
+       "layer extent, finite, LO < HI; with the default grid and bins\n"
+       "HI - LO <= 8192 w [the disks' extent over the window +- support]",
        [&cg](const std::string& v) {
          const auto [lo, hi] = split_pair("--y-range", v, ':', "LO:HI");
+         const std::string allowed = "LO:HI, finite numbers with LO < HI";
          cg.y_range_given = true;
-         cg.y_lo = parse_number("--y-range LO", lo, lowest, highest);
-         cg.y_hi = parse_number("--y-range HI", hi, lowest, highest);
+         cg.y_lo = number_in("--y-range LO", lo, lowest, highest, allowed);
+         cg.y_hi = number_in("--y-range HI", hi, lowest, highest, allowed);
          if (!(cg.y_hi > cg.y_lo)) throw io::InputError("flag", "--y-range", v, "empty: LO must be below HI");
+         if (!std::isfinite(cg.y_hi - cg.y_lo))
+           throw io::InputError("flag", "--y-range", v,
+                                "out of range: HI - LO overflows; allowed LO:HI, finite, with HI - LO at most 8192 "
+                                "kernel widths with the default grid");
        }},
       {"--bootstrap", "N",
-       "block-bootstrap replicates for the profiles' errors, in [0, 100000]\n"
-       "(0: none; needs 2 snapshots) [200]",
+       "block-bootstrap replicates for the profiles' errors, 0 or in\n"
+       "[2, 100000] (0: none; needs 2 snapshots) [200]",
        [&cg](const std::string& v) {
-         cg.bootstrap_replicates = static_cast<std::size_t>(parse_integer("--bootstrap", v, 0, 100000));
+         const std::string allowed = "0 (no errors) or an integer in [2, 100000]";
+         const long long n = integer_in("--bootstrap", v, 0, max_replicates, allowed);
+         if (n == 1) throw io::InputError("flag", "--bootstrap", v, "out of range: allowed " + allowed);
+         cg.bootstrap_replicates = static_cast<std::size_t>(n);
        }},
       {"--fields", "LIST", fields_help(),
        [&cg](const std::string& v) {
          try {
            cg.fields = parse_field_list(v);
          } catch (const io::InputError& e) {
-           throw as_flag_error(e);
+           throw as_flag_error(e, {});
          }
        }},
       {"--no-snapshots", "", "only the time average (no per-snapshot fields / .vti)",
@@ -164,12 +230,20 @@ CommandLine command_line(CgOptions& o) {
       {"--no-vtk", "", "no .vti / .pvd output", [&o](const std::string&) { o.vtk = false; }},
       {"--output", "DIR", "output folder [the folder of RUN.h5, subfolder cg]",
        [&o](const std::string& v) {
+         if (v.empty()) throw io::InputError("flag", "--output", "''", "empty: allowed a folder's path");
          o.output = v;
          o.output_given = true;
        }},
       {"--quiet", "", "no summary or progress line", [&o](const std::string&) { o.quiet = true; }},
   };
   add_print_parameters(c, o.print_parameters);
+  for (Option& option : c.options) {
+    if (option.placeholder.empty()) continue;
+    option.apply = [&o, flag = option.flag, apply = option.apply](const std::string& v) {
+      o.given[flag] = v;
+      apply(v);
+    };
+  }
   return c;
 }
 
@@ -179,14 +253,18 @@ void print_parameters(std::ostream& out) {
          "--width         mean radius     [0.1 x mean radius, support < L/2], and >= half the grid spacing and\n"
          "                                half the profile bin\n"
          "--cutoff        3               [2, 6] (Gaussian only; support = cutoff x width)\n"
-         "--grid          auto            NXxNY, each in [1, 4096]; auto: spacing <= width/2\n"
+         "--grid          auto            NXxNY, each in [1, 4096], and the memory the grid needs below the\n"
+         "                                machine's (estimated before anything is computed, docs/data-format-cg.md);\n"
+         "                                auto: spacing <= width/2\n"
          "--profile-bins  auto            [1, 100000]; auto: bin <= width/4\n"
          "--window        (critical)      FIRST:LAST snapshot indices, inclusive, within the run's snapshots\n"
          "--strain-window (critical)      A:B shear strain, A <= B; default window: shear-stage snapshots at\n"
          "                                strain >= /summary@critical_state_start_strain (all shear snapshots\n"
          "                                when the run has no critical state)\n"
-         "--y-range       auto            LO:HI, LO < HI; auto: extent of the disks over the window +- support\n"
-         "--bootstrap     200             [0, 100000] replicates (0: no /profile_error); 2 or more snapshots\n"
+         "--y-range       auto            LO:HI, finite, LO < HI; with the default grid HI - LO <= 8192 width\n"
+         "                                (and <= 200000 width with the default profile bins); auto: extent\n"
+         "                                of the disks over the window +- support\n"
+         "--bootstrap     200             0 (no /profile_error) or [2, 100000] replicates; 2 or more snapshots\n"
          "--fields        all             comma-separated field names (the datasets of fields.h5), all, or\n"
          "                                the groups (each the fields of field_table from .. to):\n";
   for (const FieldGroup& g : field_groups)
@@ -214,6 +292,8 @@ Field fewest_blocks(const ProfileNoise& n) {
 int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& command_text) {
   using Clock = std::chrono::steady_clock;
   if (!fs::exists(run_file)) throw io::InputError("no such file: " + run_file.string());
+  if (!fs::is_regular_file(run_file))
+    throw io::InputError("file", "RUN.h5", run_file.string(), "not a file: allowed a run.h5 of gouge dem");
   if (!o.output_given) o.output = run_file.parent_path() / "cg";
   const auto start = Clock::now();
   RunInput run = read_run_input(run_file, needs_contacts(o.cg.fields));
@@ -233,7 +313,9 @@ int coarse_grain_run(const fs::path& run_file, CgOptions& o, const std::string& 
   try {
     r = coarse_grain(run, o.cg);
   } catch (const io::InputError& e) {
-    throw as_flag_error(e);
+    // A message of no option is about the run's data: it names the file.
+    if (e.kind().empty()) throw io::InputError(run_file.string() + ": " + e.what());
+    throw as_flag_error(e, o.given);
   }
   run.snapshots.clear();
   fs::create_directories(o.output);

@@ -112,8 +112,12 @@ double parse_number(const std::string& flag, const std::string& text, double lo,
   const double v = std::strtod(begin, &end);
   const bool bounded = lo > std::numeric_limits<double>::lowest() || hi < std::numeric_limits<double>::max();
   const std::string range = interval(number_text(lo), number_text(hi));
-  if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(v))
+  if (text.empty() || end != begin + text.size() || !std::isfinite(v))
     bad_value(flag, text, bounded ? "not a number in " + range : "not a number");
+  // Beyond 1.8e308 strtod gave inf above; below 2.2e-308 (and not 0) it flags ERANGE.
+  if (errno == ERANGE)
+    throw io::InputError("flag", flag, text,
+                         "a double cannot hold it (below 2.2e-308 and not 0)" + (bounded ? "; allowed " + range : ""));
   if (!(v >= lo && v <= hi)) throw io::InputError("flag", flag, text, "out of range: allowed " + range);
   return v;
 }

@@ -90,7 +90,9 @@ auto read_input(const std::string& role, const std::string& path, const Reader& 
   try {
     return reader(path);
   } catch (const std::exception& e) {
-    throw io::InputError(role + " " + path + ": " + e.what());
+    // A reader's message that names the file already reads "PATH: ..."; once is enough.
+    const std::string what = e.what();
+    throw io::InputError(role + " " + (what.starts_with(path + ":") ? what : path + ": " + what));
   }
 }
 

@@ -120,34 +120,56 @@ void binned_series(const std::vector<double>& strain, const std::vector<double>&
 
 DemRunSeries read_dem_series(const fs::path& path) {
   const std::string name = path.string();
-  if (!fs::exists(path))
-    throw io::InputError("no such run file: " + name);
+  if (!fs::exists(path)) throw io::InputError("no such run file: " + name);
   DemRunSeries r;
   r.path = fs::absolute(path).string();
   try {
     const io::Hdf5Object file = io::open_file_read(path);
-    if (!file.has_attribute("format") || file.attribute_string("format") != "gouge-dem-run 1")
+    if (!file.has_attribute("format"))
       throw io::InputError(name + " is not a Gouge run file (no root attribute format = 'gouge-dem-run 1')");
+    if (const std::string format = file.attribute_string("format"); format != "gouge-dem-run 1")
+      throw io::InputError(name + ": format is '" + format + "', expected 'gouge-dem-run 1' (a run file of gouge dem)");
     if (!file.exists("timeseries")) throw io::InputError(name + " has no /timeseries");
     r.run_id = io::run_id_of(file);
     const io::Hdf5Object ts = file.open_group("timeseries");
-    for (const char* a : {"shear_velocity", "pressure", "cell_length"})
+    for (const char* a : {"shear_velocity", "pressure", "cell_length"}) {
       if (!ts.has_attribute(a))
         throw io::InputError(name + ": /timeseries has no attribute '" + a + "' (written by an older gouge dem)");
+      if (const double v = ts.attribute_double(a); !std::isfinite(v) || !(v > 0))
+        throw io::InputError(name + ": /timeseries@" + a + " = " + number(v) + ": expected a finite number > 0");
+    }
     r.shear_velocity = ts.attribute_double("shear_velocity");
     r.pressure = ts.attribute_double("pressure");
     r.cell_length = ts.attribute_double("cell_length");
-    for (const char* d : {"stage", "shear_strain", "mu_eff", "plate_top_y", "plate_bottom_y"})
+    // One value per sample in every column (the length of /timeseries/stage), each
+    // finite; checked before the columns are read.
+    std::size_t samples = 0;
+    std::array<std::vector<double>, 5> columns;
+    constexpr std::array<const char*, 5> names = {"stage", "shear_strain", "mu_eff", "plate_top_y", "plate_bottom_y"};
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::string d = names[c];
       if (!ts.exists(d)) throw io::InputError(name + ": /timeseries has no dataset '" + d + "'");
-    const auto stage = ts.read<double>("stage"), strain = ts.read<double>("shear_strain"),
-               mu = ts.read<double>("mu_eff"), top = ts.read<double>("plate_top_y"),
-               bottom = ts.read<double>("plate_bottom_y");
-    for (std::size_t i = 0; i < stage.size(); ++i) {
+      const std::vector<std::size_t> e = ts.extents(d);
+      if (c == 0 && e.size() == 1) samples = e[0];
+      if (e != std::vector<std::size_t>{samples}) {
+        std::string text;
+        for (std::size_t k = 0; k < e.size(); ++k) text += (k > 0 ? " x " : "") + std::to_string(e[k]);
+        throw io::InputError(name + ": /timeseries/" + d + " has extents " + (e.empty() ? "of a scalar" : text) +
+                             ", expected " + std::to_string(samples) + " (one value per sample, as /timeseries/stage)");
+      }
+      columns[c] = ts.read<double>(d);
+      for (std::size_t i = 0; i < samples; ++i)
+        if (!std::isfinite(columns[c][i]))
+          throw io::InputError(name + ": /timeseries/" + d + "[" + std::to_string(i) + "] = " + number(columns[c][i]) +
+                               ": expected a finite number");
+    }
+    const auto& [stage, strain, mu, top, bottom] = columns;
+    for (std::size_t i = 0; i < samples; ++i) {
       if (stage[i] != 2) continue;
-      r.shear_strain.push_back(strain.at(i));
-      r.mu_eff.push_back(mu.at(i));
-      r.plate_top_y.push_back(top.at(i));
-      r.plate_bottom_y.push_back(bottom.at(i));
+      r.shear_strain.push_back(strain[i]);
+      r.mu_eff.push_back(mu[i]);
+      r.plate_top_y.push_back(top[i]);
+      r.plate_bottom_y.push_back(bottom[i]);
     }
   } catch (const io::InputError&) {
     throw;
@@ -155,8 +177,6 @@ DemRunSeries read_dem_series(const fs::path& path) {
     throw io::InputError(name + ": cannot be read as a run file: " + e.what());
   }
   if (r.shear_strain.size() < 2) throw io::InputError(name + " has no shear stage (no /timeseries rows of stage 2)");
-  if (!(r.shear_velocity > 0) || !(r.pressure > 0))
-    throw io::InputError(name + ": /timeseries@shear_velocity and @pressure must be > 0");
   return r;
 }
 

@@ -121,13 +121,6 @@ void write_probe_holds(const Hdf5Object& g, const std::array<dem::ProbeHold, dem
   throw InputError("the checkpoint's " + where + " = " + value + ": expected " + expected);
 }
 
-// A number as a message shows it: enough digits to tell values apart, nan and inf as such.
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  return text;
-}
-
 std::string range_text(std::int64_t lo, std::int64_t hi) {
   if (hi == std::numeric_limits<std::int64_t>::max()) return ">= " + std::to_string(lo);
   return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -165,7 +158,7 @@ void read_probe_holds(const Hdf5Object& g, std::array<dem::ProbeHold, dem::probe
           std::pair{"hold_gap", gap[k]}, std::pair{"hold_gap_err", gap_err[k]},
           std::pair{"hold_void_ratio", void_ratio[k]}, std::pair{"hold_coordination", coordination[k]}})
       if (!std::isfinite(value))
-        corrupt(g.where() + "/" + name + "[" + std::to_string(k) + "]", number(value), "a finite number");
+        corrupt(g.where() + "/" + name + "[" + std::to_string(k) + "]", message_number(value), "a finite number");
     for (const auto& [name, value] :
          {std::pair{"hold_stress_blocks", stress_blocks[k]}, std::pair{"hold_gap_blocks", gap_blocks[k]}})
       if (value < 0)
@@ -219,39 +212,178 @@ void write_snapshot(const Hdf5Object& g, const dem::Snapshot& s) {
 
 namespace {
 
-dem::Snapshot read_snapshot(const Hdf5Object& g, SnapshotParts parts) {
+// run.h5's snapshots read trusting nothing (DESIGN.md, "A reader trusts nothing";
+// layout: docs/data-format.md, "/snapshots/NNNNNN"): each dataset's extents are checked
+// against the disk count N (the length of particles/radius) or the contact count C (of
+// contacts/normal_force) before it is read, the numbers are checked finite, radii
+// positive, kinds 0 to 2 and contact partners i < j < N. A file that does not hold
+// together throws InputError naming the file, the dataset and what was expected (exit 2):
+// "RUN.h5: /snapshots/000003/particles/position[5, 0] = nan: expected a finite number".
+
+// One group of a snapshot ("particles", "contacts") and its datasets.
+class SnapshotPart {
+ public:
+  SnapshotPart(const std::string& file, const Hdf5Object& snapshot, const std::string& path, const std::string& part)
+      : file_(file), path_(path + "/" + part) {
+    if (!snapshot.exists(part)) refuse("", "is missing");
+    group_ = snapshot.open_group(part);
+  }
+
+  [[noreturn]] void refuse(const std::string& item, const std::string& what) const {
+    throw InputError(file_ + ": " + path_ + (item.empty() ? "" : "/" + item) + " " + what);
+  }
+  bool has(const std::string& name) const { return group_.exists(name); }
+
+  // The length of a one-dimensional dataset (a count for the others).
+  std::size_t length(const std::string& name, const std::string& counted) const {
+    const std::vector<std::size_t> e = extents(name);
+    if (e.size() != 1) refuse(name, "has extents " + extents_text(e) + ", expected one value per " + counted);
+    return e[0];
+  }
+
+  // `name`, checked to be rows × columns (columns 1: one-dimensional) before it is read;
+  // `why` says where `rows` comes from.
+  template <class T>
+  std::vector<T> read(const std::string& name, std::size_t rows, std::size_t columns, const std::string& why) const {
+    const std::vector<std::size_t> e = extents(name);
+    const std::vector<std::size_t> expected =
+        columns == 1 ? std::vector<std::size_t>{rows} : std::vector<std::size_t>{rows, columns};
+    if (e != expected)
+      refuse(name, "has extents " + extents_text(e) + ", expected " + extents_text(expected) + " (" + why + ")");
+    return group_.read<T>(name);
+  }
+
+  // A double dataset read as above, every value finite.
+  std::vector<double> finite(const std::string& name, std::size_t rows, std::size_t columns,
+                             const std::string& why) const {
+    std::vector<double> v = read<double>(name, rows, columns, why);
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]))
+        refuse(element(name, k, columns), "= " + message_number(v[k]) + ": expected a finite number");
+    return v;
+  }
+
+  // "position[5, 0]": element k of a dataset of `columns` columns.
+  static std::string element(const std::string& name, std::size_t k, std::size_t columns) {
+    return name + "[" +
+           (columns == 1 ? std::to_string(k) : std::to_string(k / columns) + ", " + std::to_string(k % columns)) + "]";
+  }
+
+ private:
+  std::vector<std::size_t> extents(const std::string& name) const {
+    if (!group_.exists(name)) refuse(name, "is missing");
+    return group_.extents(name);
+  }
+  const std::string& file_;
+  std::string path_;
+  Hdf5Object group_;
+};
+
+// `disks`: the disk count of the snapshots before (0 for the first).
+dem::Snapshot read_snapshot(const std::string& file, const Hdf5Object& g, const std::string& path, SnapshotParts parts,
+                            std::size_t disks) {
+  const auto refuse = [&](const std::string& item, const std::string& what) {
+    throw InputError(file + ": " + path + item + " " + what);
+  };
   dem::Snapshot s;
+  for (const char* a : {"step", "time", "shear_strain", "stage"})
+    if (!g.has_attribute(a)) refuse(std::string("@") + a, "is missing");
+  constexpr std::int64_t max_steps = std::int64_t{1} << 52;
   s.step = g.attribute_int("step");
+  if (s.step < 0 || s.step > max_steps) refuse("@step", "= " + std::to_string(s.step) + ": expected in [0, 2^52]");
   s.time = g.attribute_double("time");
+  if (!std::isfinite(s.time)) refuse("@time", "= " + message_number(s.time) + ": expected a finite number");
   s.shear_strain = g.attribute_double("shear_strain");
-  s.stage = static_cast<int>(g.attribute_int("stage"));
-  const Hdf5Object p = g.open_group("particles");
-  split(p.read<double>("position"), s.x, s.y);
-  s.radius = p.read<double>("radius");
-  split(p.read<double>("velocity"), s.vx, s.vy);
-  s.spin = p.read<double>("spin");
-  s.kind = p.read<std::uint8_t>("kind");
+  if (!std::isfinite(s.shear_strain))
+    refuse("@shear_strain", "= " + message_number(s.shear_strain) + ": expected a finite number");
+  const std::int64_t stage = g.attribute_int("stage");
+  if (stage < 0 || stage > static_cast<std::int64_t>(dem::Stage::probe))
+    refuse("@stage",
+           "= " + std::to_string(stage) + ": expected 0 compression, 1 relaxation, 2 shear, 3 finished or 4 probe");
+  s.stage = static_cast<int>(stage);
+
+  const SnapshotPart p(file, g, path, "particles");
+  // The disks index with 32 bits (the contacts' pair).
+  constexpr std::size_t max_disks = std::numeric_limits<std::uint32_t>::max() - 1;
+  const std::size_t n = p.length("radius", "disk");
+  if (n == 0 || n > max_disks)
+    p.refuse("radius", "has " + std::to_string(n) + " values: expected 1 to " + std::to_string(max_disks) + " disks");
+  if (disks > 0 && n != disks)
+    p.refuse("radius", "has " + std::to_string(n) + " values: expected " + std::to_string(disks) +
+                           " disks as in /snapshots/000000 (the same disks in every snapshot)");
+  const std::string per_disk = "one row per disk of particles/radius, " + std::to_string(n);
+  s.radius = p.finite("radius", n, 1, per_disk);
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(s.radius[k] > 0))
+      p.refuse(SnapshotPart::element("radius", k, 1), "= " + message_number(s.radius[k]) + ": expected a radius > 0");
+  split(p.finite("position", n, 2, per_disk), s.x, s.y);
+  split(p.finite("velocity", n, 2, per_disk), s.vx, s.vy);
+  s.spin = p.finite("spin", n, 1, per_disk);
+  s.kind = p.read<std::uint8_t>("kind", n, 1, per_disk);
+  for (std::size_t k = 0; k < n; ++k)
+    if (s.kind[k] > 2)
+      p.refuse(SnapshotPart::element("kind", k, 1),
+               "= " + std::to_string(s.kind[k]) + ": expected 0 (free), 1 (bottom plate) or 2 (top plate)");
   if (parts == SnapshotParts::disks) return s;
-  split(p.read<double>("displacement"), s.displacement_x, s.displacement_y);
-  const Hdf5Object c = g.open_group("contacts");
-  split(c.read<std::uint32_t>("pair"), s.contact_i, s.contact_j);
-  s.normal_force = c.read<double>("normal_force");
-  s.tangential_force = c.read<double>("tangential_force");
-  s.tangential_displacement = c.read<double>("tangential_displacement");
-  s.sliding = c.read<std::uint8_t>("sliding");
-  if (c.exists("moment")) s.contact_moment = c.read<double>("moment");
-  if (p.exists("cosserat_rotation")) {
-    s.cosserat_rotation = p.read<double>("cosserat_rotation");
-    split(c.read<double>("objective_velocity"), s.objective_i, s.objective_j);
-    s.rigid_body = c.read<double>("rigid_body_velocity");
-    s.branch_rotation = c.read<double>("branch_rotation");
-    split(c.read<double>("cosserat_rotation"), s.cosserat_i, s.cosserat_j);
-    s.rolling = c.read<double>("rolling");
-    s.dislocation = c.read<double>("dislocation");
-    s.sliding_velocity = c.read<double>("sliding_velocity");
-    s.antithetic = c.read<std::uint8_t>("antithetic");
+
+  split(p.finite("displacement", n, 2, per_disk), s.displacement_x, s.displacement_y);
+  const SnapshotPart c(file, g, path, "contacts");
+  const std::size_t m = c.length("normal_force", "contact");
+  const std::string per_contact = "one row per contact of contacts/normal_force, " + std::to_string(m);
+  split(c.read<std::uint32_t>("pair", m, 2, per_contact), s.contact_i, s.contact_j);
+  for (std::size_t k = 0; k < m; ++k) {
+    if (s.contact_j[k] >= n)
+      c.refuse(SnapshotPart::element("pair", 2 * k + 1, 2),
+               "= " + std::to_string(s.contact_j[k]) + ": expected a disk index below " + std::to_string(n));
+    if (s.contact_i[k] >= s.contact_j[k])
+      c.refuse(SnapshotPart::element("pair", 2 * k, 2), "= " + std::to_string(s.contact_i[k]) +
+                                                            ": expected a disk index below its partner's, " +
+                                                            std::to_string(s.contact_j[k]) + " (pairs i < j)");
+  }
+  s.normal_force = c.finite("normal_force", m, 1, per_contact);
+  s.tangential_force = c.finite("tangential_force", m, 1, per_contact);
+  s.tangential_displacement = c.finite("tangential_displacement", m, 1, per_contact);
+  s.sliding = c.read<std::uint8_t>("sliding", m, 1, per_contact);
+  if (c.has("moment")) s.contact_moment = c.finite("moment", m, 1, per_contact);
+  if (p.has("cosserat_rotation")) {
+    s.cosserat_rotation = p.finite("cosserat_rotation", n, 1, per_disk);
+    split(c.finite("objective_velocity", m, 2, per_contact), s.objective_i, s.objective_j);
+    s.rigid_body = c.finite("rigid_body_velocity", m, 1, per_contact);
+    s.branch_rotation = c.finite("branch_rotation", m, 1, per_contact);
+    split(c.finite("cosserat_rotation", m, 2, per_contact), s.cosserat_i, s.cosserat_j);
+    s.rolling = c.finite("rolling", m, 1, per_contact);
+    s.dislocation = c.finite("dislocation", m, 1, per_contact);
+    s.sliding_velocity = c.finite("sliding_velocity", m, 1, per_contact);
+    s.antithetic = c.read<std::uint8_t>("antithetic", m, 1, per_contact);
   }
   return s;
+}
+
+// The snapshots of a run file whose format has been checked: numbered from 000000 without
+// gaps, in time order, every one with the disks of the first.
+std::vector<dem::Snapshot> read_checked_snapshots(const std::string& name, const Hdf5Object& file,
+                                                  std::int64_t up_to_step, SnapshotParts parts) {
+  std::vector<dem::Snapshot> out;
+  if (!file.exists("snapshots")) return out;
+  const Hdf5Object snaps = file.open_group("snapshots");
+  const std::vector<std::string> children = snaps.children();
+  std::size_t disks = 0;
+  std::int64_t last_step = -1;
+  for (std::size_t k = 0; k < children.size(); ++k) {
+    const std::string path = "/snapshots/" + children[k];
+    if (children[k] != snapshot_name(k))
+      throw InputError(name + ": " + path + " is not the snapshot expected next, /snapshots/" + snapshot_name(k) +
+                       " (snapshots are numbered from 000000 without gaps)");
+    dem::Snapshot s = read_snapshot(name, snaps.open_group(children[k]), path, parts, disks);
+    disks = s.radius.size();
+    if (s.step < last_step)
+      throw InputError(name + ": " + path + "@step = " + std::to_string(s.step) +
+                       ": expected >= the step of the snapshot before, " + std::to_string(last_step) +
+                       " (snapshots in time order)");
+    last_step = s.step;
+    if (s.step <= up_to_step) out.push_back(std::move(s));
+  }
+  return out;
 }
 
 }  // namespace
@@ -273,79 +405,86 @@ RunSummary summarize(const dem::Protocol& run, std::string status) {
 }
 
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
-                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots,
-                    const std::string& run_id) {
-  write_hdf5_atomically(path, "gouge-dem-run 1", [&](const Hdf5Object& file) {
-    file.set_attribute(run_id_attribute, run_id);
-    file.set_attribute("parameters", parameters_text);
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots, const std::string& run_id) {
+  write_hdf5_atomically(
+      path, "gouge-dem-run 1",
+      [&](const Hdf5Object& file) {
+        file.set_attribute(run_id_attribute, run_id);
+        file.set_attribute("parameters", parameters_text);
 
-    const auto& sc = run.scene();
-    const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
-    const double t_c = L / v0;
-    const Hdf5Object ts = file.create_group("timeseries");
-    write_series(ts, run.series(), sc.output.contact_kinematics, sc.material.rolling.friction > 0);
-    ts.set_attribute("t_c", t_c);
-    ts.set_attribute("h0", L * p0 * v0 * t_c);
-    ts.set_attribute("a0", L / (t_c * t_c));
-    ts.set_attribute("cell_length", L);
-    ts.set_attribute("pressure", p0);
-    ts.set_attribute("shear_velocity", v0);
-    // The material constants a reader needs without parsing the parameter text
-    // (the coarse-graining's masses and moments of inertia).
-    ts.set_attribute("density", sc.material.density);
-    ts.set_attribute("mean_radius", sc.material.contact.mean_radius);
-    ts.set_attribute("rotation", static_cast<std::int64_t>(sc.material.rotation));
+        const auto& sc = run.scene();
+        const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
+        const double t_c = L / v0;
+        const Hdf5Object ts = file.create_group("timeseries");
+        write_series(ts, run.series(), sc.output.contact_kinematics, sc.material.rolling.friction > 0);
+        ts.set_attribute("t_c", t_c);
+        ts.set_attribute("h0", L * p0 * v0 * t_c);
+        ts.set_attribute("a0", L / (t_c * t_c));
+        ts.set_attribute("cell_length", L);
+        ts.set_attribute("pressure", p0);
+        ts.set_attribute("shear_velocity", v0);
+        // The material constants a reader needs without parsing the parameter text
+        // (the coarse-graining's masses and moments of inertia).
+        ts.set_attribute("density", sc.material.density);
+        ts.set_attribute("mean_radius", sc.material.contact.mean_radius);
+        ts.set_attribute("rotation", static_cast<std::int64_t>(sc.material.rotation));
 
-    const Hdf5Object sum = file.create_group("summary");
-    const auto& cs = summary.critical;
-    sum.set_attribute("mu_s", cs.mu_s.mean);
-    sum.set_attribute("mu_s_err", cs.mu_s.error);
-    sum.set_attribute("mu_h", cs.mu_h.mean);
-    sum.set_attribute("mu_h_err", cs.mu_h.error);
-    sum.set_attribute("energy_residual", cs.energy_residual);
-    sum.set_attribute("plate_work", cs.plate_work);
-    sum.set_attribute("critical_state_start_strain", cs.start_strain);
-    sum.set_attribute("critical_state_samples", static_cast<std::int64_t>(cs.samples));
-    sum.set_attribute("mean_force_normal", cs.mean_force_normal);
-    if (sc.output.contact_kinematics) {
-      const std::pair<const char*, const dem::MeanWithError*> kin[] = {
-          {"mean_abs_rolling", &cs.mean_abs_rolling},
-          {"mean_abs_dislocation", &cs.mean_abs_dislocation},
-          {"mean_abs_sliding", &cs.mean_abs_sliding},
-          {"mean_abs_rigid_body", &cs.mean_abs_rigid_body},
-          {"antithetic_fraction", &cs.antithetic_fraction}};
-      for (const auto& [name, value] : kin) {
-        sum.set_attribute(name, value->mean);
-        sum.set_attribute(std::string(name) + "_err", value->error);
-      }
-    }
-    sum.set_attribute("status", summary.status);
-    sum.set_attribute("relaxed", static_cast<std::int64_t>(summary.relaxed));
-    sum.set_attribute("steps", summary.steps);
-    sum.set_attribute("disks", static_cast<std::int64_t>(run.cell().state().particles.free_count));
-    sum.set_attribute("plate_disks", static_cast<std::int64_t>(run.cell().state().particles.size() -
-                                                               run.cell().state().particles.free_count));
+        const Hdf5Object sum = file.create_group("summary");
+        const auto& cs = summary.critical;
+        sum.set_attribute("mu_s", cs.mu_s.mean);
+        sum.set_attribute("mu_s_err", cs.mu_s.error);
+        sum.set_attribute("mu_h", cs.mu_h.mean);
+        sum.set_attribute("mu_h_err", cs.mu_h.error);
+        sum.set_attribute("energy_residual", cs.energy_residual);
+        sum.set_attribute("plate_work", cs.plate_work);
+        sum.set_attribute("critical_state_start_strain", cs.start_strain);
+        sum.set_attribute("critical_state_samples", static_cast<std::int64_t>(cs.samples));
+        sum.set_attribute("mean_force_normal", cs.mean_force_normal);
+        if (sc.output.contact_kinematics) {
+          const std::pair<const char*, const dem::MeanWithError*> kin[] = {
+              {"mean_abs_rolling", &cs.mean_abs_rolling},
+              {"mean_abs_dislocation", &cs.mean_abs_dislocation},
+              {"mean_abs_sliding", &cs.mean_abs_sliding},
+              {"mean_abs_rigid_body", &cs.mean_abs_rigid_body},
+              {"antithetic_fraction", &cs.antithetic_fraction}};
+          for (const auto& [name, value] : kin) {
+            sum.set_attribute(name, value->mean);
+            sum.set_attribute(std::string(name) + "_err", value->error);
+          }
+        }
+        sum.set_attribute("status", summary.status);
+        sum.set_attribute("relaxed", static_cast<std::int64_t>(summary.relaxed));
+        sum.set_attribute("steps", summary.steps);
+        sum.set_attribute("disks", static_cast<std::int64_t>(run.cell().state().particles.free_count));
+        sum.set_attribute("plate_disks", static_cast<std::int64_t>(run.cell().state().particles.size() -
+                                                                   run.cell().state().particles.free_count));
 
-    // Only when the probe has run (absent without it, so such a run writes the file it always wrote).
-    if (run.state().probe.measured) write_probe(file.create_group("probe"), run.state().probe);
+        // Only when the probe has run (absent without it, so such a run writes the file it always wrote).
+        if (run.state().probe.measured) write_probe(file.create_group("probe"), run.state().probe);
 
-    const Hdf5Object snaps = file.create_group("snapshots");
-    for (std::size_t k = 0; k < snapshots.size(); ++k)
-      write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
-  });
+        const Hdf5Object snaps = file.create_group("snapshots");
+        for (std::size_t k = 0; k < snapshots.size(); ++k)
+          write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
+      },
+      Finite::required);
 }
 
 std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,
                                           SnapshotParts parts) {
-  const Hdf5Object file = open_file_read(run_file);
-  std::vector<dem::Snapshot> out;
-  if (!file.exists("snapshots")) return out;
-  const Hdf5Object snaps = file.open_group("snapshots");
-  for (const std::string& name : snaps.children()) {
-    dem::Snapshot s = read_snapshot(snaps.open_group(name), parts);
-    if (s.step <= up_to_step) out.push_back(std::move(s));
+  const std::string name = run_file.string();
+  // Whatever HDF5 cannot read in it (a group that is a dataset, a type that does not
+  // convert) makes the file bad input too (exit 2), as for the checkpoint.
+  try {
+    const Hdf5Object file = open_file_read(run_file);
+    const std::string format = file.has_attribute("format") ? file.attribute_string("format") : "";
+    if (format != "gouge-dem-run 1")
+      throw InputError(name + ": format is '" + format + "', expected 'gouge-dem-run 1' (a run file of gouge dem)");
+    return read_checked_snapshots(name, file, up_to_step, parts);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw InputError(name + ": the snapshots cannot be read: " + e.what());
   }
-  return out;
 }
 
 dem::TimeSeries read_time_series(const std::filesystem::path& run_file) {
@@ -355,96 +494,99 @@ dem::TimeSeries read_time_series(const std::filesystem::path& run_file) {
 
 void write_checkpoint(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
                       const std::string& run_id, const std::function<void(const Hdf5Object& file)>& extra) {
-  write_hdf5_atomically(path, "gouge-dem-checkpoint 1", [&](const Hdf5Object& file) {
-    file.set_attribute(run_id_attribute, run_id);
-    file.set_attribute("parameters", parameters_text);
-    const dem::CellState& st = run.cell().state();
+  write_hdf5_atomically(
+      path, "gouge-dem-checkpoint 1",
+      [&](const Hdf5Object& file) {
+        file.set_attribute(run_id_attribute, run_id);
+        file.set_attribute("parameters", parameters_text);
+        const dem::CellState& st = run.cell().state();
 
-    const Hdf5Object p = file.create_group("cell/particles");
-    const dem::Particles& q = st.particles;
-    p.write("x", q.x);
-    p.write("y", q.y);
-    p.write("vx", q.vx);
-    p.write("vy", q.vy);
-    p.write("spin", q.spin);
-    p.write("fx", q.fx);
-    p.write("fy", q.fy);
-    p.write("torque", q.torque);
-    p.write("radius", q.radius);
-    p.write("mass", q.mass);
-    p.write("inertia", q.inertia);
-    p.write("rest_offset", q.rest_offset);
-    p.write("image", q.image);
-    std::vector<std::uint8_t> kind;
-    for (auto k : q.kind) kind.push_back(static_cast<std::uint8_t>(k));
-    p.write("kind", kind);
-    p.set_attribute("free_count", static_cast<std::int64_t>(q.free_count));
-    p.set_attribute("bottom_count", static_cast<std::int64_t>(q.bottom_count));
+        const Hdf5Object p = file.create_group("cell/particles");
+        const dem::Particles& q = st.particles;
+        p.write("x", q.x);
+        p.write("y", q.y);
+        p.write("vx", q.vx);
+        p.write("vy", q.vy);
+        p.write("spin", q.spin);
+        p.write("fx", q.fx);
+        p.write("fy", q.fy);
+        p.write("torque", q.torque);
+        p.write("radius", q.radius);
+        p.write("mass", q.mass);
+        p.write("inertia", q.inertia);
+        p.write("rest_offset", q.rest_offset);
+        p.write("image", q.image);
+        std::vector<std::uint8_t> kind;
+        for (auto k : q.kind) kind.push_back(static_cast<std::uint8_t>(k));
+        p.write("kind", kind);
+        p.set_attribute("free_count", static_cast<std::int64_t>(q.free_count));
+        p.set_attribute("bottom_count", static_cast<std::int64_t>(q.bottom_count));
 
-    const Hdf5Object w = file.create_group("cell/walls");
-    w.set_attribute("bottom_y", st.walls.bottom_y);
-    w.set_attribute("top_y", st.walls.top_y);
-    w.set_attribute("top_velocity", st.walls.top_velocity);
-    w.set_attribute("top_force", st.walls.top_force);
-    w.set_attribute("top_mass", st.walls.top_mass);
-    w.set_attribute("load", st.walls.load);
-    w.set_attribute("drive_velocity", st.walls.drive_velocity);
+        const Hdf5Object w = file.create_group("cell/walls");
+        w.set_attribute("bottom_y", st.walls.bottom_y);
+        w.set_attribute("top_y", st.walls.top_y);
+        w.set_attribute("top_velocity", st.walls.top_velocity);
+        w.set_attribute("top_force", st.walls.top_force);
+        w.set_attribute("top_mass", st.walls.top_mass);
+        w.set_attribute("load", st.walls.load);
+        w.set_attribute("drive_velocity", st.walls.drive_velocity);
 
-    const Hdf5Object l = file.create_group("cell/list");
-    l.write("offsets", st.list.offsets);
-    l.write("partner", st.list.partner);
-    // The contact law's history, H values per pair (H = history_size; H = 1 is Δx_t alone).
-    l.write("history", st.list.history);
-    l.set_attribute("history_size", static_cast<std::int64_t>(st.list.history_size));
-    l.write("x_at_build", st.list.x_at_build);
-    l.write("y_at_build", st.list.y_at_build);
-    l.set_attribute("skin", st.list.skin);
-    l.set_attribute("builds", static_cast<std::int64_t>(st.list.builds));
-    l.set_attribute("pairs_within_half_skin", static_cast<std::int64_t>(st.list.pairs_within_half_skin));
-    l.set_attribute("built_at_step", st.list.built_at_step);
-    l.set_attribute("displacement_rate", st.list.displacement_rate);
+        const Hdf5Object l = file.create_group("cell/list");
+        l.write("offsets", st.list.offsets);
+        l.write("partner", st.list.partner);
+        // The contact law's history, H values per pair (H = history_size; H = 1 is Δx_t alone).
+        l.write("history", st.list.history);
+        l.set_attribute("history_size", static_cast<std::int64_t>(st.list.history_size));
+        l.write("x_at_build", st.list.x_at_build);
+        l.write("y_at_build", st.list.y_at_build);
+        l.set_attribute("skin", st.list.skin);
+        l.set_attribute("builds", static_cast<std::int64_t>(st.list.builds));
+        l.set_attribute("pairs_within_half_skin", static_cast<std::int64_t>(st.list.pairs_within_half_skin));
+        l.set_attribute("built_at_step", st.list.built_at_step);
+        l.set_attribute("displacement_rate", st.list.displacement_rate);
 
-    const Hdf5Object t = file.create_group("cell/totals");
-    t.set_attribute("frictional_dissipation", st.totals.frictional_dissipation);
-    t.set_attribute("rolling_dissipation", st.totals.rolling_dissipation);
-    t.set_attribute("viscous_dissipation", st.totals.viscous_dissipation);
-    t.set_attribute("drive_work", st.totals.drive_work);
-    t.set_attribute("shear_strain", st.totals.shear_strain);
-    t.set_attribute("plate_offset", st.totals.plate_offset);
-    t.set_attribute("time", st.totals.time);
-    t.set_attribute("steps", static_cast<std::int64_t>(st.totals.steps));
-    t.set_attribute("body_viscosity", st.body_viscosity);
-    t.set_attribute("sum_tangential", st.plate_sums.tangential);
-    t.set_attribute("sum_normal", st.plate_sums.normal);
-    t.set_attribute("sum_steps", static_cast<std::int64_t>(st.plate_sums.steps));
+        const Hdf5Object t = file.create_group("cell/totals");
+        t.set_attribute("frictional_dissipation", st.totals.frictional_dissipation);
+        t.set_attribute("rolling_dissipation", st.totals.rolling_dissipation);
+        t.set_attribute("viscous_dissipation", st.totals.viscous_dissipation);
+        t.set_attribute("drive_work", st.totals.drive_work);
+        t.set_attribute("shear_strain", st.totals.shear_strain);
+        t.set_attribute("plate_offset", st.totals.plate_offset);
+        t.set_attribute("time", st.totals.time);
+        t.set_attribute("steps", static_cast<std::int64_t>(st.totals.steps));
+        t.set_attribute("body_viscosity", st.body_viscosity);
+        t.set_attribute("sum_tangential", st.plate_sums.tangential);
+        t.set_attribute("sum_normal", st.plate_sums.normal);
+        t.set_attribute("sum_steps", static_cast<std::int64_t>(st.plate_sums.steps));
 
-    const dem::ProtocolState& ps = run.state();
-    const Hdf5Object g = file.create_group("protocol");
-    g.set_attribute("stage", static_cast<std::int64_t>(ps.stage));
-    g.set_attribute("stage_start_time", ps.stage_start_time);
-    g.set_attribute("next_sample_step", static_cast<std::int64_t>(ps.next_sample_step));
-    g.set_attribute("sample_interval", static_cast<std::int64_t>(ps.sample_interval));
-    g.set_attribute("samples_in_stage", static_cast<std::int64_t>(ps.samples_in_stage));
-    g.set_attribute("samples_per_snapshot", static_cast<std::int64_t>(ps.samples_per_snapshot));
-    g.set_attribute("record_contacts_next", static_cast<std::int64_t>(ps.record_contacts_next));
-    g.set_attribute("initial_top_y", ps.initial_top_y);
-    g.set_attribute("tracer", static_cast<std::int64_t>(ps.tracer));
-    g.set_attribute("relaxed", static_cast<std::int64_t>(ps.relaxed));
-    g.write("reference_x", ps.reference_x);
-    g.write("reference_y", ps.reference_y);
-    // The elastic probe, once it has started (a run without it writes the checkpoint it always wrote).
-    if (ps.stage == dem::Stage::probe || ps.probe.measured) {
-      const Hdf5Object probe = g.create_group("probe");
-      probe.set_attribute("start_step", static_cast<std::int64_t>(ps.probe_start_step));
-      probe.set_attribute("load", ps.probe_load);
-      probe.set_attribute("measured", static_cast<std::int64_t>(ps.probe.measured));
-      write_probe_holds(probe, ps.probe_holds);
-      if (ps.probe.measured) write_probe(probe.create_group("result"), ps.probe);
-    }
+        const dem::ProtocolState& ps = run.state();
+        const Hdf5Object g = file.create_group("protocol");
+        g.set_attribute("stage", static_cast<std::int64_t>(ps.stage));
+        g.set_attribute("stage_start_time", ps.stage_start_time);
+        g.set_attribute("next_sample_step", static_cast<std::int64_t>(ps.next_sample_step));
+        g.set_attribute("sample_interval", static_cast<std::int64_t>(ps.sample_interval));
+        g.set_attribute("samples_in_stage", static_cast<std::int64_t>(ps.samples_in_stage));
+        g.set_attribute("samples_per_snapshot", static_cast<std::int64_t>(ps.samples_per_snapshot));
+        g.set_attribute("record_contacts_next", static_cast<std::int64_t>(ps.record_contacts_next));
+        g.set_attribute("initial_top_y", ps.initial_top_y);
+        g.set_attribute("tracer", static_cast<std::int64_t>(ps.tracer));
+        g.set_attribute("relaxed", static_cast<std::int64_t>(ps.relaxed));
+        g.write("reference_x", ps.reference_x);
+        g.write("reference_y", ps.reference_y);
+        // The elastic probe, once it has started (a run without it writes the checkpoint it always wrote).
+        if (ps.stage == dem::Stage::probe || ps.probe.measured) {
+          const Hdf5Object probe = g.create_group("probe");
+          probe.set_attribute("start_step", static_cast<std::int64_t>(ps.probe_start_step));
+          probe.set_attribute("load", ps.probe_load);
+          probe.set_attribute("measured", static_cast<std::int64_t>(ps.probe.measured));
+          write_probe_holds(probe, ps.probe_holds);
+          if (ps.probe.measured) write_probe(probe.create_group("result"), ps.probe);
+        }
 
-    write_series(file.create_group("timeseries"), run.series(), true, true);
-    if (extra) extra(file);
-  });
+        write_series(file.create_group("timeseries"), run.series(), true, true);
+        if (extra) extra(file);
+      },
+      Finite::required);
 }
 
 namespace {
@@ -463,14 +605,14 @@ void check_consistent(const Checkpoint& c, const std::string& file) {
   const auto each = [&](const std::string& dataset, const std::vector<double>& v, bool positive) {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i]) || (positive && !(v[i] > 0)))
-        corrupt(name(dataset) + "[" + std::to_string(i) + "]", number(v[i]),
+        corrupt(name(dataset) + "[" + std::to_string(i) + "]", message_number(v[i]),
                 positive ? "a finite number > 0" : "a finite number");
   };
   const auto finite = [&](const std::string& attribute, double v) {
-    if (!std::isfinite(v)) corrupt(name(attribute), number(v), "a finite number");
+    if (!std::isfinite(v)) corrupt(name(attribute), message_number(v), "a finite number");
   };
   const auto positive = [&](const std::string& attribute, double v) {
-    if (!(std::isfinite(v) && v > 0)) corrupt(name(attribute), number(v), "a finite number > 0");
+    if (!(std::isfinite(v) && v > 0)) corrupt(name(attribute), message_number(v), "a finite number > 0");
   };
 
   // The disks: every per-disk array has the length of x, kinds in the order free, bottom, top.
@@ -531,7 +673,7 @@ void check_consistent(const Checkpoint& c, const std::string& file) {
   each("cell/list/y_at_build", l.y_at_build, false);
   positive("cell/list/skin", l.skin);
   if (!(std::isfinite(l.displacement_rate) && l.displacement_rate >= 0))
-    corrupt(name("cell/list/displacement_rate"), number(l.displacement_rate), "a finite number >= 0");
+    corrupt(name("cell/list/displacement_rate"), message_number(l.displacement_rate), "a finite number >= 0");
   if (l.pairs_within_half_skin > l.partner.size())
     corrupt(name("cell/list/pairs_within_half_skin"), std::to_string(l.pairs_within_half_skin),
             "at most the " + std::to_string(l.partner.size()) + " pairs of cell/list/partner");
@@ -547,7 +689,8 @@ void check_consistent(const Checkpoint& c, const std::string& file) {
     finite(std::string("cell/walls/") + attribute, v);
   positive("cell/walls/top_mass", w.top_mass);
   if (!(w.gap() > 0))
-    corrupt(name("cell/walls/top_y"), number(w.top_y), "above cell/walls/bottom_y = " + number(w.bottom_y));
+    corrupt(name("cell/walls/top_y"), message_number(w.top_y),
+            "above cell/walls/bottom_y = " + message_number(w.bottom_y));
   const dem::Totals& t = st.totals;
   for (const auto& [attribute, v] :
        {std::pair{"frictional_dissipation", t.frictional_dissipation},
@@ -557,16 +700,16 @@ void check_consistent(const Checkpoint& c, const std::string& file) {
         std::pair{"body_viscosity", st.body_viscosity}, std::pair{"sum_tangential", st.plate_sums.tangential},
         std::pair{"sum_normal", st.plate_sums.normal}})
     finite(std::string("cell/totals/") + attribute, v);
-  if (t.time < 0) corrupt(name("cell/totals/time"), number(t.time), ">= 0");
-  if (st.body_viscosity < 0) corrupt(name("cell/totals/body_viscosity"), number(st.body_viscosity), ">= 0");
+  if (t.time < 0) corrupt(name("cell/totals/time"), message_number(t.time), ">= 0");
+  if (st.body_viscosity < 0) corrupt(name("cell/totals/body_viscosity"), message_number(st.body_viscosity), ">= 0");
 
   // The protocol: the next sample lies within one interval after the step count (the
   // run samples at equality, so a step count past it would never sample again).
   const dem::ProtocolState& ps = c.protocol;
   finite("protocol/stage_start_time", ps.stage_start_time);
   if (ps.stage_start_time > t.time)
-    corrupt(name("protocol/stage_start_time"), number(ps.stage_start_time),
-            "at most cell/totals/time = " + number(t.time));
+    corrupt(name("protocol/stage_start_time"), message_number(ps.stage_start_time),
+            "at most cell/totals/time = " + message_number(t.time));
   finite("protocol/initial_top_y", ps.initial_top_y);
   if (ps.stage != dem::Stage::finished &&
       (ps.next_sample_step <= t.steps || ps.next_sample_step - t.steps > ps.sample_interval))
@@ -649,8 +792,7 @@ Checkpoint read_and_check(const std::filesystem::path& path) {
 
   const Hdf5Object t = file.open_group("cell/totals");
   st.totals.frictional_dissipation = t.attribute_double("frictional_dissipation");
-  if (t.has_attribute("rolling_dissipation"))
-    st.totals.rolling_dissipation = t.attribute_double("rolling_dissipation");
+  if (t.has_attribute("rolling_dissipation")) st.totals.rolling_dissipation = t.attribute_double("rolling_dissipation");
   st.totals.viscous_dissipation = t.attribute_double("viscous_dissipation");
   st.totals.drive_work = t.attribute_double("drive_work");
   st.totals.shear_strain = t.attribute_double("shear_strain");
@@ -737,27 +879,29 @@ void validate_checkpoint(const Checkpoint& c, const dem::SceneParameters& scene,
   const double L = scene.cell.length;
   for (std::size_t i = 0; i < q.size(); ++i)
     if (!(q.x[i] >= 0 && q.x[i] < L))
-      corrupt(name("cell/particles/x[" + std::to_string(i) + "]"), number(q.x[i]),
-              "in [0, " + number(L) + "), the scene's 'Cell/Cell length'");
+      corrupt(name("cell/particles/x[" + std::to_string(i) + "]"), message_number(q.x[i]),
+              "in [0, " + message_number(L) + "), the scene's 'Cell/Cell length'");
   // Radii are drawn in [min, max] x R0 (dem/packing.cpp); a little slack for the rounding.
   const double R0 = scene.material.contact.mean_radius;
   const double r_min = scene.cell.min_radius_factor * R0, r_max = scene.cell.max_radius_factor * R0;
   for (std::size_t i = 0; i < q.size(); ++i)
     if (!(q.radius[i] >= r_min * (1 - 1e-9) && q.radius[i] <= r_max * (1 + 1e-9)))
-      corrupt(name("cell/particles/radius[" + std::to_string(i) + "]"), number(q.radius[i]),
-              "in [" + number(r_min) + ", " + number(r_max) + "], the scene's radius factors x 'Mean radius'");
+      corrupt(name("cell/particles/radius[" + std::to_string(i) + "]"), message_number(q.radius[i]),
+              "in [" + message_number(r_min) + ", " + message_number(r_max) +
+                  "], the scene's radius factors x 'Mean radius'");
   // The disks stay between the walls (plate disks' centres within a radius of theirs).
   const dem::Walls& w = c.cell.walls;
   for (std::size_t i = 0; i < q.size(); ++i)
     if (!(q.y[i] >= w.bottom_y - 2 * r_max && q.y[i] <= w.top_y + 2 * r_max))
-      corrupt(name("cell/particles/y[" + std::to_string(i) + "]"), number(q.y[i]),
-              "between the walls cell/walls/bottom_y = " + number(w.bottom_y) + " and top_y = " + number(w.top_y));
+      corrupt(name("cell/particles/y[" + std::to_string(i) + "]"), message_number(q.y[i]),
+              "between the walls cell/walls/bottom_y = " + message_number(w.bottom_y) +
+                  " and top_y = " + message_number(w.top_y));
   // The gap never grows far beyond the loose packing's height (its start).
   const double loose =
       static_cast<double>(q.free_count) * dem::pi * r_max * r_max / (scene.cell.initial_solid_fraction * L) + 4 * r_max;
   if (!(w.gap() <= 10 * loose))
-    corrupt(name("cell/walls/top_y"), number(w.top_y),
-            "a gap of at most 10 x the loose packing's height " + number(loose));
+    corrupt(name("cell/walls/top_y"), message_number(w.top_y),
+            "a gap of at most 10 x the loose packing's height " + message_number(loose));
   const dem::NeighborList& l = c.cell.list;
   if (!l.partner.empty() && l.history_size != dem::contact_history_size(scene.material))
     corrupt(name("cell/list/history_size"), std::to_string(l.history_size),

@@ -2,16 +2,24 @@
 // FE continuum seen through the observation operator compares with zero discrepancy
 // (every sign, scale, frame and window convention on the way); the block bootstrap's
 // interval has the spread of independent repetitions; the boundary-layer fit recovers
-// its decay length; bad inputs are refused with the file named and nothing written.
+// its decay length; bad inputs are refused with the file named and nothing written;
+// corrupt fe.h5, fields.h5 and run.h5 (a valid file, one thing altered through the
+// project's HDF5 layer) are refused by their readers naming the dataset, and gouge
+// compare exits 2 on them.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <iostream>
+#include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "apps/compare_command.hpp"
+#include "continuum/fe_hdf5.hpp"
 #include "coupling/band_width.hpp"
 #include "coupling/compare.hpp"
 #include "coupling/observation.hpp"
@@ -343,6 +351,223 @@ TEST(CompareCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(run({"compare", "--replicates", "three", "a.h5", "b.h5"}), 2);
   EXPECT_EQ(run({"compare", "--help"}), 0);
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// --- Corrupt inputs ----------------------------------------------------------------
+
+io::Hdf5Object open_for_writing(const fs::path& path) {
+  return {H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, path.string()};
+}
+
+// Dataset `name` (a path in the file) replaced by `change` of its values, written with
+// `columns` columns (the steps x levels profile written with `steps` columns is transposed).
+void edit(const io::Hdf5Object& f, const std::string& group, const std::string& name,
+          const std::function<void(std::vector<double>&)>& change, std::size_t columns) {
+  const io::Hdf5Object g = f.open_group(group);
+  std::vector<double> v = g.read<double>(name);
+  change(v);
+  H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT);
+  g.write(name, v, columns);
+}
+
+void set_root(const io::Hdf5Object& f, const std::string& name, const std::string& value) {
+  H5Adelete(f.id(), name.c_str());
+  f.set_attribute(name, value);
+}
+void set_root(const io::Hdf5Object& f, const std::string& name, double value) {
+  H5Adelete(f.id(), name.c_str());
+  f.set_attribute(name, value);
+}
+
+struct Corruption {
+  std::string what;
+  std::function<void(const io::Hdf5Object&)> corrupt;
+};
+
+fs::path fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gouge_fast_compare_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+int run_compare(std::vector<std::string> args) {
+  args.insert(args.begin(), "compare");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  const int code = apps::compare_main(static_cast<int>(argv.size()), argv.data());
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  std::cerr << err;
+  return code;
+}
+
+// The synthetic FE layer as gouge fe writes it; each case alters a copy. read_fe_file
+// refuses it naming the file and the dataset; gouge compare exits 2 on it.
+TEST(CompareCommand, ACorruptFeFileIsRefusedNamingTheDataset) {
+  const fs::path dir = fresh("corrupt_fe");
+  const Synthetic s;
+  const fs::path good = dir / "fe.h5";
+  continuum::write_fe_file(good.string(), s.fe);
+  ASSERT_EQ(continuum::read_fe_file(good.string()).steps.size(), s.fe.steps.size());
+  const std::size_t steps = s.fe.steps.size(), levels = s.fe.profiles.front().y.size();
+  const std::string n = std::to_string(steps), l = std::to_string(levels);
+  const auto keep = [](std::vector<double>&) {};
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<Corruption> cases = {
+      {"format is 'gouge-dem-run 1', expected 'gouge-fe'", [](auto& f) { set_root(f, "format", "gouge-dem-run 1"); }},
+      {"/profiles/spin has extents " + l + " x " + n + ", expected " + n + " x " + l,
+       [&](auto& f) { edit(f, "profiles", "spin", keep, steps); }},  // transposed
+      {"/profiles/velocity_x has extents " + std::to_string(steps - 1) + " x " + l,
+       [&](auto& f) {
+         edit(
+             f, "profiles", "velocity_x", [&](auto& v) { v.resize(v.size() - levels); }, levels);
+       }},
+      {"/load_steps/force_x has extents " + std::to_string(steps - 1) + ", expected " + n,
+       [&](auto& f) {
+         edit(
+             f, "load_steps", "force_x", [](auto& v) { v.pop_back(); }, 1);
+       }},
+      {"/profiles/stress_xy[3, 5] = nan: expected a finite number",
+       [&](auto& f) {
+         edit(
+             f, "profiles", "stress_xy", [&](auto& v) { v[3 * levels + 5] = nan; }, levels);
+       }},
+      {"/profiles/y[2] = inf",
+       [&](auto& f) {
+         edit(
+             f, "profiles", "y", [&](auto& v) { v[2] = inf; }, 1);
+       }},
+      {"/profiles/y[4]",
+       [&](auto& f) {
+         edit(
+             f, "profiles", "y", [](auto& v) { std::swap(v[3], v[4]); }, 1);
+       }},
+      {"/load_steps/time[1] = nan",
+       [&](auto& f) {
+         edit(
+             f, "load_steps", "time", [&](auto& v) { v[1] = nan; }, 1);
+       }},
+      {"/load_steps/step[2] = -1: expected a non-negative integer",
+       [&](auto& f) {
+         edit(
+             f, "load_steps", "step", [](auto& v) { v[2] = -1; }, 1);
+       }},
+      {"/load_steps/newton_iterations[0] = 1e+300",
+       [&](auto& f) {
+         edit(
+             f, "load_steps", "newton_iterations", [](auto& v) { v[0] = 1e300; }, 1);
+       }},
+      {"@normal_pressure = inf",
+       [](auto& f) { set_root(f, "normal_pressure", std::numeric_limits<double>::infinity()); }},
+      {"@length = -16", [](auto& f) { set_root(f, "length", -16.0); }},
+  };
+  int k = 0;
+  for (const Corruption& c : cases) {
+    SCOPED_TRACE(c.what);
+    const fs::path file = dir / ("fe_" + std::to_string(++k) + ".h5");
+    fs::copy_file(good, file);
+    c.corrupt(open_for_writing(file));
+    try {
+      continuum::read_fe_file(file.string());
+      ADD_FAILURE() << "read_fe_file accepted it";
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(run_compare({file.string(), (dir / "fields.h5").string(), "--output", (dir / "out").string()}), 2);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// A fields file of another format stops gouge compare with exit 2 naming both formats;
+// read_fields_file's own checks are tested in tests/homogenization/fast_bad_input.cpp.
+TEST(CompareCommand, AFieldsFileOfAnotherFormatIsRefused) {
+  const fs::path dir = fresh("corrupt_fields");
+  continuum::write_fe_file((dir / "fe.h5").string(), Synthetic().fe);
+  {
+    const io::Hdf5Object f = io::create_file(dir / "fields.h5");
+    f.set_attribute("format", std::string("gouge-compare 1"));
+  }
+  ::testing::internal::CaptureStderr();
+  std::vector<std::string> args = {"compare", (dir / "fe.h5").string(), (dir / "fields.h5").string(), "--output",
+                                   (dir / "out").string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  const int code = apps::compare_main(static_cast<int>(argv.size()), argv.data());
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("format is 'gouge-compare 1', expected 'gouge-cg-fields 1'"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// run.h5's time series as gouge compare reads it (read_dem_series): the format, one
+// value per sample in every column, finite numbers, positive scales.
+TEST(CompareCommand, ACorruptRunSeriesIsRefusedNamingTheDataset) {
+  const fs::path dir = fresh("corrupt_run");
+  const fs::path good = dir / "run.h5";
+  {
+    const io::Hdf5Object f = io::create_file(good);
+    f.set_attribute("format", std::string("gouge-dem-run 1"));
+    const io::Hdf5Object ts = f.create_group("timeseries");
+    ts.set_attribute("shear_velocity", 5e-4);
+    ts.set_attribute("pressure", 1e-3);
+    ts.set_attribute("cell_length", 16.0);
+    std::vector<double> stage, strain, mu, top, bottom;
+    for (int i = 0; i < 20; ++i) {
+      stage.push_back(i < 5 ? 1 : 2);
+      strain.push_back(i < 5 ? 0 : 0.01 * (i - 5));
+      mu.push_back(0.3);
+      top.push_back(20);
+      bottom.push_back(0.5);
+    }
+    ts.write("stage", stage);
+    ts.write("shear_strain", strain);
+    ts.write("mu_eff", mu);
+    ts.write("plate_top_y", top);
+    ts.write("plate_bottom_y", bottom);
+  }
+  EXPECT_EQ(read_dem_series(good).shear_strain.size(), 15u);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Corruption> cases = {
+      {"format is 'gouge-dem-checkpoint 1', expected 'gouge-dem-run 1'",
+       [](auto& f) { set_root(f, "format", "gouge-dem-checkpoint 1"); }},
+      {"/timeseries/mu_eff[7] = nan: expected a finite number",
+       [&](auto& f) {
+         edit(
+             f, "timeseries", "mu_eff", [&](auto& v) { v[7] = nan; }, 1);
+       }},
+      {"/timeseries/plate_top_y has extents 19, expected 20",
+       [&](auto& f) {
+         edit(
+             f, "timeseries", "plate_top_y", [](auto& v) { v.pop_back(); }, 1);
+       }},
+      {"/timeseries/shear_strain has extents 10 x 2, expected 20",
+       [&](auto& f) {
+         edit(
+             f, "timeseries", "shear_strain", [](auto&) {}, 2);
+       }},
+      {"/timeseries@pressure = inf: expected a finite number > 0",
+       [](auto& f) {
+         const io::Hdf5Object ts = f.open_group("timeseries");
+         H5Adelete(ts.id(), "pressure");
+         ts.set_attribute("pressure", std::numeric_limits<double>::infinity());
+       }},
+  };
+  int k = 0;
+  for (const Corruption& c : cases) {
+    SCOPED_TRACE(c.what);
+    const fs::path file = dir / ("run_" + std::to_string(++k) + ".h5");
+    fs::copy_file(good, file);
+    c.corrupt(open_for_writing(file));
+    try {
+      read_dem_series(file);
+      ADD_FAILURE() << "read_dem_series accepted it";
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
