@@ -5,7 +5,6 @@
 #include <deal.II/base/utilities.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -13,6 +12,7 @@
 #include "command_line.hpp"
 #include "continuum/shear_layer.hpp"
 #include "continuum/shear_layer_parameters.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/parameter_override.hpp"
 
 namespace gouge::apps {
@@ -35,9 +35,11 @@ CommandLine command_line(FeOptions& o) {
       "Runs the Cosserat finite-element shear layer of SCENE.prm (docs/continuum.md) and writes\n"
       "DIR/fe.h5, DIR/used_parameters.prm and the .pvd/.vtu fields.\n"
       "Exit codes: 0 completed; 2 bad arguments or parameters, nothing run (the message names the\n"
-      "entry, its value and the allowed range); 3 stopped: a load step did not converge after\n"
-      "'Loading/Maximum step cuts' cuts (the message names the shear step, the cut level, why and\n"
-      "the residual), fe.h5 holds the last converged state; 1 any other failure.";
+      "entry, its value and the allowed range); 3 stopped, fe.h5 holding the last good state: a load\n"
+      "step did not converge after 'Loading/Maximum step cuts' cuts (the message names the shear\n"
+      "step, the cut level, why and the residual), or the next fe.h5 would have held a NaN or Inf\n"
+      "(it is not written); 1 any other failure.\n"
+      "--print-parameters writes every entry with its default, its allowed range and its documentation.";
   c.positional = "scene file";
   c.options = {{"--output", "DIR", "output folder (overrides 'Output/Directory')",
                 [&o](const std::string& v) { o.output = v; }}};
@@ -70,14 +72,19 @@ int run(const ShearLayerParameters& params, const std::string& used, bool root) 
     if (root) std::cout << "gouge fe: reduced: " << r << "\n";
   if (root) {
     std::filesystem::create_directories(params.output_directory);
-    std::ofstream(params.output_directory + "/used_parameters.prm") << used;
+    io::write_text_atomically(params.output_directory + "/used_parameters.prm", used);
   }
-  ShearLayer layer(params, MPI_COMM_WORLD);
-  if (root)
-    std::cout << "gouge fe: " << layer.n_dofs() << " DoFs on " << layer.n_ranks() << " rank(s), " << params.load_steps
-              << " load steps to top displacement " << params.final_top_displacement << "\n";
-  // The run prints each load step, its summary and the per-phase times itself.
-  const continuum::RunSummary s = layer.run({.write_output = true, .verbose = true, .parameter_text = used});
+  continuum::RunSummary s;
+  {
+    ShearLayer layer(params, MPI_COMM_WORLD);
+    if (root)
+      std::cout << "gouge fe: " << layer.n_dofs() << " DoFs on " << layer.n_ranks() << " rank(s), " << params.load_steps
+                << " load steps to top displacement " << params.final_top_displacement << "\n";
+    // The run prints each load step, its summary and the per-phase times itself.
+    // It stops (exit 3) when a load step fails after its cuts or when fe.h5
+    // would hold a NaN or Inf (io::NonFiniteOutputError, the last good fe.h5 kept).
+    s = layer.run({.write_output = true, .verbose = true, .parameter_text = used});
+  }  // the layer (and its timers) gone before a stop is reported
   if (root) std::cout << "gouge fe: output in " << params.output_directory << "\n";
   if (!s.completed) throw StoppedError(s.message);
   return exit_done;

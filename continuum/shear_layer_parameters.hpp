@@ -18,6 +18,13 @@
 namespace gouge::continuum {
 // Smallest accepted plastic strength (sin(phi) p0 + c0) / G (validate()).
 inline constexpr double min_strength_ratio = 1e-8;
+// What the run can compute (validate(), docs/continuum.md section 9): every
+// dimensional entry within [1/max_parameter_scale, max_parameter_scale] (or 0
+// where 0 is allowed), and the strains the entries form (p0/G, c0/G,
+// |delta|/H) at most max_strain_scale, so that every product and square the run
+// forms stays a finite double.
+inline constexpr double max_parameter_scale = 1e50;
+inline constexpr double max_strain_scale = 1e6;
 
 struct ShearLayerParameters {
   // Geometry and mesh
@@ -55,7 +62,7 @@ struct ShearLayerParameters {
 
   // Output
   std::string output_directory = "output-fe";
-  std::string source_run_id;  // the DEM run a calibrated scene came from (io/run_identity.hpp); empty: none
+  std::string source_run_id;      // the DEM run a calibrated scene came from (io/run_identity.hpp); empty: none
   unsigned int vtu_interval = 1;  // 0: no VTU
   bool write_hdf5 = true;
 
@@ -73,8 +80,15 @@ struct ShearLayerParameters {
   void parse(const dealii::ParameterHandler& prm);
 
   // Throws gouge::io::InputError (kind "parameter", the entry as
-  // 'Section/Entry', its value and the allowed range) for unphysical input.
+  // 'Section/Entry', its value and the allowed range) for unphysical input, for
+  // values the run cannot compute (each entry's range, then the ranges that
+  // depend on other entries: the message names the entry it combines with) and
+  // for a run whose estimated memory exceeds the machine's.
   void validate() const;
+  // Estimated bytes of the run (mesh, matrices and solver, records) and of its
+  // load-step records alone.
+  double memory_estimate() const;
+  double record_bytes() const;
   // Non-fatal diagnostics (e.g. a mesh too coarse to resolve the internal length).
   std::vector<std::string> warnings() const;
 

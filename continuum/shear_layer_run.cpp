@@ -3,6 +3,7 @@
 #include "continuum/band_width.hpp"
 #include "continuum/fe_hdf5.hpp"
 #include "continuum/shear_layer_impl.hpp"
+#include "io/hdf5_file.hpp"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
@@ -13,9 +14,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace gouge::continuum {
 using namespace dealii;
@@ -70,22 +74,54 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     m.pressure_load_norm = F.linfty_norm();
   }
 
-  auto checkpoint = [&](const std::string& status, bool completed) {
-    if (!write_output || !p.write_hdf5) return;
+  // fe.h5 is written on rank 0 and refused (io::NonFiniteOutputError, the file
+  // on disk left as it was) when a number in it is not finite: checkpoint()
+  // then returns false on every rank and the run stops, keeping the last good
+  // file. Any other failure to write is rethrown (exit 1) on every rank.
+  std::string last_good_file = "no fe.h5 was written by this run";
+  std::string refused_output;
+  auto checkpoint = [&](const std::string& status, bool completed) -> bool {
+    if (!write_output || !p.write_hdf5) return true;
     // On every rank: the timer's sections synchronise the ranks.
     TimerOutput::Scope phase(m.timer, "output: HDF5");
-    if (m.rank != 0) return;
-    FeFileContent c;
-    c.parameters = options.parameter_text;
-    c.status = status;
-    c.completed = completed;
-    c.length = p.length;
-    c.height = p.height;
-    c.normal_pressure = p.normal_pressure;
-    c.run_id = p.source_run_id;
-    c.steps = m.records;
-    c.profiles = m.profile_records;
-    write_fe_file(p.output_directory + "/fe.h5", c);
+    int outcome = 0;  // 0 written, 1 refused as non-finite, 2 failed
+    std::exception_ptr failure;
+    if (m.rank == 0) {
+      FeFileContent c;
+      c.parameters = options.parameter_text;
+      c.status = status;
+      c.completed = completed;
+      c.length = p.length;
+      c.height = p.height;
+      c.normal_pressure = p.normal_pressure;
+      c.run_id = p.source_run_id;
+      c.steps = m.records;
+      c.profiles = m.profile_records;
+      try {
+        write_fe_file(p.output_directory + "/fe.h5", c);
+      } catch (const io::NonFiniteOutputError& e) {
+        outcome = 1;
+        refused_output = e.what();
+      } catch (...) {
+        outcome = 2;
+        failure = std::current_exception();
+      }
+    }
+    MPI_Bcast(&outcome, 1, MPI_INT, 0, m.comm);
+    if (outcome == 2) {
+      if (failure) std::rethrow_exception(failure);
+      throw std::runtime_error("fe.h5 could not be written (rank 0 failed)");
+    }
+    if (outcome == 1) return false;
+    last_good_file = "the last good fe.h5 (" + std::to_string(m.records.size()) + " load-step records, status '" +
+                     status.substr(0, status.find(':')) + "') is kept";
+    return true;
+  };
+  // The run stops when fe.h5 would hold a NaN or Inf (exit 3 in gouge fe).
+  auto refused = [&](const std::string& before) {
+    summary.completed = false;
+    summary.message =
+        (before.empty() ? "" : before + "; ") + "fe.h5 was not written: " + refused_output + "; " + last_good_file;
   };
 
   auto record = [&](unsigned int step, double dt, unsigned int its, unsigned int cuts) {
@@ -138,12 +174,15 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     os << "the pressure step (p0 alone, no shear) did not converge: " << m.failure_reason << "; residual "
        << m.failure_residual;
     summary.message = os.str();
-    checkpoint("stopped: " + summary.message, false);
+    if (!checkpoint("stopped: " + summary.message, false)) refused(summary.message);
     return finish();
   }
   summary.total_newton_iterations += its;
   record(0, 0.0, its, 0);
-  checkpoint("running", false);
+  if (!checkpoint("running", false)) {
+    refused("");
+    return finish();
+  }
 
   // Step cutting: the step is nominal / 2^level. A failure raises the level
   // (the step is retried from the last converged state); two successes lower
@@ -165,13 +204,14 @@ RunSummary ShearLayer::run(const RunOptions& options) {
         --level;
         successes = 0;
       }
-      if (n % 10 == 0) checkpoint("running", false);
+      if (n % 10 == 0 && !checkpoint("running", false)) {
+        refused("");
+        summary.converged_shear_steps = n;
+        return finish();
+      }
     } else {
       ++summary.total_cuts;
       successes = 0;
-      log << "  shear step " << n + 1 << " at cut level " << level << " (from top displacement " << previous << " by "
-          << increment << ") did not converge: " << m.failure_reason << "; residual " << m.failure_residual
-          << "; step cut" << std::endl;
       if (++level > p.max_cuts) {
         std::ostringstream os;
         os << "load step from top displacement " << previous << " by " << increment << " did not converge after "
@@ -180,15 +220,23 @@ RunSummary ShearLayer::run(const RunOptions& options) {
            << "; the last converged state (top displacement " << previous << ", shear step " << n << ") is written";
         summary.message = os.str();
         summary.converged_shear_steps = n;
-        checkpoint("stopped: " + summary.message, false);
+        if (!checkpoint("stopped: " + summary.message, false)) refused(summary.message);
         return finish();
       }
+      // A recovered failure is one line of ours (KINSOL's own text is kept by
+      // solve_step, not printed).
+      log << "  shear step " << n + 1 << " cut to 1/" << (1u << level) << " of its nominal size: from top displacement "
+          << previous << " by " << increment << " the nonlinear solver failed (" << m.failure_reason << "; residual "
+          << m.failure_residual << ")" << std::endl;
     }
   }
-  summary.completed = true;
   summary.converged_shear_steps = n;
+  if (!checkpoint("completed", true)) {
+    refused("");
+    return finish();
+  }
+  summary.completed = true;
   summary.message = "completed";
-  checkpoint("completed", true);
   return finish();
 }
 

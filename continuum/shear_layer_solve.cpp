@@ -9,6 +9,8 @@
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/sundials/kinsol.h>
 
+#include <kinsol/kinsol.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -19,6 +21,35 @@
 
 namespace gouge::continuum {
 using namespace dealii;
+
+namespace {
+using KinsolSolver = SUNDIALS::KINSOL<Vector>;
+
+// KINSOL says why it gave up through its error handler, whose default prints
+// "[KINSOL ERROR] ..." to stderr, also for a load step that is then cut and
+// recovers. This handler keeps the message instead: solve_step() puts it into
+// its one-line reason (the cut line of a verbose run, the stop message).
+void keep_kinsol_message(int, const char*, const char*, char* message, void* kept) {
+  *static_cast<std::string*>(kept) = message;
+}
+
+#if !DEAL_II_VERSION_GTE(9, 5, 0)
+// deal.II 9.4 creates the KINSOL memory inside KINSOL::solve() and keeps it
+// private, with no hook before KINSol() runs (9.5 adds custom_setup). The
+// member is named in an explicit instantiation, where access is not checked
+// (C++20 [temp.spec.general]/6): Expose defines KinsolMemory's friend, which
+// returns the member pointer.
+struct KinsolMemory {
+  using type = void* KinsolSolver::*;
+  friend type member(KinsolMemory);
+};
+template <class Tag, typename Tag::type pointer>
+struct Expose {
+  friend typename Tag::type member(Tag) { return pointer; }
+};
+template struct Expose<KinsolMemory, &KinsolSolver::kinsol_mem>;
+#endif
+}  // namespace
 
 void ShearLayer::Implementation::solve_linear(const Vector& rhs, Vector& dst, const double) {
   TimerOutput::Scope phase(timer, "linear solve");
@@ -121,6 +152,19 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
                                 // hundreds of 7 % steps. The line search guards the step.
                                 /*maximum_newton_step=*/1e12);
     KINSOL solver(data, comm);
+    // KINSOL's own account of a failure (keep_kinsol_message), installed before
+    // KINSol() can report anything: by custom_setup, or in 9.4 at the first
+    // residual evaluation (the first callback KINSol() makes).
+    std::string kinsol_message;
+    auto quiet_kinsol = [&kinsol_message](void* kinsol_memory) {
+      if (kinsol_memory) KINSetErrHandlerFn(kinsol_memory, keep_kinsol_message, &kinsol_message);
+    };
+#if DEAL_II_VERSION_GTE(9, 5, 0)
+    solver.custom_setup = quiet_kinsol;
+#endif
+#if !DEAL_II_VERSION_GTE(9, 5, 0)
+    bool kinsol_quiet = false;
+#endif
     // KINSOL's backtracking stops only when the step falls below
     // step_tolerance / |Newton step|: with the step tolerance above and an
     // infinite Newton step (singular tangent) that bound is 0 and the line
@@ -134,6 +178,10 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
     };
     solver.reinit_vector = [&](Vector& v) { v.reinit(owned, comm); };
     solver.residual = [&](const Vector& src, Vector& dst) -> int {
+#if !DEAL_II_VERSION_GTE(9, 5, 0)
+      if (!kinsol_quiet) quiet_kinsol(solver.*member(KinsolMemory{}));
+      kinsol_quiet = true;
+#endif
       if (++evaluations_since_solve > prm.max_line_search_steps + 1) {
         std::ostringstream os;
         os << "the line search did not reduce the residual in " << prm.max_line_search_steps
@@ -194,6 +242,9 @@ bool ShearLayer::Implementation::solve_step(const double top_displacement, unsig
       std::ostringstream os;
       os << "the residual did not reach the tolerance " << tol << " within " << prm.max_newton_iterations
          << " Newton iterations (parameter 'Nonlinear solver/Maximum iterations')";
+      // Here KINSOL itself gave up (a failure of ours above already says why,
+      // and KINSOL's message would only repeat that a callback failed).
+      if (!kinsol_message.empty()) os << " (KINSOL: " << kinsol_message << ")";
       failure_reason = os.str();
     }
     ok = failure_reason.empty();

@@ -9,6 +9,9 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace gouge::continuum;
 
@@ -22,11 +25,25 @@ ShearLayerParameters parse(const std::string& text) {
   return p;
 }
 
+// deal.II's message on one line (it wraps its text).
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool blank = c == ' ' || c == '\n' || c == '\t';
+    if (!(blank && (out.empty() || out.back() == ' '))) out += blank ? ' ' : c;
+  }
+  return out;
+}
+
+// The refusal of a parameter text: by an entry's pattern (deal.II's message) or
+// by validate(); empty when accepted.
 std::string validation_message(const std::string& text) {
   try {
     parse(text).validate();
   } catch (const gouge::io::InputError& e) {
     return e.what();
+  } catch (const dealii::ExceptionBase& e) {
+    return one_line(e.what());
   }
   return "";
 }
@@ -43,15 +60,16 @@ TEST(ShearLayerParameters, DefaultsMatchTheDemCell) {
 }
 
 TEST(ShearLayerParameters, BadMaterialIsRejectedWithNameValueAndRange) {
+  // Each entry's own range is its pattern: refused while the file is read.
   auto m = validation_message("subsection Material\n set Poisson ratio = 0.5\nend\n");
-  EXPECT_NE(m.find("'Material/Poisson ratio' = 0.5"), std::string::npos) << m;
-  EXPECT_NE(m.find("(-1, 0.4999]"), std::string::npos) << m;
+  EXPECT_NE(m.find("value 0.5 for the entry named Poisson ratio"), std::string::npos) << m;
+  EXPECT_NE(m.find("[Double -1...0.4999"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Poisson ratio = 0.7\nend\n");
   EXPECT_NE(m.find("Poisson ratio"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Shear modulus = 0\nend\n");
-  EXPECT_NE(m.find("'Material/Shear modulus' = 0"), std::string::npos) << m;
+  EXPECT_NE(m.find("value 0 for the entry named Shear modulus"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Internal length = -1\nend\n");
-  EXPECT_NE(m.find("'Material/Internal length' = -1"), std::string::npos) << m;
+  EXPECT_NE(m.find("value -1 for the entry named Internal length"), std::string::npos) << m;
   m = validation_message("subsection Material\n set Coupling modulus = -0.1\nend\n");
   EXPECT_NE(m.find("Coupling modulus"), std::string::npos) << m;
   m = validation_message(
@@ -168,6 +186,163 @@ TEST(ShearLayerParameters, MaterialIsPlasticOnlyWhenEnabled) {
   ASSERT_TRUE(p.material().is_plastic());
   EXPECT_EQ(p.material().plasticity()->friction_coefficient, p.plasticity.friction_coefficient);
   EXPECT_EQ(p.material().elasticity().shear_modulus, p.elasticity.shear_modulus);
+}
+
+// Issue 27: every entry's range is what the run can compute, and a refusal names
+// the entry whose value is at fault.
+TEST(ShearLayerParameters, OverflowingPressureIsRefusedNamingNormalPressure) {
+  // Before: accepted; an elastic layer then "completed" with zero normal stress
+  // and a friction of 1.7e16.
+  for (const bool plastic : {false, true}) {
+    ShearLayerParameters p;
+    p.plasticity_enabled = plastic;
+    p.normal_pressure = 1e308;
+    try {
+      p.validate();
+      FAIL() << "p0 = 1e308 accepted";
+    } catch (const gouge::io::InputError& e) {
+      EXPECT_EQ(e.name(), "Loading/Normal pressure") << e.what();
+      EXPECT_EQ(e.value(), "1e308") << e.what();
+      EXPECT_NE(e.allowed().find("[0, 1e50]"), std::string::npos) << e.what();
+    }
+  }
+  // In the file the pattern refuses it, with its range.
+  dealii::ParameterHandler prm;
+  ShearLayerParameters::declare(prm);
+  EXPECT_THROW(prm.parse_input_from_string("subsection Loading\n set Normal pressure = 1e308\nend\n"),
+               dealii::ExceptionBase);
+  // p0 within its own range but beyond 1e6 G: named, with the modulus it combines with.
+  ShearLayerParameters p;
+  p.normal_pressure = 1e10;  // G = 1
+  const std::string m = [&] {
+    try {
+      p.validate();
+    } catch (const gouge::io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_NE(m.find("'Loading/Normal pressure' = 1e10: outside the allowed range [0, 1e6] with "
+                   "'Material/Shear modulus' = 1"),
+            std::string::npos)
+      << m;
+}
+
+TEST(ShearLayerParameters, ZeroTopVelocityIsRefused) {
+  // Before: accepted, and fe.h5's load_steps/time was Inf (t = u_top / v0).
+  ShearLayerParameters p;
+  p.top_velocity = 0.0;
+  try {
+    p.validate();
+    FAIL() << "v0 = 0 accepted";
+  } catch (const gouge::io::InputError& e) {
+    EXPECT_EQ(e.name(), "Loading/Top velocity");
+    EXPECT_NE(e.allowed().find("[1e-50, 1e50]"), std::string::npos) << e.what();
+  }
+  dealii::ParameterHandler prm;
+  ShearLayerParameters::declare(prm);
+  EXPECT_THROW(prm.parse_input_from_string("subsection Loading\n set Top velocity = 0\nend\n"), dealii::ExceptionBase);
+}
+
+TEST(ShearLayerParameters, HugeShearModulusNamesShearModulus) {
+  // Before: "'Loading/Normal pressure' = 0.001: outside the allowed range [2e+300, inf)".
+  ShearLayerParameters p;
+  p.plasticity_enabled = true;
+  for (const double G : {1e308, 1e300, 1e20}) {
+    p.elasticity.shear_modulus = G;
+    try {
+      p.validate();
+      FAIL() << "G = " << G << " accepted";
+    } catch (const gouge::io::InputError& e) {
+      EXPECT_EQ(e.name(), "Material/Shear modulus") << e.what();
+      const std::string m = e.what();
+      EXPECT_EQ(m.find("nan"), std::string::npos) << m;
+      EXPECT_EQ(m.find("inf"), std::string::npos) << m;
+      // In its own range, it is refused for the strength it leaves the layer:
+      // the message says with which entry it combines.
+      if (G == 1e20) {
+        EXPECT_NE(m.find("with 'Loading/Normal pressure' = 0.001"), std::string::npos) << m;
+      }
+    }
+  }
+}
+
+TEST(ShearLayerParameters, SubnormalEntriesAreRefusedByName) {
+  // Every real entry at 1e-320 (a subnormal double): exit 2 naming it, by its
+  // pattern or by the conversion (before: Cohesion and the other entries whose
+  // range starts at 0 were silently read; angles said "stod").
+  const std::vector<std::pair<std::string, std::string>> entries = {{"Geometry", "Length"},
+                                                                    {"Geometry", "Height"},
+                                                                    {"Material", "Shear modulus"},
+                                                                    {"Material", "Poisson ratio"},
+                                                                    {"Material", "Coupling modulus"},
+                                                                    {"Material", "Internal length"},
+                                                                    {"Plasticity", "Friction angle"},
+                                                                    {"Plasticity", "Residual friction angle"},
+                                                                    {"Plasticity", "Dilatancy angle"},
+                                                                    {"Plasticity", "Friction hardening modulus"},
+                                                                    {"Plasticity", "Cohesion"},
+                                                                    {"Plasticity", "Residual cohesion"},
+                                                                    {"Plasticity", "Cohesion hardening modulus"},
+                                                                    {"Plasticity", "Invariant weight a1"},
+                                                                    {"Plasticity", "Invariant weight a2"},
+                                                                    {"Plasticity", "Invariant weight a3"},
+                                                                    {"Imperfection", "Amplitude"},
+                                                                    {"Imperfection", "Position"},
+                                                                    {"Imperfection", "Width"},
+                                                                    {"Loading", "Normal pressure"},
+                                                                    {"Loading", "Final top displacement"},
+                                                                    {"Loading", "Top velocity"},
+                                                                    {"Nonlinear solver", "Relative tolerance"},
+                                                                    {"Nonlinear solver", "Absolute tolerance"},
+                                                                    {"Linear solver", "Tolerance"}};
+  for (const auto& [section, entry] : entries) {
+    dealii::ParameterHandler prm;
+    ShearLayerParameters::declare(prm);
+    std::string message;
+    try {
+      prm.parse_input_from_string("subsection " + section + "\n set " + entry + " = 1e-320\nend\n");
+    } catch (const gouge::io::InputError& e) {
+      message = e.what();
+      EXPECT_EQ(e.name(), section + "/" + entry) << message;
+      EXPECT_NE(e.allowed().find("allowed range "), std::string::npos) << message;
+    } catch (const dealii::ExceptionBase& e) {
+      message = one_line(e.what());  // the pattern: "The entry value 1e-320 for the entry named <entry> ... [Double"
+      EXPECT_NE(message.find("named " + entry + " does not match the given pattern: [Double"), std::string::npos)
+          << message;
+    }
+    EXPECT_NE(message.find("1e-320"), std::string::npos) << section << "/" << entry << " = 1e-320 accepted";
+  }
+}
+
+TEST(ShearLayerParameters, PrintedFileShowsEveryEntrysRange) {
+  // `gouge fe --print-parameters` promises defaults, ranges and documentation
+  // (before: no range at all).
+  dealii::ParameterHandler prm;
+  ShearLayerParameters::declare(prm);
+  std::ostringstream printed;
+  prm.print_parameters(printed, dealii::ParameterHandler::PRM);
+  std::istringstream lines(printed.str());
+  std::string line, comment, comments;  // comments: every entry's, joined
+  unsigned int entries = 0;
+  while (std::getline(lines, line)) {
+    const auto first = line.find_first_not_of(' ');
+    if (first == std::string::npos) {
+      comment.clear();
+      continue;
+    }
+    if (line[first] == '#') {
+      comment += line.substr(first + 1);
+    } else if (line.compare(first, 4, "set ") == 0) {
+      ++entries;
+      EXPECT_NE(comment.find("Allowed: "), std::string::npos) << line;
+      comments += comment + "\n";
+      comment.clear();
+    }
+  }
+  EXPECT_GE(entries, 40u);
+  EXPECT_NE(comments.find("Allowed: [0, 1e50] (and p0 / G <= 1e6;"), std::string::npos) << comments;
+  EXPECT_NE(comments.find("Allowed: [1e-50, 1e50]"), std::string::npos) << comments;
 }
 
 TEST(Docs, FeParameterReferenceIsCurrent) {

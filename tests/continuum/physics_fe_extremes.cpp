@@ -5,6 +5,7 @@
 // the cut level and the residual. Never a hang, never NaN in fe.h5.
 #include "continuum/fe_hdf5.hpp"
 #include "continuum/shear_layer.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 #include "plastic_layer.hpp"
 
@@ -14,6 +15,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 using namespace gouge::continuum;
@@ -160,7 +162,7 @@ TEST(FeExtremes, VanishingPressureIsValidElasticAndRefusedPlastic) {
     p.plasticity_enabled = true;
     const std::string m = refusal(p);
     EXPECT_NE(m.find("'Loading/Normal pressure'"), std::string::npos) << m;
-    EXPECT_NE(m.find("[2e-06, inf) for a plastic layer"), std::string::npos) << m;
+    EXPECT_NE(m.find("[2e-6, 1e8] with 'Material/Shear modulus' = 100: for a plastic layer"), std::string::npos) << m;
     // Elastic: valid, and the shear force does not depend on p0 (linear
     // superposition). The tolerance is scaled by the step's load, so the
     // exact linear predictor does not force cuts (it did at p0 = 0).
@@ -184,4 +186,48 @@ TEST(FeExtremes, VanishingPressureIsValidElasticAndRefusedPlastic) {
   EXPECT_NE(refusal(p), "");
   p.normal_pressure = 1e-5;
   EXPECT_EQ(refusal(p), "");
+}
+
+TEST(FeExtremes, NonFiniteRecordIsNeverWrittenAndTheLastGoodFileIsKept) {
+  // Issue 27: fe.h5 never holds NaN or Inf (no NaN marks anything in it,
+  // docs/data-format-fe.md). write_fe_file refuses such a file with
+  // io::NonFiniteOutputError before it reaches the disk; gouge fe then stops
+  // with exit 3. Before: the NaN was written over the last good file.
+  if (!root()) return;
+  const std::string dir = "fe_extremes_non_finite_out", path = dir + "/fe.h5";
+  std::filesystem::create_directories(dir);
+  FeFileContent good;
+  good.status = "running";
+  good.length = 1.0;
+  good.height = 2.0;
+  good.normal_pressure = 0.5;
+  LoadStepRecord r;
+  r.force_x = 0.25;
+  r.force_y = -0.5;
+  good.steps = {r};
+  Profiles prof;
+  prof.y = {0.5, 1.5};
+  for (const auto& info : profile_table) prof[info.id] = {1.0, 2.0};
+  good.profiles = {prof};
+  write_fe_file(path, good);
+
+  for (const int where : {0, 1, 2}) {
+    FeFileContent bad = good;
+    bad.status = "completed";
+    bad.steps.push_back(r);
+    bad.profiles.push_back(prof);
+    if (where == 0) bad.steps.back().time = std::numeric_limits<double>::infinity();  // v0 = 0 before
+    if (where == 1) bad.profiles.back()[Profile::stress_yy][1] = std::nan("");
+    if (where == 2) bad.normal_pressure = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(write_fe_file(path, bad), gouge::io::NonFiniteOutputError) << where;
+    const FeFileContent kept = read_fe_file(path);
+    EXPECT_EQ(kept.status, "running");
+    EXPECT_EQ(kept.steps.size(), 1u);
+  }
+  // A friction whose quotient overflows (force_y subnormal) is 0, not Inf.
+  FeFileContent tiny = good;
+  tiny.steps[0].force_y = -1e-310;
+  tiny.steps[0].force_x = 1.0;
+  EXPECT_NO_THROW(write_fe_file(path, tiny));
+  EXPECT_EQ(read_fe_load_steps(path, "friction")[0], 0.0);
 }
