@@ -49,15 +49,21 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# deal.II's headers and optimised library, without the flags deal_ii_setup_target
+# deal.II's headers and library, without the flags deal_ii_setup_target
 # would force on every dependent target (it adds -std=c++17).
 if(GOUGE_WITH_DEALII)
   include(${DEAL_II_TARGET_CONFIG})       # deal.ii / deal.ii.g, visible to every folder
   set(DEAL_II_TARGET_CONFIG_INCLUDED TRUE)  # so deal_ii_setup_target does not include it again
   add_library(gouge_dealii INTERFACE)
   target_include_directories(gouge_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
-  target_link_libraries(gouge_dealii INTERFACE ${DEAL_II_TARGET_RELEASE})
-  target_compile_definitions(gouge_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS})
+  # The flavour deal_ii_setup_target picks for the FE targets, so that a process loads
+  # one deal.II: the checked libdeal.ii.g in a Debug build, the optimised one otherwise
+  # (a Debug build linking the optimised one here loaded both: found by LeakSanitizer
+  # in the fuzz tier).
+  target_link_libraries(gouge_dealii INTERFACE
+    $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>)
+  target_compile_definitions(gouge_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS}
+    $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)
 endif()
 
 if(GOUGE_WITH_VTK)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite; then builds the
 # unit tests with AddressSanitizer + UBSan (build-asan/) and runs the fast and the
-# threads tests there.
+# threads tests there; then builds gouge itself, the FE model included, with the
+# sanitizers (build-fuzz/) and runs the fuzz tier on it (tests/fuzz/fuzz.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -18,3 +19,13 @@ cmake --build build-asan -j"$(nproc)"
 (cd build-asan && export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 &&
   ctest --output-on-failure -j2 -L fast --timeout 900 &&
   ctest --output-on-failure -j2 -R '^Threads[.]' --timeout 900)
+
+# The fuzz tier (docs/testing.md, "Fuzz tier"): the whole gouge command with the
+# sanitizers and the FE model (the unit-test tree above is built without it), on the
+# fixed corpus and 150 generated hostile inputs, the same every run.
+if [ ! -f build-fuzz/CMakeCache.txt ]; then
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DGOUGE_SANITIZE=ON \
+    -DGOUGE_WITH_TESTS=OFF -DGOUGE_WITH_BENCHMARKS=OFF
+fi
+cmake --build build-fuzz -j"$(nproc)" --target gouge
+/usr/bin/python3 tests/fuzz/fuzz.py --gouge build-fuzz/apps/gouge --seed 1 --cases 150 --jobs "$(nproc)"

@@ -38,3 +38,8 @@ set_tests_properties(paper_figures_scripts PROPERTIES LABELS fast)
 add_test(NAME transfer_table_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_transfer_table.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(transfer_table_script PROPERTIES LABELS fast)
+# The fuzz tier's verdicts on a fake gouge that misbehaves in each way it must catch
+# (tests/fuzz/fuzz.py; the tier itself runs in scripts/test_all.sh on the sanitizer build).
+add_test(NAME fuzz_judge_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz_judge.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz_judge_script PROPERTIES LABELS fast)
