@@ -562,9 +562,10 @@ def main():
              len(failed),
              ", ".join("%s: %d" % (k, v) for k, v in sorted(exits.items(), key=lambda kv: str(kv[0]))),
              seconds, time.time() - t0))
-    print("results: %s" % os.path.join(f.work, "results.json"))
     if not failed and not args.keep and args.work is None:
         shutil.rmtree(f.work, ignore_errors=True)
+    else:
+        print("results: %s" % os.path.join(f.work, "results.json"))
     sys.exit(1 if failed else 0)
 
 
