@@ -373,7 +373,10 @@ class Fuzzer:
             before = h5_states(case.out)
             mpi = case.argv[0] in ("fe", "compare")
             env = quick_env if mpi and not case.name.startswith("corpus") else self.env
-            rc, out, err, seconds, timed_out = run(self.gouge, case.argv, self.args.timeout, env)
+            # In the case's own folder: a relative output folder drawn as a flag value
+            # ("--output 1x1") lands there, not in the caller's.
+            os.makedirs(case.out, exist_ok=True)
+            rc, out, err, seconds, timed_out = run(self.gouge, case.argv, self.args.timeout, env, cwd=case.out)
             return case, rc, err, seconds, judge(case, rc, err, timed_out, before)
 
         with concurrent.futures.ThreadPoolExecutor(self.args.jobs) as pool:
