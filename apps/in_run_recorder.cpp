@@ -36,7 +36,7 @@ std::unique_ptr<InRunRecorder> InRunRecorder::attach(dem::Protocol& run, const f
       }
       r.reset(new InRunRecorder(InRunFields(options, length, density, std::move(state))));
     } else if (run.stage() == dem::Stage::finished ||
-             (run.stage() == dem::Stage::shear && run.cell().state().totals.shear_strain > options.strain_from))
+               (run.stage() == dem::Stage::shear && run.cell().state().totals.shear_strain > options.strain_from))
       std::printf(
           "gouge dem: warning: %s holds no in-run field state (written without 'In-run fields'); the in-run fields "
           "start now, inside their window\n",
@@ -44,7 +44,9 @@ std::unique_ptr<InRunRecorder> InRunRecorder::attach(dem::Protocol& run, const f
   }
   if (!r) r.reset(new InRunRecorder(InRunFields(options, length, density)));
   InRunFields* fields = &r->fields_;
-  run.set_shear_observer(scene.output.in_run.interval, [fields](const dem::Snapshot& s) { fields->add(s); });
+  run.set_shear_observer(
+      scene.output.in_run.interval, [fields](const dem::Snapshot& s) { fields->add(s); }, options.strain_from,
+      options.strain_to);
   return r;
 }
 
@@ -54,8 +56,8 @@ void InRunRecorder::write_state(const io::Hdf5Object& checkpoint_file) const {
 
 bool InRunRecorder::write_fields(const fs::path& dir, const fs::path& run_file, const std::string& run_id) const {
   if (fields_.samples() == 0) return false;
-  write_in_run_fields(dir / "fields.h5", fields_, fs::absolute(run_file).string(), run_id);
-  const CoarseGrainResult r = fields_.result();
+  const CoarseGrainResult r = fields_.result();  // once: fields.h5, profiles.csv and the VTK files
+  write_in_run_fields(dir / "fields.h5", fields_, r, fs::absolute(run_file).string(), run_id);
   write_profile_csv(dir / "profiles.csv", r.profile, r.profile_mean, r.fields);
 #ifdef GOUGE_WITH_VTK
   write_vtk_series(dir, r);  // the time average only: the batches have no 2D fields

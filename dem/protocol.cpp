@@ -292,10 +292,16 @@ std::int64_t Protocol::advance_steps(std::int64_t max_steps) {
       continue;
     }
     const bool sample = steps + 1 == state_.next_sample_step;
-    const bool observe = observe_stage && (steps + 1) % observer_interval_ == 0;
+    // Outside the window by more than two steps' strain (2 v0 dt / gap each) the step
+    // cannot be one the observer keeps: no snapshot, no contact list.
+    const double strain = cell_.state().totals.shear_strain;
+    const double step_strain =
+        2 * scene_.loading.shear_velocity * scene_.integration.time_step / cell_.state().walls.gap();
+    const bool observe = observe_stage && (steps + 1) % observer_interval_ == 0 &&
+                         strain + 2 * step_strain >= observer_from_ && strain <= observer_to_;
     const Recording rec = observe || (sample && state_.record_contacts_next) ? Recording::contacts
-                          : sample                                          ? Recording::statistics
-                                                                            : Recording::none;
+                          : sample                                           ? Recording::statistics
+                                                                             : Recording::none;
     cell_.step(rec);
     ++done;
     if (observe)

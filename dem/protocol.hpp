@@ -111,11 +111,17 @@ class Protocol {
   // the snapshot of that step (contacts and kinematics as a regular snapshot's). The
   // steps are a function of the step count alone, so a resumed run calls it at the same
   // steps; the observation changes no trajectory. Not part of the checkpoint: the
-  // observer keeps its own state. interval < 1 or an empty function: none.
+  // observer keeps its own state. interval < 1 or an empty function: none. With a
+  // window [strain_from, strain_to] of shear strain, the steps whose strain cannot fall
+  // in it are not observed (no snapshot is taken, no contact list kept): the observer
+  // sees every step in the window and a few just outside, which it filters itself.
   using ShearObserver = std::function<void(const Snapshot&)>;
-  void set_shear_observer(std::int64_t interval, ShearObserver observer) {
+  void set_shear_observer(std::int64_t interval, ShearObserver observer, double strain_from = -1e300,
+                          double strain_to = 1e300) {
     observer_interval_ = interval;
     observer_ = std::move(observer);
+    observer_from_ = strain_from;
+    observer_to_ = strain_to;
   }
 
   std::vector<Snapshot> pending_snapshots;  // taken, not yet written
@@ -146,6 +152,7 @@ class Protocol {
   ShearCell cell_;
   std::int64_t observer_interval_ = 0;
   ShearObserver observer_;
+  double observer_from_ = -1e300, observer_to_ = 1e300;
   ProtocolState state_;
   TimeSeries series_;
   double solid_area_ = 0;

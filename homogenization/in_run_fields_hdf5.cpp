@@ -1,11 +1,14 @@
 #include "in_run_fields_hdf5.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
 #include <vector>
 
 #include "fields_hdf5.hpp"
+#include "dem/protocol.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 
 namespace gouge::homogenization {
@@ -89,20 +92,34 @@ InRunFieldState read_in_run_state(const io::Hdf5Object& g) {
   InRunFieldState st;
   st.started = g.attribute_int("started") != 0;
   if (!st.started) return st;
-  st.width = g.attribute_double("width");
-  st.mean_radius = g.attribute_double("mean_radius");
-  st.y_lo = g.attribute_double("y_lo");
-  st.y_hi = g.attribute_double("y_hi");
-  st.nx = static_cast<int>(g.attribute_int("nx"));
-  st.ny = static_cast<int>(g.attribute_int("ny"));
-  st.profile_bins = static_cast<int>(g.attribute_int("profile_bins"));
-  if (st.nx < 1 || st.nx > 4096 || st.ny < 1 || st.ny > 4096 || st.profile_bins < 1 || st.profile_bins > 100000 ||
-      !(st.y_hi > st.y_lo) || !(st.width > 0))
-    throw io::InputError(g.where() + ": the grid attributes (nx, ny, profile_bins, y_lo, y_hi, width) are out of range");
+  // Counts range-checked before they are cast, lengths finite and ordered: a corrupt
+  // checkpoint is bad input (exit 2), never a wrapped int or a Kernel that throws.
+  const auto finite = [&](const char* name, bool positive) {
+    const double v = g.attribute_double(name);
+    if (!std::isfinite(v) || (positive && !(v > 0)))
+      throw io::InputError(g.where() + "@" + name + " = " + io::message_number(v) + ": expected a finite number" +
+                           (positive ? " > 0" : ""));
+    return v;
+  };
+  st.width = finite("width", true);
+  st.mean_radius = finite("mean_radius", true);
+  st.y_lo = finite("y_lo", false);
+  st.y_hi = finite("y_hi", false);
+  if (!(st.y_hi > st.y_lo))
+    throw io::InputError(g.where() + "@y_hi = " + io::message_number(st.y_hi) +
+                         ": expected above @y_lo = " + io::message_number(st.y_lo));
+  st.nx = static_cast<int>(count(g, "nx", 1, 4096));
+  st.ny = static_cast<int>(count(g, "ny", 1, 4096));
+  st.profile_bins = static_cast<int>(count(g, "profile_bins", 1, 100000));
   st.samples = count(g, "samples", 0, std::numeric_limits<std::int64_t>::max());
   st.grid_samples = count(g, "grid_samples", 0, st.samples);
   st.batch = count(g, "batch", -1, std::numeric_limits<std::int64_t>::max());
   st.batch_samples = count(g, "batch_samples", 0, st.samples);
+  // result() divides the grid's sums by grid_samples: one sample of the grid every
+  // grid_every, from the first, so it is 0 only with no sample at all.
+  if ((st.samples > 0) != (st.grid_samples > 0))
+    bad(g.where() + "/grid_samples", st.grid_samples, "> 0 when samples > 0, 0 otherwise");
+  if (st.batch_samples > 0 && st.batch < 0) bad(g.where() + "/batch", st.batch, ">= 0 with batch_samples > 0");
   st.batch_step = g.attribute_double("batch_step");
   st.batch_time = g.attribute_double("batch_time");
   st.batch_strain = g.attribute_double("batch_strain");
@@ -120,9 +137,8 @@ InRunFieldState read_in_run_state(const io::Hdf5Object& g) {
   const std::size_t n = st.batch_counts.size();
   if (closed.size() != n * bins * sum_count || index.size() != n || step.size() != n || time.size() != n ||
       strain.size() != n || known.size() != n)
-    throw io::InputError(b.where() + ": the batches' datasets disagree in length (" + std::to_string(n) +
-                         " counts, " + std::to_string(closed.size()) + " profile sums for " + std::to_string(bins) +
-                         " bins)");
+    throw io::InputError(b.where() + ": the batches' datasets disagree in length (" + std::to_string(n) + " counts, " +
+                         std::to_string(closed.size()) + " profile sums for " + std::to_string(bins) + " bins)");
   // Every sample is in one batch: the closed ones' counts and the open one's add up.
   std::int64_t in_batches = st.batch_samples;
   for (std::size_t k = 0; k < n; ++k) {
@@ -142,20 +158,19 @@ InRunFieldState read_in_run_state(const io::Hdf5Object& g) {
     s.sliding_velocity_known = known[k] != 0;
     st.batch_profiles.push_back(std::move(s));
     st.batch_info.push_back(SnapshotInfo{static_cast<std::size_t>(index[k]), static_cast<long long>(step[k]), time[k],
-                                         strain[k], 2});
+                                         strain[k], static_cast<int>(dem::Stage::shear)});
   }
   return st;
 }
 
-void write_in_run_fields(const std::filesystem::path& path, const InRunFields& fields, const std::string& source,
-                         const std::string& run_id) {
+void write_in_run_fields(const std::filesystem::path& path, const InRunFields& fields, const CoarseGrainResult& result,
+                         const std::string& source, const std::string& run_id) {
   const InRunFieldOptions& o = fields.options();
   std::ostringstream text;
   text << "gouge dem in-run fields: every " << o.interval << " steps of the shear stage, strain " << o.strain_from
-       << " to "
-       << o.strain_to << ", " << o.batches << " batches, " << fields.samples() << " samples (the 2D grid every " << o.grid_every
-       << "th: " << fields.state().grid_samples << ")";
-  write_fields_file(path, fields.result(), source, run_id, text.str());
+       << " to " << o.strain_to << ", " << o.batches << " batches, " << fields.samples()
+       << " samples (the 2D grid every " << o.grid_every << "th: " << fields.state().grid_samples << ")";
+  write_fields_file(path, result, source, run_id, text.str());
 }
 
 }  // namespace gouge::homogenization

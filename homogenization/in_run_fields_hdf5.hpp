@@ -19,9 +19,9 @@ void write_in_run_state(const io::Hdf5Object& group, const InRunFieldState& stat
 // do not match each other.
 InRunFieldState read_in_run_state(const io::Hdf5Object& group);
 
-// fields.h5 of the samples so far (InRunFields::result), with `source` (run.h5), the
+// fields.h5 of the samples so far (`result`, InRunFields::result of `fields`), with `source` (run.h5), the
 // run's id and a description of the settings as the root attributes of gouge cg's files.
-void write_in_run_fields(const std::filesystem::path& path, const InRunFields& fields, const std::string& source,
-                         const std::string& run_id);
+void write_in_run_fields(const std::filesystem::path& path, const InRunFields& fields, const CoarseGrainResult& result,
+                         const std::string& source, const std::string& run_id);
 
 }  // namespace gouge::homogenization
