@@ -337,6 +337,10 @@ TEST(CorruptInRunFieldState, CountsAndLengthsThrowInputErrorNamingThem) {
       {"index[0] = -1", [&](auto& f) { edit<std::int64_t>(f, g + "/batches", "index", [](auto& v) { v[0] = -1; }); }},
       {"batches", [&](auto& f) { edit<std::int64_t>(f, g + "/batches", "step", [](auto& v) { v.push_back(1); }); }},
       {"samples", [&](auto& f) { set_int(f, g, "samples", 3); }},  // fewer than the batches hold
+      // Cast to int before its check, 2^32 + 5 read as 5.
+      {"nx = 4294967301", [&](auto& f) { set_int(f, g, "nx", 4294967301LL); }},
+      {"grid_samples = 0", [&](auto& f) { set_int(f, g, "grid_samples", 0); }},  // result() divides by it
+      {"width = inf", [&](auto& f) { set_double(f, g, "width", std::numeric_limits<double>::infinity()); }},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
