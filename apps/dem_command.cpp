@@ -13,6 +13,7 @@
 
 #include "command_line.hpp"
 #include "dem/io/run_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/output_lock.hpp"
 #include "error_model.hpp"
 #include "in_run_recorder.hpp"
@@ -133,12 +134,7 @@ class DemRun {
       protocol = std::make_unique<dem::Protocol>(parsed_.scene);
       run_id_ = io::new_run_id();
     }
-    io::write_atomically(options_.output / "used_parameters.prm", [&](const fs::path& tmp) {
-      std::ofstream used(tmp);
-      used << parsed_.used_text;
-      used.close();  // a failed flush shows here, not in the destructor
-      if (!used) throw std::runtime_error("cannot write " + tmp.string());
-    });
+    io::write_text_atomically(options_.output / "used_parameters.prm", parsed_.used_text);
     dem::Protocol& run = *protocol;
     run.set_threads(options_.threads);
     in_run_ = InRunRecorder::attach(run, options_.resume ? &checkpoint : nullptr);

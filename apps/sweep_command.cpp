@@ -256,11 +256,7 @@ void write_summary(const fs::path& out, const Sweep& sweep, const std::vector<Ru
     columns["steps"].push_back(steps);
     csv << "," << steps << "\n";
   }
-  io::write_atomically(out / "summary.csv", [&](const fs::path& tmp) {
-    std::ofstream f(tmp);
-    f << csv.str();
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  });
+  io::write_text_atomically(out / "summary.csv", csv.str());
   io::write_hdf5_atomically(out / "summary.h5", "gouge-sweep-summary 1", [&](const io::Hdf5Object& file) {
     const auto table = file.create_group("table");
     for (const auto& [name, column] : columns) table.write(name, column);

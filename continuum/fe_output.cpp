@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "io/hdf5_file.hpp"
+
 namespace gouge::continuum {
 using namespace dealii;
 
@@ -150,7 +152,7 @@ void ShearLayer::Implementation::write_vtu(const unsigned int step, const double
     pvd_entries.emplace_back(time, record);
     std::ostringstream text;
     DataOutBase::write_pvd_record(text, pvd_entries);
-    std::ofstream(prm.output_directory + "/solution.pvd") << note_reduced_mesh(text.str(), prm);
+    io::write_text_atomically(prm.output_directory + "/solution.pvd", note_reduced_mesh(text.str(), prm));
   }
 }
 }  // namespace gouge::continuum

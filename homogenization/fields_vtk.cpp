@@ -7,8 +7,11 @@
 #include <vtkXMLImageDataWriter.h>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "io/hdf5_file.hpp"
 
 namespace gouge::homogenization {
 
@@ -52,7 +55,7 @@ void write_vtk_series(const std::filesystem::path& dir, const CoarseGrainResult&
   write_vti(dir / "fields_mean.vti", r.grid, r.grid_mean, r.fields);
   if (r.grid_snapshots.empty()) return;
   std::filesystem::create_directories(dir / "vtk");
-  std::ofstream pvd(dir / "fields.pvd");
+  std::ostringstream pvd;
   pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
   for (std::size_t k = 0; k < r.grid_snapshots.size(); ++k) {
     char name[48];
@@ -64,7 +67,7 @@ void write_vtk_series(const std::filesystem::path& dir, const CoarseGrainResult&
     pvd << line;
   }
   pvd << "  </Collection>\n</VTKFile>\n";
-  if (!pvd) throw std::runtime_error("cannot write " + (dir / "fields.pvd").string());
+  io::write_text_atomically(dir / "fields.pvd", pvd.str());
 }
 
 }  // namespace gouge::homogenization

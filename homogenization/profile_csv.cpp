@@ -2,15 +2,16 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <stdexcept>
+#include <sstream>
+#include <string>
+
+#include "io/hdf5_file.hpp"
 
 namespace gouge::homogenization {
 
 void write_profile_csv(const std::filesystem::path& path, const Profile& profile, const Fields& fields,
                        const FieldSet& selected) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  std::ostringstream out;
   out << "y";
   for (std::size_t f = 0; f < field_count; ++f)
     if (selected[f]) out << "," << field_table[f].name;
@@ -31,7 +32,7 @@ void write_profile_csv(const std::filesystem::path& path, const Profile& profile
     }
     out << "\n";
   }
-  if (!out) throw std::runtime_error("error while writing " + path.string());
+  io::write_text_atomically(path, out.str());
 }
 
 }  // namespace gouge::homogenization
