@@ -1025,6 +1025,8 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
   // parameter, from a fit and its layout (again when a held value is moved below).
   const auto adopt = [&](const Fit& best, const Layout& layout) {
     result.free = layout.free;
+    result.singular_values.clear();  // a second adoption replaces the first's
+    result.weakest_direction.clear();
     result.converged = best.converged;
     result.message = best.message;
     result.chi2 = best.chi2;
@@ -1055,7 +1057,8 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
         result.singular_values.push_back(svd.singularValues()(k));
       const Eigen::Index last = svd.matrixV().cols() - 1;
-      for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k) result.weakest_direction.push_back(svd.matrixV()(k, last));
+      for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k)
+        result.weakest_direction.push_back(svd.matrixV()(k, last));
     }
     for (const ParameterInfo& i : parameter_table) {
       ParameterResult& r = result.parameters[index(i.id)];
@@ -1151,7 +1154,8 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
           value_of(base, p) = values[k];
           const Layout l = layout_of(base, h);
           tasks.push_back(std::async(std::launch::async, [&, l, k] {
-            chi2[k] = fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
+            chi2[k] =
+                fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
           }));
           if (tasks.size() == cores || k + 1 == values.size()) {
             for (auto& task : tasks) task.get();
@@ -1192,9 +1196,8 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
           const double a = r.profile_chi2[k], b = r.profile_chi2[k + 1];
           const bool crossing = std::isfinite(a) && std::isfinite(b) && ((a <= level) != (b <= level));
           if (crossing && std::max(a, b) - floor > 10 * level_above_floor)
-            between.push_back(p == Parameter::internal_length
-                                  ? std::sqrt(r.profile_values[k] * r.profile_values[k + 1])
-                                  : 0.5 * (r.profile_values[k] + r.profile_values[k + 1]));
+            between.push_back(p == Parameter::internal_length ? std::sqrt(r.profile_values[k] * r.profile_values[k + 1])
+                                                              : 0.5 * (r.profile_values[k] + r.profile_values[k + 1]));
         }
         if (between.empty()) break;
         const std::vector<double> chi2 = refits(between);
@@ -1240,19 +1243,25 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
         layout = layout_of(moved, held);
         best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
         adopt(best, layout);
-        // The profiles already computed stay what they were (each point minimises over the others).
+        // The profiles already computed, and the verdicts drawn from them, stay what they
+        // were (each point minimises over the others): adopt() reset both.
         for (std::size_t i = 0; i < parameter_count; ++i) {
+          if (profiled[i].profile_values.empty()) continue;
           ParameterResult& now = result.parameters[i];
-          if (profiled[i].profile_values.empty() && i != index(p)) continue;
-          now.profile_values = profiled[i].profile_values;
-          now.profile_chi2 = profiled[i].profile_chi2;
           now.profile_lower = profiled[i].profile_lower;
           now.profile_upper = profiled[i].profile_upper;
+          if (i == index(p)) continue;  // its note now says where it was moved
+          now.identified = profiled[i].identified;
+          now.note = profiled[i].note;
         }
-        if (!shape.contains(value_of(result.material, p)))
-          result.failures.push_back(std::string(info(p).name) + " is held at " +
-                                    number(value_of(result.material, p)) + ", outside its own profile interval [" +
-                                    number(shape.lower) + ", " + number(shape.upper) + "]");
+        // The refit at the profile's minimum is that profile point again, found from another
+        // start: where it lands above the interval's level, the profile does not hold (a
+        // second branch of the model), and the calibration is a failed fit, not a result.
+        if (!(result.chi2 <= shape.minimum_chi2 + level_above_floor))
+          result.failures.push_back(std::string(info(p).name) + " held at its profile's minimum " +
+                                    number(shape.minimum_at) + " refits to χ² " + number(result.chi2) +
+                                    ", above that profile point's " + number(shape.minimum_chi2) + " + " +
+                                    number(level_above_floor) + ": its profile interval does not hold");
       }
     }
   }
