@@ -131,11 +131,14 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   EXPECT_EQ(profile_chi2.size(), profile_values.size());
   // The plates' rotation condition the data chose: the one with the lower χ² from the
   // same start, written into the scene.
-  const double chi2_fixed = f.attribute_double("chi2_rotation_fixed"), chi2_free = f.attribute_double("chi2_rotation_free");
+  const double chi2_fixed = f.attribute_double("chi2_rotation_fixed"),
+               chi2_free = f.attribute_double("chi2_rotation_free");
   ASSERT_TRUE(std::isfinite(chi2_fixed) && std::isfinite(chi2_free));
   const std::string rotation = f.attribute_string("plate_rotation");
   EXPECT_EQ(rotation, chi2_fixed <= chi2_free ? "fixed" : "free");
-  // The calibrated scene was run through the window before it was handed over.
+  // The calibrated scene passed the scene check before it was handed over: here only its
+  // column check (the scene's load path through the column at the scene's resolution), not
+  // `gouge fe` — calibrate_main runs in-process and set_fe_executable is never called.
   EXPECT_EQ(f.open_group("scene_check").attribute_int("passed"), 1);
   EXPECT_TRUE(std::is_sorted(profile_values.begin(), profile_values.end()));
   // calibrated.prm names the cell and the calibrated angle.
@@ -175,8 +178,10 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   refused({run_file.string(), "--hold", "friction_angle=95"}, "friction_angle", "held_outside");
   refused({run_file.string(), "--hold", "angle=30"}, "a parameter name", "unknown_name");
   // Values outside a parameter's physical range, named with the flag, the value and the range.
-  refused({run_file.string(), "--bounds", "friction_angle=-90:1000"}, "--bounds friction_angle -90:1000: outside "
-          "the physical range (0, 90)", "bounds_unphysical");
+  refused({run_file.string(), "--bounds", "friction_angle=-90:1000"},
+          "--bounds friction_angle -90:1000: outside "
+          "the physical range (0, 90)",
+          "bounds_unphysical");
   refused({run_file.string(), "--bounds", "poisson_ratio=0.1:0.6"}, "[0, 0.5)", "poisson_unphysical");
   refused({run_file.string(), "--bounds", "internal_length=0:2"}, "internal_length", "length_unphysical");
   refused({run_file.string(), "--hold", "friction_hardening=2"}, "(-inf, 0]", "hardening_unphysical");

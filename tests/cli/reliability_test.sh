@@ -45,9 +45,11 @@ sed 's/set Shear strain = 0.05/set Shear strain = 50/' "$dir/tiny.prm" > "$dir/l
 good_run() {  # OUT
   if [ ! -f "$dir/good/checkpoint.h5" ]; then
     "$gouge" dem "$dir/tiny.prm" --output "$dir/good" --stop-after-steps 200 > /dev/null || fail "the first run failed"
-    cp "$dir/good/run.h5" "$dir/run.h5.good" && cp "$dir/good/checkpoint.h5" "$dir/checkpoint.h5.good"
+    cp "$dir/good/run.h5" "$dir/run.h5.good" && cp "$dir/good/checkpoint.h5" "$dir/checkpoint.h5.good" ||
+      fail "cannot keep the first run's files aside"
   fi
-  mkdir -p "$1" && cp "$dir/good/run.h5" "$dir/good/checkpoint.h5" "$dir/good/used_parameters.prm" "$1/"
+  mkdir -p "$1" && cp "$dir/good/run.h5" "$dir/good/checkpoint.h5" "$dir/good/used_parameters.prm" "$1/" ||
+    fail "cannot copy the first run's files to $1"
 }
 files_intact() {  # OUT WHAT
   cmp -s "$1/run.h5" "$dir/run.h5.good" || fail "$2: run.h5 changed"
@@ -105,7 +107,8 @@ disk-full)
   good_run "$out"
   # Fill the disk to 20 KiB: used_parameters.prm (13 KiB) fits, run.h5 (30 KiB) not.
   rm -f "$mnt/filler" && free_kib=$(df -k --output=avail "$mnt" | tail -1)
-  dd if=/dev/zero of="$mnt/filler" bs=1k count=$((free_kib - 20)) 2> /dev/null
+  dd if=/dev/zero of="$mnt/filler" bs=1k count=$((free_kib - 20)) 2> /dev/null ||
+    fail "disk full: cannot fill $mnt to 20 KiB free ($free_kib KiB free)"
   rc=0
   "$gouge" dem "$dir/tiny.prm" --output "$out" --resume --stop-after-steps 100 > "$dir/out" 2> "$dir/err" || rc=$?
   [ "$rc" = 1 ] || fail "disk full: exit $rc, not 1: $(cat "$dir/err")"
@@ -125,10 +128,16 @@ processes)
     done
     fail "no pid in $1"
   }
+  # wait_for_pid runs in $(...): its fail ends only that subshell, so each use is
+  # followed by `|| { echo "$var"; exit 1; }` (the FAIL line it printed) and this check.
+  numeric_pid() {  # PID WHAT
+    case $1 in ''|*[!0-9]*) fail "no $2 pid: $1" ;; esac
+  }
   # Two gouge dem into one folder: the second exits 2 naming the first, fresh or --resume.
   "$gouge" dem "$dir/long.prm" --output "$dir/one" > /dev/null 2>&1 &
   first=$!
-  holder=$(wait_for_pid "$dir/one/gouge.lock")
+  holder=$(wait_for_pid "$dir/one/gouge.lock") || { echo "$holder"; exit 1; }
+  numeric_pid "$holder" "holder"
   [ "$holder" = "$first" ] || fail "the lock file names $holder, not $first"
   for extra in "" "--resume"; do
     rc=0
@@ -152,8 +161,11 @@ PRM
   # A sweep killed outright takes its run with it.
   "$gouge" sweep "$dir/one_run.prm" --output "$dir/sweep" > /dev/null 2>&1 &
   sweep=$!
-  child=$(wait_for_pid "$dir/sweep/run_0000/gouge.lock")
-  [ "$(wait_for_pid "$dir/sweep/gouge.lock")" = "$sweep" ] || fail "the sweep's lock does not name it"
+  child=$(wait_for_pid "$dir/sweep/run_0000/gouge.lock") || { echo "$child"; exit 1; }
+  numeric_pid "$child" "child"
+  sweep_holder=$(wait_for_pid "$dir/sweep/gouge.lock") || { echo "$sweep_holder"; exit 1; }
+  numeric_pid "$sweep_holder" "sweep"
+  [ "$sweep_holder" = "$sweep" ] || fail "the sweep's lock does not name it"
   rc=0
   "$gouge" sweep "$dir/one_run.prm" --output "$dir/sweep" > /dev/null 2> "$dir/err" || rc=$?
   [ "$rc" = 2 ] || fail "a second gouge sweep into a locked folder: exit $rc, not 2"
@@ -166,7 +178,8 @@ PRM
   rm -f "$dir/sweep/run_0000/gouge.lock"
   "$gouge" sweep "$dir/one_run.prm" --output "$dir/sweep" > "$dir/sweep.out" 2>&1 &
   sweep=$!
-  child=$(wait_for_pid "$dir/sweep/run_0000/gouge.lock")
+  child=$(wait_for_pid "$dir/sweep/run_0000/gouge.lock") || { echo "$child"; exit 1; }
+  numeric_pid "$child" "child"
   kill -TERM "$sweep"
   rc=0
   wait "$sweep" || rc=$?

@@ -23,6 +23,8 @@
 #include "coupling/band_width.hpp"
 #include "coupling/compare.hpp"
 #include "coupling/observation.hpp"
+#include "homogenization/coarse_grain.hpp"
+#include "homogenization/fields_hdf5.hpp"
 #include "homogenization/kernel.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
@@ -391,7 +393,12 @@ fs::path fresh(const std::string& name) {
   return dir;
 }
 
-int run_compare(std::vector<std::string> args) {
+struct CompareRun {
+  int code;
+  std::string err;  // what gouge compare wrote to stderr
+};
+
+CompareRun run_compare(std::vector<std::string> args) {
   args.insert(args.begin(), "compare");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -399,17 +406,40 @@ int run_compare(std::vector<std::string> args) {
   const int code = apps::compare_main(static_cast<int>(argv.size()), argv.data());
   const std::string err = ::testing::internal::GetCapturedStderr();
   std::cerr << err;
-  return code;
+  return {code, err};
+}
+
+// The Synthetic's DEM fields as gouge cg writes them (a 1 x 1 grid: compare reads the
+// profile), so that a command refused on another input is not refused on this one.
+void write_synthetic_fields(const fs::path& path, const Synthetic& s) {
+  homogenization::CoarseGrainResult r;
+  r.kernel = homogenization::Kernel(homogenization::KernelType::gaussian, s.dem.width, s.dem.gaussian_cutoff);
+  r.fields = homogenization::all_fields();
+  r.grid = homogenization::Grid2D{s.dem.profile.length, s.dem.profile.y_lo, s.dem.profile.y_hi, 1, 1};
+  r.profile = s.dem.profile;
+  r.window = s.dem.window;
+  for (auto& f : r.grid_mean) f.assign(1, 0.0);
+  r.profile_mean = s.dem.profile_mean;
+  r.profile_snapshots = s.dem.profile_snapshots;
+  r.mean_radius = s.dem.mean_radius;
+  r.has_profile_noise = s.dem.has_profile_noise;
+  r.profile_noise = s.dem.profile_noise;
+  homogenization::write_fields_file(path, r, "synthetic-run.h5", "", "synthetic");
 }
 
 // The synthetic FE layer as gouge fe writes it; each case alters a copy. read_fe_file
-// refuses it naming the file and the dataset; gouge compare exits 2 on it.
+// refuses it naming the file and the dataset; gouge compare, given a valid fields file,
+// exits 2 on it with the same on stderr.
 TEST(CompareCommand, ACorruptFeFileIsRefusedNamingTheDataset) {
   const fs::path dir = fresh("corrupt_fe");
   const Synthetic s;
   const fs::path good = dir / "fe.h5";
   continuum::write_fe_file(good.string(), s.fe);
   ASSERT_EQ(continuum::read_fe_file(good.string()).steps.size(), s.fe.steps.size());
+  // A valid fields file beside them: gouge compare's exit 2 is then the FE file's.
+  const fs::path fields = dir / "fields.h5";
+  write_synthetic_fields(fields, s);
+  ASSERT_NO_THROW(homogenization::read_fields_file(fields, true));
   const std::size_t steps = s.fe.steps.size(), levels = s.fe.profiles.front().y.size();
   const std::string n = std::to_string(steps), l = std::to_string(levels);
   const auto keep = [](std::vector<double>&) {};
@@ -475,7 +505,12 @@ TEST(CompareCommand, ACorruptFeFileIsRefusedNamingTheDataset) {
       EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
     }
-    EXPECT_EQ(run_compare({file.string(), (dir / "fields.h5").string(), "--output", (dir / "out").string()}), 2);
+    const CompareRun r = run_compare({file.string(), fields.string(), "--output", (dir / "out").string()});
+    EXPECT_EQ(r.code, 2) << r.err;
+    // Refused for the FE file: stderr names it and the dataset.
+    EXPECT_NE(r.err.find("FE.h5 " + file.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.what), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("FIELDS.h5"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "out"));
 }

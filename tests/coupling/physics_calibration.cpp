@@ -2,7 +2,12 @@
 // the column → the observation operator → noise with the DEM's correlation →
 // `calibrate()` recovers them within their reported intervals. Over 20 noise draws the
 // 68 % intervals of the identified parameters must cover the truth in roughly 68 % of
-// the cases; the count is printed (measured: 79 of 120, 66 %; 113 within 3σ). Also the
+// the cases; the count is printed (measured: 79 of 120, 66 %; 113 within 3σ). The data
+// are made with the same column, cells, steps and observation operator as the fit (an
+// inverse crime): this tests only the calibration of the intervals against the stated
+// noise, and cannot detect errors of the model or its discretisation; model adequacy is
+// what the transfer test (docs/coupling.md, "Transfer test") and issue 26's open round
+// trips against a finer or different truth address. Also the
 // zero-stiffness mode of the perfectly plastic column at exactly ψ = 0 over a grid of
 // materials of the quick cell (the reason for the calibration's least ψ, 0.01°).
 #include <gtest/gtest.h>
@@ -140,7 +145,7 @@ TEST(CalibrationRoundTrip, IntervalsCoverTheTruth) {
   EXPECT_GT(fraction, 0.53);
   EXPECT_LT(fraction, 0.83);
   // The tails are heavier than a Gaussian's (the peak and the softening trade against each
-  // other nonlinearly): measured 112 of 116 within 3σ.
+  // other nonlinearly): measured 113 of 120 within 3σ (the header; docs/coupling.md).
   EXPECT_GE(within_three, 0.9 * cases);
 }
 
