@@ -37,6 +37,9 @@ import time
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import h5_finite  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "examples", "shear_cell_quick.prm")
 
@@ -131,29 +134,8 @@ def cases():
 
 def non_finite(path):
     """Every dataset and attribute of an HDF5 file with a NaN or Inf: list of names."""
-    bad = []
-
-    def check(name, value):
-        a = np.asarray(value)
-        if a.dtype.kind in "fc" and not np.all(np.isfinite(a)):
-            bad.append(name)
-        elif a.dtype.names:  # compound
-            for field in a.dtype.names:
-                check(name + "." + field, a[field])
-
-    with h5py.File(path, "r") as f:
-        for key, value in f.attrs.items():
-            check("/@" + key, value)
-
-        def visit(name, obj):
-            for key, value in obj.attrs.items():
-                check("/" + name + "@" + key, value)
-            if isinstance(obj, h5py.Dataset):
-                check("/" + name, obj[()])
-
-        f.visititems(visit)
-    return bad
-
+    nan, inf = h5_finite.non_finite(path)
+    return sorted(set(nan + inf))
 
 def peak_rss_kb(rusage):
     return rusage.ru_maxrss if rusage is not None else 0

@@ -38,6 +38,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import corpus  # noqa: E402
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+from h5_finite import non_finite  # noqa: E402
 
 # The small DEM scene every dem case starts from: about a second of model setup.
 SMALL_DEM = [
@@ -93,33 +95,6 @@ def entries(prm_text):
                     pass
             out.append(("/".join(section + [name.strip()]), kind))
     return out
-
-
-def non_finite(path):
-    """(names with NaN, names with Inf) of every float dataset and attribute of an HDF5 file."""
-    nan, inf = [], []
-
-    def check(name, value):
-        a = np.asarray(value)
-        if a.dtype.kind not in "fc":
-            return
-        if np.isnan(a).any():
-            nan.append(name)
-        if np.isinf(a).any():
-            inf.append(name)
-
-    with h5py.File(path, "r") as f:
-        for k, v in f.attrs.items():
-            check("/@" + k, v)
-
-        def visit(name, obj):
-            for k, v in obj.attrs.items():
-                check("/" + name + "@" + k, v)
-            if isinstance(obj, h5py.Dataset):
-                check("/" + name, obj[()])
-
-        f.visititems(visit)
-    return nan, inf
 
 
 class Case:
@@ -353,7 +328,8 @@ class Fuzzer:
                 self.flags(random_flags(rng, self.with_fe), "gen flags #%d" % k)
             else:
                 file = rng.choice(["run.h5", "checkpoint.h5"] + ["fields.h5", "fe.h5"] * self.with_fe)
-                where, action, value = random_corruption(h5py.File(self.inputs_file(file), "r"), rng)
+                with h5py.File(self.inputs_file(file), "r") as source:
+                    where, action, value = random_corruption(source, rng)
                 self.h5(file, where, action, value, "gen h5 %s %s %s %s" % (file, where, action, value))
 
     def inputs_file(self, file):
