@@ -126,8 +126,14 @@ CommandLine command_line(CalibrateOptions& o) {
          if (!(a < b)) throw io::InputError("flag", "--bounds " + name, range, "LO < HI");
          s.bounds.emplace_back(p, std::make_pair(a, b));
        }},
-      {"--cells", "N", "elements of the column, in [2, 512] [16]",
+      {"--cells", "N", "least elements of the column, in [2, 512] [16]",
        [&s](const std::string& v) { s.cells = static_cast<unsigned int>(parse_integer("--cells", v, 2, 512)); }},
+      {"--most-cells", "N",
+       "most elements of the column, in [2, 1024] [64]: at the optimum the fit refits with the cells the "
+       "resolution rule asks at the calibrated length (nodal spacing <= l_c/2), within [--cells, --most-cells]",
+       [&s](const std::string& v) {
+         s.most_cells = static_cast<unsigned int>(parse_integer("--most-cells", v, 2, 1024));
+       }},
       {"--degree", "P", "polynomial degree of u and omega, in [1, 3] [2]",
        [&s](const std::string& v) { s.degree = static_cast<unsigned int>(parse_integer("--degree", v, 1, 3)); }},
       {"--steps", "N", "shear steps of the column, in [10, 100000] [one per 0.04 of strain]",
@@ -158,6 +164,14 @@ CommandLine command_line(CalibrateOptions& o) {
          if (v != "auto" && v != "fixed" && v != "free")
            throw io::InputError("flag", "--plate-rotation", v, "one of auto, fixed, free");
          s.plate_rotation = v;
+       }},
+      {"--shear-modulus", "probe|secant|free",
+       "G: held at the elastic probe's small-strain value (fitted where the run has no probe), held\n"
+       "at the secant of the loading curve, or fitted [probe]",
+       [&s](const std::string& v) {
+         if (v != "probe" && v != "secant" && v != "free")
+           throw io::InputError("flag", "--shear-modulus", v, "one of probe, secant, free");
+         s.shear_modulus = v;
        }},
       {"--quiet", "", "no progress lines or table", [&s](const std::string&) { s.verbose = false; }},
   };
@@ -239,8 +253,8 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
   fs::create_directories(o.output);
   // The scene is handed over only if it runs through the calibration's window.
   if (!o.scene_check_output_given) o.scene_check_output = o.output / "scene_check";
-  const SceneCheck check =
-      check_scene(data, o.settings, result, [&](const std::string& text) { return run_fe(text, o.scene_check_output); });
+  const SceneCheck check = check_scene(data, o.settings, result,
+                                       [&](const std::string& text) { return run_fe(text, o.scene_check_output); });
   if (o.settings.verbose)
     for (const std::string& a : check.attempts) std::cout << "calibrate: scene check: " << a << "\n";
   if (!check.passed) result.failures.push_back(check.reason);

@@ -15,8 +15,9 @@ add_library(gouge_continuum_core
   fe_hdf5_reader.cpp
   cosserat_column.cpp)
 target_include_directories(gouge_continuum_core PUBLIC ${PROJECT_SOURCE_DIR})
-# Eigen (header-only) for the column's dense Newton solves.
-target_link_libraries(gouge_continuum_core PUBLIC gouge_hdf5 PRIVATE Eigen3::Eigen gouge_warnings)
+# LAPACK's banded LU (dgbsv) for the column's Newton solves.
+find_package(LAPACK REQUIRED)
+target_link_libraries(gouge_continuum_core PUBLIC gouge_hdf5 PRIVATE LAPACK::LAPACK gouge_warnings)
 
 # gouge_continuum: the deal.II plane-strain Cosserat FE model of the shear
 # layer. Split in several translation units (a deal.II file costs ~30 s and

@@ -1,9 +1,8 @@
 #include "continuum/cosserat_column.hpp"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace gouge::continuum {
@@ -51,6 +50,51 @@ void lagrange(const unsigned int p, const double t, std::vector<double>& value, 
     derivative[i] = d;
   }
 }
+
+extern "C" {
+void dgbtrf_(const int* m, const int* n, const int* kl, const int* ku, double* ab, const int* ldab, int* ipiv,
+             int* info);
+void dgbtrs_(const char* trans, const int* n, const int* kl, const int* ku, const int* nrhs, const double* ab,
+             const int* ldab, const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_length);
+}
+
+struct BandEntry {
+  int row, column;
+  double value;
+};
+enum class BandSolve { solved, singular };
+
+// Solves A x = b in place (b becomes x) for the banded A given by its entries (repeated
+// ones summed), by LAPACK's LU with partial pivoting: the pivots of the dense LU, at
+// O(n (kl + ku)²) instead of O(n³). A is singular where a pivot is below n ε of the
+// largest: at ψ = 0 the perfectly plastic column's tangent has a zero-stiffness mode
+// (pivots 1e-84 of the largest on the quick cell) that a solve would follow; at ψ = 0.01°
+// the least is 1e-4 (tests/coupling/fast_calibration.cpp).
+BandSolve solve_banded(const std::vector<BandEntry>& entries, const int n, std::vector<double>& b) {
+  int kl = 0, ku = 0;
+  for (const auto& [row, column, value] : entries) {
+    kl = std::max(kl, row - column);
+    ku = std::max(ku, column - row);
+  }
+  const int ldab = 2 * kl + ku + 1, nrhs = 1;
+  std::vector<double> ab(static_cast<std::size_t>(ldab) * static_cast<std::size_t>(n), 0.0);
+  for (const auto& [row, column, value] : entries)
+    ab[static_cast<std::size_t>(kl + ku + row - column) +
+       static_cast<std::size_t>(column) * static_cast<std::size_t>(ldab)] += value;
+  std::vector<int> pivots(static_cast<std::size_t>(n));
+  int info = 0;
+  dgbtrf_(&n, &n, &kl, &ku, ab.data(), &ldab, pivots.data(), &info);
+  if (info != 0) return BandSolve::singular;
+  double least = std::numeric_limits<double>::infinity(), largest = 0;
+  for (int j = 0; j < n; ++j) {
+    const double d = std::abs(ab[static_cast<std::size_t>(kl + ku + j * ldab)]);
+    least = std::min(least, d);
+    largest = std::max(largest, d);
+  }
+  if (!(least > n * std::numeric_limits<double>::epsilon() * largest)) return BandSolve::singular;
+  dgbtrs_("N", &n, &kl, &ku, &nrhs, ab.data(), &ldab, pivots.data(), b.data(), &n, &info, 1);
+  return info == 0 ? BandSolve::solved : BandSolve::singular;
+}
 }  // namespace
 
 CosseratColumn::CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings& settings)
@@ -83,6 +127,9 @@ CosseratColumn::CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings&
   states_.assign(points_.size(), PlasticState{});
   stresses_.assign(points_.size(), GeneralisedVector{});
   fixed_.assign(n, false);
+  for (std::size_t i = 0; i < n_u_; ++i) node_height_.push_back(static_cast<double>(i) * h / pu);
+  for (std::size_t i = 0; i < n_u_; ++i) node_height_.push_back(static_cast<double>(i) * h / pu);
+  for (std::size_t i = 0; i < n_w_; ++i) node_height_.push_back(static_cast<double>(i) * h / pw);
   top_ux_ = n_u_ - 1;
   top_uy_ = 2 * n_u_ - 1;
   fixed_[0] = fixed_[n_u_] = true;  // u_x, u_y at the bottom
@@ -107,12 +154,16 @@ GeneralisedVector CosseratColumn::strain(const Point& p, const std::vector<doubl
 }
 
 std::vector<double> CosseratColumn::residual(const std::vector<double>& u, const Response response,
-                                             std::vector<double>* jacobian, std::vector<PlasticState>* states,
+                                             std::vector<JacobianEntry>* jacobian, std::vector<PlasticState>* states,
                                              std::vector<GeneralisedVector>* stresses, double* fx, double* fy) const {
   const std::size_t n = u.size();
   const double l = law_.elasticity().internal_length;
   std::vector<double> r(n, 0.0);
-  if (jacobian) jacobian->assign(n * n, 0.0);
+  if (jacobian) {
+    jacobian->clear();
+    const std::size_t per_point = 2 * (settings_.displacement_degree + 1) + settings_.rotation_degree + 1;
+    jacobian->reserve(points_.size() * per_point * per_point);
+  }
   std::vector<std::size_t> index;
   std::vector<GeneralisedVector> B;
   for (std::size_t q = 0; q < points_.size(); ++q) {
@@ -146,7 +197,8 @@ std::vector<double> CosseratColumn::residual(const std::vector<double>& u, const
       r[index[a]] += dot(m.stress, B[a]) * p.weight;
       if (jacobian) {
         const GeneralisedVector CB = multiply(m.tangent, B[a]);
-        for (std::size_t b = 0; b < index.size(); ++b) (*jacobian)[index[b] * n + index[a]] += dot(B[b], CB) * p.weight;
+        for (std::size_t b = 0; b < index.size(); ++b)
+          jacobian->push_back({index[b], index[a], dot(B[b], CB) * p.weight});
       }
     }
   }
@@ -158,6 +210,7 @@ std::vector<double> CosseratColumn::residual(const std::vector<double>& u, const
 
 bool CosseratColumn::solve_step(const double top_displacement, const Response response, unsigned int& iterations) {
   iterations = 0;
+  last_failure_ = StepFailure::none;
   std::vector<double> u = solution_;
   if (has_previous_ && top_displacement_ != previous_top_)
     for (std::size_t i = 0; i < u.size(); ++i)
@@ -167,40 +220,61 @@ bool CosseratColumn::solve_step(const double top_displacement, const Response re
   for (std::size_t i = 0; i < u.size(); ++i)
     if (fixed_[i] && i != top_ux_) u[i] = 0.0;
 
+  // The free unknowns in the order of their nodes' heights, which makes the Jacobian
+  // banded (an element couples only its own nodes).
   std::vector<std::size_t> free;
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!fixed_[i]) free.push_back(i);
+  std::stable_sort(free.begin(), free.end(),
+                   [&](const std::size_t a, const std::size_t b) { return node_height_[a] < node_height_[b]; });
+  std::vector<int> free_index(u.size(), -1);
+  for (std::size_t a = 0; a < free.size(); ++a) free_index[free[a]] = static_cast<int>(a);
   const auto norm = [&](const std::vector<double>& r) {
     double m = 0;
     for (std::size_t i : free) m = std::max(m, std::abs(r[i]));
     return m;
   };
-  std::vector<double> jacobian;
+  std::vector<JacobianEntry> jacobian;
   try {
     std::vector<double> r = residual(u, response, &jacobian, nullptr, nullptr, nullptr, nullptr);
     const double tol =
         std::max(settings_.absolute_tolerance, settings_.relative_tolerance * std::max(norm(r), pressure_load_norm_));
-    const std::size_t n = u.size(), m = free.size();
+    const std::size_t m = free.size();
+    std::vector<BandEntry> entries;
     while (norm(r) > tol) {
-      if (iterations >= settings_.max_newton_iterations) return false;
-      Eigen::MatrixXd J(m, m);
-      Eigen::VectorXd f(m);
-      for (std::size_t a = 0; a < m; ++a) {
-        f(static_cast<Eigen::Index>(a)) = -r[free[a]];
-        for (std::size_t b = 0; b < m; ++b)
-          J(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = jacobian[free[a] * n + free[b]];
+      if (iterations >= settings_.max_newton_iterations) {
+        last_failure_ = StepFailure::not_converged;
+        return false;
       }
-      const Eigen::VectorXd du = J.partialPivLu().solve(f);
+      entries.clear();
+      for (const JacobianEntry& e : jacobian) {
+        const int row = free_index[e.row], column = free_index[e.column];
+        if (row >= 0 && column >= 0) entries.push_back({row, column, e.value});
+      }
+      std::vector<double> du(m);
+      for (std::size_t a = 0; a < m; ++a) du[a] = -r[free[a]];
+      if (solve_banded(entries, static_cast<int>(m), du) == BandSolve::singular) {
+        last_failure_ = StepFailure::singular_tangent;
+        return false;
+      }
       // Backtracking on |R|_inf, as KINSOL's line search guards the 2D model's
       // steps where the return map switches between elastic and plastic points.
       const double before = norm(r);
-      std::vector<double> trial(u), trial_jacobian;
+      std::vector<double> trial(u);
+      std::vector<JacobianEntry> trial_jacobian;
       std::vector<double> trial_r;
       double step = 1.0;
-      for (int halving = 0; halving < 20; ++halving, step *= 0.5) {
-        for (std::size_t a = 0; a < m; ++a) trial[free[a]] = u[free[a]] + step * du(static_cast<Eigen::Index>(a));
+      bool descent = false;
+      for (int halving = 0; halving < 20 && !descent; ++halving, step *= 0.5) {
+        for (std::size_t a = 0; a < m; ++a) trial[free[a]] = u[free[a]] + step * du[a];
         trial_r = residual(trial, response, &trial_jacobian, nullptr, nullptr, nullptr, nullptr);
-        if (norm(trial_r) < before) break;
+        descent = norm(trial_r) < before;
+      }
+      // No step along the Newton direction lowers |R|: the step is cut (KINSOL's line
+      // search fails likewise), rather than iterated on to the limit from where it stands.
+      if (!descent) {
+        last_failure_ = StepFailure::not_converged;
+        return false;
       }
       u = std::move(trial);
       r = std::move(trial_r);
@@ -208,7 +282,8 @@ bool CosseratColumn::solve_step(const double top_displacement, const Response re
       ++iterations;
     }
   } catch (const std::runtime_error&) {
-    return false;  // a non-finite stress: the step is cut like a failed Newton
+    last_failure_ = StepFailure::non_finite_stress;
+    return false;  // the step is cut like a failed Newton
   }
   // Converged: commit the state at the solution.
   residual(u, response, nullptr, &states_, &stresses_, &force_x_, &force_y_);

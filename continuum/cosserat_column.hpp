@@ -14,7 +14,7 @@
 //   R_i = ∫ S(E(u))·B_i dy + p0 [i = u_y at the top],  B_i = E(φ_i).
 // Boundary conditions: u = 0 at the bottom, u_x prescribed at the top, u_y free
 // under the pressure p0, ω = 0 at both plates when the rotation is fixed.
-// Plain C++ over Eigen: no deal.II.
+// Plain C++ over LAPACK: no deal.II.
 #pragma once
 
 #include "continuum/constitutive_law.hpp"
@@ -37,6 +37,14 @@ struct ColumnSettings {
   double relative_tolerance = 1e-9, absolute_tolerance = 1e-14;
 };
 
+// Why the last solve_step failed.
+enum class StepFailure {
+  none,
+  not_converged,      // Newton's iterations ran out
+  singular_tangent,   // a zero-stiffness mode: the rate problem is not unique
+  non_finite_stress,  // the return map met an overflow
+};
+
 class CosseratColumn {
  public:
   CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings& settings);
@@ -45,6 +53,7 @@ class CosseratColumn {
   // predictor) to `top_displacement` of the top plate; on success the state is
   // committed, otherwise it is left unchanged and false returned.
   bool solve_step(double top_displacement, Response response, unsigned int& iterations);
+  StepFailure last_failure() const { return last_failure_; }
 
   // Per unit length of the layer: the x and y forces of the layer on the top plate's
   // degrees of freedom (the 2D model's force_x / L, force_y / L; force_y = −p0 in equilibrium).
@@ -57,12 +66,18 @@ class CosseratColumn {
   std::size_t n_dofs() const { return solution_.size(); }
 
  private:
+  // One element's contribution to the Jacobian, in the order of the unknowns; summed
+  // where entries repeat.
+  struct JacobianEntry {
+    std::size_t row, column;
+    double value;
+  };
   struct Point {
     double y, weight;                    // position, weight × Jacobian
     std::vector<double> nu, du, nw, dw;  // shape values and y-derivatives of u and ω
     std::vector<std::size_t> u_nodes, w_nodes;
   };
-  std::vector<double> residual(const std::vector<double>& u, Response response, std::vector<double>* jacobian,
+  std::vector<double> residual(const std::vector<double>& u, Response response, std::vector<JacobianEntry>* jacobian,
                                std::vector<PlasticState>* states, std::vector<GeneralisedVector>* stresses, double* fx,
                                double* fy) const;
   GeneralisedVector strain(const Point& p, const std::vector<double>& u) const;
@@ -76,9 +91,11 @@ class CosseratColumn {
   std::vector<PlasticState> states_;
   std::vector<GeneralisedVector> stresses_;
   std::vector<bool> fixed_;
+  std::vector<double> node_height_;  // of each unknown's node
   std::size_t top_ux_ = 0, top_uy_ = 0;
   double force_x_ = 0, force_y_ = 0, top_displacement_ = 0, previous_top_ = 0;
   bool has_previous_ = false;
+  StepFailure last_failure_ = StepFailure::none;
   double pressure_load_norm_ = 0;
 };
 }  // namespace gouge::continuum

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <thread>
 
 #include "coupling/observation.hpp"
+#include "homogenization/kernel.hpp"
 #include "homogenization/fields_hdf5.hpp"
 #include "io/input_error.hpp"
 #include "io/run_identity.hpp"
@@ -292,9 +294,22 @@ Operators operators_for(const CalibrationData& data, const ForwardResult& r) {
   return ops;
 }
 
-// Weighted residuals of a forward result against the data; false if the model did not
-// reach the data's strains.
-bool weighted_residuals(const CalibrationData& data, const ForwardResult& r, double* out, Operators* cache = nullptr) {
+// The data's values and errors of each residual, in the order of weighted_residuals().
+std::vector<double> residual_values(const CalibrationData& data, const bool errors) {
+  std::vector<double> e(errors ? data.mu.error : data.mu.value);
+  for (std::size_t i = 0; i < data.dilation.strain.size(); ++i)
+    if (data.dilation.strain[i] <= data.dilation_fit_to)
+      e.push_back(errors ? data.dilation.error[i] : data.dilation.value[i]);
+  for (const ProfileObservation& o : data.profiles)
+    for (const auto* field : errors ? std::array{&o.velocity_err, &o.spin_err, &o.cosserat_err}
+                                    : std::array{&o.velocity, &o.spin, &o.cosserat})
+      e.insert(e.end(), field->begin(), field->end());
+  return e;
+}
+
+// The model's value at each residual's datum (μ*, Δh at the data's strains, the observed
+// profiles); false if the model did not reach the data's strains.
+bool predictions(const CalibrationData& data, const ForwardResult& r, double* out, Operators* cache) {
   if (!r.converged) return false;
   auto at = [&](const std::vector<double>& values, const double strain) {
     const auto it = std::lower_bound(r.strain.begin(), r.strain.end(), strain);
@@ -304,27 +319,76 @@ bool weighted_residuals(const CalibrationData& data, const ForwardResult& r, dou
     const double t = (strain - r.strain[k - 1]) / (r.strain[k] - r.strain[k - 1]);
     return (1 - t) * values[k - 1] + t * values[k];
   };
+  // A bin of the DEM's series is the mean of its samples over the bin: the model is
+  // averaged over the same strains (16 points), not read at the bin's centre, where
+  // μ*(γ) rises within a bin (the first, on the round trips' cell).
+  const auto binned = [&](const std::vector<double>& values, const double strain, const double width) {
+    if (!(width > 0)) return at(values, strain);
+    double sum = 0;
+    for (int j = 0; j < 16; ++j) sum += at(values, std::max(0.0, strain + width * ((j + 0.5) / 16 - 0.5)));
+    return sum / 16;
+  };
   std::size_t k = 0;
-  for (std::size_t i = 0; i < data.mu.strain.size(); ++i)
-    out[k++] = (at(r.mu, data.mu.strain[i]) - data.mu.value[i]) / data.mu.error[i];
-  for (std::size_t i = 0; i < data.dilation.strain.size(); ++i)
-    if (data.dilation.strain[i] <= data.dilation_fit_to)
-      out[k++] = (at(r.dilation, data.dilation.strain[i]) - data.dilation.value[i]) / data.dilation.error[i];
+  for (const double g : data.mu.strain) out[k++] = binned(r.mu, g, data.mu.bin_width);
+  for (const double g : data.dilation.strain)
+    if (g <= data.dilation_fit_to) out[k++] = binned(r.dilation, g, data.dilation.bin_width);
+  Operators local;
+  if (!cache) cache = &local;
+  if (cache->size() != data.profiles.size()) *cache = operators_for(data, r);
   for (std::size_t w = 0; w < data.profiles.size(); ++w) {
-    const ProfileObservation& o = data.profiles[w];
     const WindowProfiles& m = r.windows[w];
-    Operators local;
-    if (!cache) cache = &local;
-    if (cache->size() != data.profiles.size()) *cache = operators_for(data, r);
     const ObservationOperator& op = (*cache)[w];
-    const auto ratio = KernelNormalisation::renormalised;
-    const std::vector<double> v = op.apply(m.velocity, ratio), s = op.apply(m.spin, ratio),
-                              c = op.apply(m.cosserat_rotation, ratio);
-    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (v[b] - o.velocity[b]) / o.velocity_err[b];
-    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (s[b] - o.spin[b]) / o.spin_err[b];
-    for (std::size_t b = 0; b < o.y.size(); ++b) out[k++] = (c[b] - o.cosserat[b]) / o.cosserat_err[b];
+    for (const auto* field : {&m.velocity, &m.spin, &m.cosserat_rotation})
+      for (const double x : op.apply(*field, KernelNormalisation::renormalised)) out[k++] = x;
   }
   for (std::size_t i = 0; i < k; ++i)
+    if (!std::isfinite(out[i])) return false;
+  return true;
+}
+
+// The correlation of a profile's noise between its bins: each bin is a kernel sum over
+// the same grains, so noise that is white at the grains' scale correlates between bins
+// d apart as the kernel's autocorrelation ∫ψ(y)ψ(y + d)dy / ∫ψ² (the Gaussian's:
+// exp(−d²/4w²), 0.37 at the bins' spacing of 2w), computed on a grid of w/50.
+Eigen::MatrixXd bin_correlation(const ProfileObservation& o) {
+  const homogenization::Kernel kernel(homogenization::parse_kernel_type(o.kernel), o.kernel_width, o.kernel_cutoff);
+  const double reach = kernel.support_1d(), dy = o.kernel_width / 50;
+  const auto autocorrelation = [&](const double d) {
+    double sum = 0;
+    for (double y = -reach; y <= reach; y += dy) sum += kernel.value_1d(y) * kernel.value_1d(y + d);
+    return sum * dy;
+  };
+  const double zero = autocorrelation(0);
+  const auto n = static_cast<Eigen::Index>(o.y.size());
+  Eigen::MatrixXd R(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      R(i, j) = autocorrelation(o.y[static_cast<std::size_t>(i)] - o.y[static_cast<std::size_t>(j)]) / zero;
+  return R;
+}
+
+// Weighted residuals of a forward result against the data; false if the model did not
+// reach the data's strains. Each residual's error is the data's and the column's
+// discretisation error (CalibrationData::model_error, where given) in quadrature; each
+// profile field's residuals are then whitened by the bins' correlation (r ← L⁻¹ r,
+// R = L Lᵀ), so that χ² counts the bins' information once (docs/coupling.md, "Round trip").
+bool weighted_residuals(const CalibrationData& data, const ForwardResult& r, double* out, Operators* cache = nullptr) {
+  if (!predictions(data, r, out, cache)) return false;
+  const std::vector<double> value = residual_values(data, false), sigma = residual_values(data, true);
+  const bool model_error = data.model_error.size() == value.size();
+  for (std::size_t i = 0; i < value.size(); ++i)
+    out[i] = (out[i] - value[i]) / (model_error ? std::hypot(sigma[i], data.model_error[i]) : sigma[i]);
+  std::size_t first = data.mu.strain.size();
+  for (const double g : data.dilation.strain) first += g <= data.dilation_fit_to ? 1 : 0;
+  for (const ProfileObservation& o : data.profiles) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(bin_correlation(o));
+    const auto n = static_cast<Eigen::Index>(o.y.size());
+    for (int field = 0; field < 3; ++field, first += o.y.size()) {
+      Eigen::Map<Eigen::VectorXd> x(out + first, n);
+      x = llt.matrixL().solve(Eigen::VectorXd(x));
+    }
+  }
+  for (std::size_t i = 0; i < value.size(); ++i)
     if (!std::isfinite(out[i])) return false;
   return true;
 }
@@ -334,6 +398,36 @@ std::size_t residual_count(const CalibrationData& data) {
   for (const double g : data.dilation.strain) n += g <= data.dilation_fit_to ? 1 : 0;
   for (const ProfileObservation& o : data.profiles) n += 3 * o.y.size();
   return n;
+}
+
+// The column's discretisation error at `forward` for the material m, per residual in the
+// data's units: Richardson's estimate 2 |f_h − f_{h/2}| from the column refined twice in
+// cells and in steps (the factor 2^p/(2^p − 1) of order p = 1: the backward-Euler return
+// map makes the step's error first order, and it dominates where μ*(γ) rises within one
+// step). Empty where either column fails (docs/coupling.md, "Round trip").
+std::vector<double> discretisation_error(const CalibrationData& data, const ForwardSettings& forward,
+                                         const MaterialParameters& m) {
+  ForwardSettings fine = forward;
+  fine.cells *= 2;
+  fine.steps *= 2;
+  const std::size_t n = residual_count(data);
+  std::vector<double> coarse(n), refined(n);
+  if (!predictions(data, simulate(m, forward), coarse.data(), nullptr) ||
+      !predictions(data, simulate(m, fine), refined.data(), nullptr))
+    return {};
+  for (std::size_t i = 0; i < n; ++i) coarse[i] = 2 * std::abs(coarse[i] - refined[i]);
+  return coarse;
+}
+
+// The cells of the resolution rule of `gouge fe` at m (nodal spacing h/p <= l_c/2,
+// l_c = min(l, 1/k): its mesh warning, as coupling/scene_check.cpp), at least `least` and
+// at most `most`.
+unsigned int resolving_cells(const CalibrationData& data, const MaterialParameters& m, const unsigned int degree,
+                             const unsigned int least, const unsigned int most) {
+  const double lc = std::min(m.internal_length, constitutive_law(m).elasticity().boundary_layer_length());
+  const double need = std::ceil(2.0 * unloaded_height(m, data.initial_gap, data.pressure) / lc / degree);
+  if (!(need > least)) return least;
+  return std::max(least, need < most ? static_cast<unsigned int>(need) : most);
 }
 
 // χ² of one material; NaN where the column fails.
@@ -758,7 +852,10 @@ DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& s
     return out;
   };
   e.friction_angle = angle_for(e.peak_mu, e.dilatancy_angle.value, "DEM's peak μ*");
-  e.residual_friction_angle = angle_for(e.residual_mu, 0.0, "DEM's μ_s (no dilatancy: the DEM has stopped dilating)");
+  // At the least ψ rather than 0: at ψ = 0 the perfectly plastic column's tangent is
+  // singular (its rate problem is not unique) and the column refuses it.
+  e.residual_friction_angle =
+      angle_for(e.residual_mu, minimum_dilatancy, "DEM's μ_s (the least dilatancy: the DEM has stopped dilating)");
   // Softening: from the peak to the first bin back at μ_s (γ_p ≈ γ after the peak).
   e.friction_hardening = {0.0, nan, "no peak above μ_s: no softening"};
   if (e.peak_mu.value - e.residual_mu.value > 2 * std::hypot(e.peak_mu.error, e.residual_mu.error)) {
@@ -806,8 +903,11 @@ double secant_shear_modulus(const CalibrationData& d) {
 }
 }  // namespace
 
-CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettings& settings) {
+CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSettings& settings) {
   CalibrationResult result;
+  // The data and, once estimated, the column's discretisation error (model_error).
+  CalibrationData data = measured;
+  data.model_error.clear();
   auto say = [&](const std::string& line) {
     if (settings.verbose) std::cout << "calibrate: " << line << std::endl;
   };
@@ -822,10 +922,26 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
   // Which parameters are free to begin with, and the stated values of the held ones.
   std::array<bool, parameter_count> held{};
   std::array<std::string, parameter_count> why{};
+  // G: the probe's small-strain modulus, the secant of the loading curve, or fitted
+  // (docs/coupling.md, "Which G"); ν is the probe's wherever there is one.
+  result.shear_modulus_source =
+      settings.shear_modulus == "probe" && !data.probe ? std::string("free") : settings.shear_modulus;
   if (data.probe) {
-    held[index(Parameter::shear_modulus)] = held[index(Parameter::poisson_ratio)] = true;
-    why[index(Parameter::shear_modulus)] = "held at the elastic probe's value";
+    held[index(Parameter::poisson_ratio)] = true;
     why[index(Parameter::poisson_ratio)] = "held at the elastic probe's value";
+  }
+  if (result.shear_modulus_source == "probe") {
+    held[index(Parameter::shear_modulus)] = true;
+    why[index(Parameter::shear_modulus)] = "held at the elastic probe's value";
+  } else if (result.shear_modulus_source == "secant") {
+    held[index(Parameter::shear_modulus)] = true;
+    start.shear_modulus = secant_shear_modulus(data);
+    why[index(Parameter::shear_modulus)] =
+        "held at the secant of the loading curve, mu* p0 / gamma where mu* first "
+        "passes mu_s / 2";
+  } else if (result.shear_modulus_source != "free") {
+    throw std::invalid_argument("calibrate: shear modulus source '" + settings.shear_modulus +
+                                "': one of probe, secant, free");
   }
   held[index(Parameter::coupling_modulus)] = true;
   why[index(Parameter::coupling_modulus)] =
@@ -960,6 +1076,10 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
   if (!held[index(Parameter::internal_length)])
     say("start of the internal length from a scan of its range: " + number(start.internal_length));
   result.plate_rotation = forward.rotation_fixed ? "fixed" : "free";
+  // The column's discretisation error at the start, so that the fit does not chase what
+  // the column cannot resolve (estimated again at the optimum below).
+  data.model_error = discretisation_error(data, forward, start);
+  result.forward_solves += 2;
   // Fit with every candidate free; then decide from the scaled Jacobian at the optimum
   // which parameters the data cannot fix: while the smallest singular value is below
   // 1e-8 of the largest, hold the parameter that dominates its direction; while a
@@ -1021,6 +1141,34 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
       break;
     }
   }
+  // At the optimum: the cells the resolution rule asks at the fitted length (up to
+  // CalibrationSettings::most_cells), the discretisation error of that column, and a
+  // refit from the optimum with both (docs/coupling.md, "Stage 2").
+  if (std::isfinite(best.chi2)) {
+    const MaterialParameters at = layout.material(best.x.data());
+    ForwardSettings resolved = forward;
+    resolved.cells = resolving_cells(data, at, settings.degree, settings.cells, settings.most_cells);
+    std::vector<double> error = discretisation_error(data, resolved, at);
+    result.forward_solves += 2;
+    if (!error.empty()) {
+      CalibrationData refined = data;
+      refined.model_error = std::move(error);
+      const Layout again = layout_of(at, held);
+      Fit refit = fit(refined, resolved, again, bounds_of(again), settings.max_iterations, result.forward_solves, true);
+      if (std::isfinite(refit.chi2)) {
+        if (resolved.cells != forward.cells)
+          say("column refined to " + std::to_string(resolved.cells) + " cells for the fitted length " +
+              number(at.internal_length));
+        data = std::move(refined);
+        forward = resolved;
+        layout = again;
+        best = std::move(refit);
+      }
+    }
+  }
+  result.column_cells = forward.cells;
+  result.column_steps = forward.steps;
+  result.model_error = data.model_error;
   // The fit's result, its covariance, identifiability and the sensitivity to each held
   // parameter, from a fit and its layout (again when a held value is moved below).
   const auto adopt = [&](const Fit& best, const Layout& layout) {
@@ -1036,6 +1184,18 @@ CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettin
     const std::size_t n = layout.free.size();
     const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
     result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
+    // χ² beyond its 0.1 % quantile for the noise alone (normal approximation,
+    // dof + 3.09 √(2 dof)): the model misses something the data show. The Birge ratio
+    // widens the intervals for that misfit's scatter, not for the bias it puts on the
+    // parameters: a truth with a feature the law lacks was covered in 1 of 12 cases at
+    // Birge 2.7 (docs/coupling.md, "Round trip").
+    result.model_misfit.clear();
+    if (std::isfinite(best.chi2) && best.chi2 > dof + 3.09 * std::sqrt(2 * dof))
+      result.model_misfit = "chi2 " + number(best.chi2) + " over " + number(dof) +
+                            " degrees of freedom (beyond the noise's 0.1 % quantile " +
+                            number(dof + 3.09 * std::sqrt(2 * dof)) + ", Birge ratio " + number(result.birge_ratio) +
+                            "): the model misses what the data show; the intervals are widened for its scatter, "
+                            "not for the bias it puts on the parameters";
     if (best.covariance_ok) {
       result.covariance = best.covariance;
       for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;

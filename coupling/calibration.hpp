@@ -67,10 +67,18 @@ struct CalibrationData {
   double mu_s = 0, mu_s_err = 0;
   std::optional<ElasticProbe> probe;
   std::vector<ProfileObservation> profiles;
+  // The column's discretisation error per residual (in the order of
+  // CalibrationResult::residuals, in the data's units), added in quadrature to each
+  // residual's error; empty: none. Not data: calibrate() estimates it (docs/coupling.md,
+  // "Stage 2").
+  std::vector<double> model_error;
 };
 
 struct CalibrationSettings {
-  unsigned int cells = 16, degree = 2, steps = 0;  // steps 0: one per 0.04 of strain
+  // cells: at least these; at the optimum the fit refits with the cells the resolution
+  // rule asks at the calibrated length (nodal spacing <= l_c/2), at most most_cells.
+  // steps 0: one per 0.04 of strain.
+  unsigned int cells = 16, degree = 2, steps = 0, most_cells = 64;
   unsigned int max_iterations = 60;
   unsigned int profile_points = 9;                                      // per profile-likelihood curve (0: none)
   std::vector<std::pair<Parameter, double>> hold;                       // held by the user at these values
@@ -80,6 +88,9 @@ struct CalibrationSettings {
   // "free" (no couple at the plates), or "auto": the one the data prefer (lower χ² of a
   // fit from the same start; the same parameters, so ΔAIC = Δχ²).
   std::string plate_rotation = "auto";
+  // G: "probe" (held at the elastic probe's small-strain value; fitted where the run has no
+  // probe), "secant" (held at the secant of the loading curve), or "free" (fitted).
+  std::string shear_modulus = "probe";
   bool verbose = true;
 };
 
@@ -126,11 +137,23 @@ struct CalibrationResult {
   // The bending check of the calibrated column, through the same bins and operations as
   // the DEM's (direct.couple_slope, direct.couple_stress); NaN without couple stress data.
   double model_couple_slope = 0, model_couple_stress = 0;
-  std::vector<double> residuals;  // weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window)
+  // Weighted, in the order: μ*, Δh, profiles (velocity, spin, W per window), each profile
+  // field whitened by its bins' noise correlation (docs/coupling.md, "Stage 2").
+  std::vector<double> residuals;
+  // The column the fit used (cells: at least CalibrationSettings::cells, more where the
+  // calibrated length asks for them) and its discretisation error per residual, in the
+  // data's units (CalibrationData::model_error), included in the residuals' weights.
+  unsigned int column_cells = 0, column_steps = 0;
+  std::string shear_modulus_source;  // how G was chosen: probe, secant or free
+  std::vector<double> model_error;
   // The plates' rotation condition used ("fixed" or "free") and, when chosen by the data
   // ("auto"), χ² of the fit from the common start under each (NaN: not tried).
   std::string plate_rotation = "fixed";
   double chi2_rotation_fixed = 0, chi2_rotation_free = 0;
+  // Not empty when χ² exceeds what the data's noise allows (its 0.1 % quantile): the
+  // model does not follow the data, and its intervals do not cover the bias that puts on
+  // the parameters. A warning, not a failure: the DEM is never the model's own data.
+  std::string model_misfit;
   // Why the calibration is a failed fit although the solver converged (e.g. a held
   // parameter outside its own profile interval): the command exits 3 when not empty.
   std::vector<std::string> failures;
@@ -148,9 +171,7 @@ struct ProfileShape {
   double minimum_at = 0, minimum_chi2 = 0;
   bool better_elsewhere = false;  // the profile's minimum lies below the fit's χ² by more than 1
   std::string defect;             // empty: a smooth profile with one minimum
-  bool contains(double v) const {
-    return !(std::isfinite(lower) && v < lower) && !(std::isfinite(upper) && v > upper);
-  }
+  bool contains(double v) const { return !(std::isfinite(lower) && v < lower) && !(std::isfinite(upper) && v > upper); }
 };
 ProfileShape profile_shape(const std::vector<double>& values, const std::vector<double>& chi2, double fit_chi2,
                            double level_above_floor);

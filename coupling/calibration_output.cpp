@@ -65,7 +65,9 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     file.set_attribute("options", inputs.command_line);
     file.set_attribute("converged", static_cast<std::int64_t>(result.converged));
     file.set_attribute("failures", join(result.failures, "\n"));
+    file.set_attribute("model_misfit", result.model_misfit);
     file.set_attribute("plate_rotation", result.plate_rotation);
+    file.set_attribute("shear_modulus_source", result.shear_modulus_source);
     file.set_attribute("plate_rotation_setting", settings.plate_rotation);
     file.set_attribute("chi2_rotation_fixed", result.chi2_rotation_fixed);
     file.set_attribute("chi2_rotation_free", result.chi2_rotation_free);
@@ -88,7 +90,10 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     file.set_attribute("birge_ratio", result.birge_ratio);
     file.set_attribute("iterations", static_cast<std::int64_t>(result.iterations));
     file.set_attribute("forward_solves", static_cast<std::int64_t>(result.forward_solves));
-    file.set_attribute("column_cells", static_cast<std::int64_t>(settings.cells));
+    file.set_attribute("column_cells", static_cast<std::int64_t>(result.column_cells));
+    file.set_attribute("column_steps", static_cast<std::int64_t>(result.column_steps));
+    file.set_attribute("least_column_cells", static_cast<std::int64_t>(settings.cells));
+    file.set_attribute("most_column_cells", static_cast<std::int64_t>(settings.most_cells));
     file.set_attribute("column_degree", static_cast<std::int64_t>(settings.degree));
     file.set_attribute("identified_relative_error", settings.identified_relative_error);
 
@@ -192,6 +197,7 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
       }
     }
     file.write("residuals", result.residuals);
+    file.write("model_error", result.model_error);
   });
 }
 
@@ -301,6 +307,7 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
     out << "  plates' rotation: " << result.plate_rotation << " (chi2 of a fit from the same start: fixed "
         << std::setprecision(6) << result.chi2_rotation_fixed << ", free " << result.chi2_rotation_free
         << "; delta AIC = delta chi2)\n";
+  if (!result.model_misfit.empty()) out << "  WARNING: " << result.model_misfit << "\n";
   for (const std::string& f : result.failures) out << "  FAILED: " << f << "\n";
 }
 

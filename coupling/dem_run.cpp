@@ -103,6 +103,7 @@ BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<doubl
   const StationaryNoise noise = stationary_noise(stationary);
   out.correlation_time = noise.tau;
   out.fluctuation = noise.sigma;
+  out.bin_width = bin_width;
   const auto bins = static_cast<std::size_t>(std::floor(strain_max / bin_width + 1e-9));
   for (std::size_t b = 0; b < bins; ++b) {
     const double lo = b * bin_width, hi = lo + bin_width;

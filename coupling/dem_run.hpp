@@ -58,6 +58,8 @@ struct BinnedCurve {
   std::vector<double> strain, value, error;
   double correlation_time = 1;  // samples
   double fluctuation = 0;       // σ
+  // Each bin's value is the mean of the samples in (lo, lo + bin_width]; 0: point values.
+  double bin_width = 0;
 };
 BinnedCurve bin_curve(const std::vector<double>& strain, const std::vector<double>& value, double bin_width,
                       double strain_max, double stationary_from);

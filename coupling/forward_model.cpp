@@ -48,9 +48,11 @@ continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
 
 namespace {
 // −ε_yy of the elastic pressure step: p0 / M, M = λ + 2G (uniaxial strain).
-double pressure_compaction(const MaterialParameters& material, const double pressure) {
-  const continuum::CosseratElasticity e = constitutive_law(material).elasticity();
+double pressure_compaction(const continuum::CosseratElasticity& e, const double pressure) {
   return pressure / (e.lame_lambda() + 2 * e.shear_modulus);
+}
+double pressure_compaction(const MaterialParameters& material, const double pressure) {
+  return pressure_compaction(constitutive_law(material).elasticity(), pressure);
 }
 }  // namespace
 
@@ -59,9 +61,13 @@ double unloaded_height(const MaterialParameters& material, const double loaded, 
 }
 
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings) {
+  return simulate(constitutive_law(material), settings);
+}
+
+ForwardResult simulate(const continuum::ConstitutiveLaw& law, const ForwardSettings& settings) {
   ForwardResult out;
   continuum::ColumnSettings cs;
-  const double compaction = pressure_compaction(material, settings.pressure);
+  const double compaction = pressure_compaction(law.elasticity(), settings.pressure);
   if (!(compaction < 0.5)) {
     std::ostringstream why;
     why << "the pressure step compacts the layer by " << compaction << " of its height (p0/M >= 0.5, M = lambda + 2G): "
@@ -75,26 +81,43 @@ ForwardResult simulate(const MaterialParameters& material, const ForwardSettings
   cs.normal_pressure = settings.pressure;
   cs.rotation_fixed = settings.rotation_fixed;
   cs.relative_tolerance = 1e-11;
-  continuum::CosseratColumn column(constitutive_law(material), cs);
+  continuum::CosseratColumn column(law, cs);
   unsigned int iterations = 0;
   if (!column.solve_step(0.0, continuum::Response::elastic, iterations)) {
     out.failure = "the pressure step did not converge";
     return out;
   }
   const double y0 = column.top_displacement_y();
-  const double du = settings.strain_max * settings.height / settings.steps;
+  // The load path: `steps` equal steps, the first two of them in eighths (graded_start).
+  // The elastic
+  // rise and the peak of μ*(γ) lie there (the rise takes μ* p0/G ≈ 0.01 of strain on the
+  // round trips' and the quick cell, a quarter of a default step), and the series'
+  // observation, the model's mean over each of the data's bins, needs them resolved.
+  const double coarse = settings.strain_max * settings.height / settings.steps;
+  std::vector<double> targets;
+  for (unsigned int k = 1; k <= settings.steps; ++k)
+    for (unsigned int j = 1, parts = settings.graded_start && k <= 2 ? 8 : 1; j <= parts; ++j)
+      targets.push_back((k - 1 + static_cast<double>(j) / parts) * coarse);
   std::vector<std::vector<State>> in_window(settings.windows.size());
   std::vector<std::vector<State>> before(settings.windows.size());
   State previous = state_of(column, cs.height);
-  for (unsigned int k = 1; k <= settings.steps; ++k) {
+  for (std::size_t k = 0; k < targets.size(); ++k) {
     // A step Newton cannot take is cut in halves (up to max_cuts times), as `gouge fe` does.
-    const double target = k * du;
+    const double target = targets[k], du = target - (k == 0 ? 0.0 : targets[k - 1]);
     double reached = column.top_displacement();
     unsigned int cuts = 0;
     while (reached < target - 1e-12 * du) {
       const double next = std::min(target, reached + du / (1u << cuts));
       if (column.solve_step(next, continuum::Response::elastoplastic, iterations)) {
         reached = next;
+      } else if (column.last_failure() == continuum::StepFailure::singular_tangent) {
+        // No smaller step removes a zero-stiffness mode of the tangent.
+        std::ostringstream why;
+        why << "the column's tangent is singular at shear strain " << next / settings.height << " (a zero-stiffness "
+            << "mode, as a perfectly plastic, non-associated flow at psi <= 0 can have): its rate problem is not "
+            << "unique for this material";
+        out.failure = why.str();
+        return out;
       } else if (++cuts > settings.max_cuts) {
         std::ostringstream why;
         why << "Newton failed at shear strain " << next / settings.height << " after " << settings.max_cuts

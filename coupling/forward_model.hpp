@@ -31,12 +31,13 @@ struct ForwardSettings {
   // (already under p0). The column starts from unloaded_height(), so that its elastic
   // pressure step ends at this height; γ is the plate's displacement over it.
   double height = 80, pressure = 1e-3;
-  double strain_max = 1;      // γ at the last step
-  unsigned int steps = 50;    // equal shear steps after the pressure step
-  unsigned int cells = 16;    // column elements
-  unsigned int degree = 2;    // of u and ω
-  unsigned int max_cuts = 8;  // halvings of a step whose Newton fails
-  bool rotation_fixed = true; // ω = 0 at both plates (gouge fe's 'Rotation at plates' = fixed), else free
+  double strain_max = 1;       // γ at the last step
+  unsigned int steps = 50;     // equal shear steps after the pressure step
+  bool graded_start = true;    // the first two steps in eighths (gouge fe's load path: false)
+  unsigned int cells = 16;     // column elements
+  unsigned int degree = 2;     // of u and ω
+  unsigned int max_cuts = 8;   // halvings of a step whose Newton fails
+  bool rotation_fixed = true;  // ω = 0 at both plates (gouge fe's 'Rotation at plates' = fixed), else free
   std::vector<StrainWindow> windows;
 };
 
@@ -58,6 +59,10 @@ struct ForwardResult {
 };
 
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings);
+// The same column for any law of `gouge fe`'s family, including what a calibration holds
+// (the invariant weights, the cohesion): the round trips make truths with it that the
+// fitted MaterialParameters cannot express (tests/coupling/physics_calibration.cpp).
+ForwardResult simulate(const continuum::ConstitutiveLaw& law, const ForwardSettings& settings);
 
 // The unloaded height H of a layer that the model's elastic pressure step compacts to
 // `loaded`: the step is uniaxial strain (x-periodic layer, plane strain), ε_yy = −p0/M

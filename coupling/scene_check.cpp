@@ -43,6 +43,7 @@ SceneTry column_try(const CalibrationData& data, const CalibrationSettings& sett
   f.steps = load.steps;
   f.cells = load.cells_y;
   f.max_cuts = load.max_cuts;
+  f.graded_start = false;  // gouge fe's equal steps
   f.rotation_fixed = rotation_fixed;
   const ForwardResult r = simulate(m, f);
   SceneTry t;
@@ -106,8 +107,8 @@ SceneCheck check_scene(const CalibrationData& data, const CalibrationSettings& s
     }
     last_failure = c.attempts.back();
   }
-  c.reason = "calibrated.prm does not run through the calibration's window with up to " +
-             std::to_string(c.load.steps) + " load steps; last: " + last_failure;
+  c.reason = "calibrated.prm does not run through the calibration's window with up to " + std::to_string(c.load.steps) +
+             " load steps; last: " + last_failure;
   return c;
 }
 

@@ -139,6 +139,16 @@ def num(v):
     return "–" if not math.isfinite(x) else f"{x:.3g}"
 
 
+def calibration_failures(out, run):
+    """Why RUN's calibration is a failed fit (calibration.h5 'failures'); '' when it is not."""
+    path = os.path.join(out, run, "calibration", "calibration.h5")
+    if not os.path.exists(path):
+        return ""
+    with h5py.File(path, "r") as f:
+        a = f.attrs.get("failures", "")
+    return (a.decode() if isinstance(a, bytes) else str(a)).replace("\n", "; ").replace("|", "/")
+
+
 def table(out, wall, dem_wall):
     lines, records = [], []
     runs = {name: run_facts(os.path.join(out, name, "run.h5")) for name in ("quick", "tall", "dense")}
@@ -160,6 +170,11 @@ def table(out, wall, dem_wall):
     for folder, label in CASES:
         path = os.path.join(out, folder)
         if not os.path.exists(os.path.join(path, "compare.h5")):
+            failures = calibration_failures(out, "dense" if folder == "cmp_dense_self_peak" else "quick")
+            if failures:
+                lines.append(f"| {label} | – | no model: its calibration is a failed fit (exit 3): {failures} |")
+                records.append({"case": folder, "quantity": "calibration_failed", "dem": "", "dem_lo": "", "dem_hi": "",
+                                "fe": failures})
             continue
         verdict, window, grain, early_z, rows = compare_facts(path)
         cells = []

@@ -80,6 +80,11 @@ calibrate() {  # calibrate RUN FIELDS...
 }
 calibrate quick "$out/quick/cg/fields.h5"
 calibrate dense "$out/dense/cg_peak/fields.h5" "$out/dense/cg/fields.h5"
+# A failed fit (exit 3: e.g. a calibrated scene that gouge fe cannot run) has no model to
+# predict with: its rows say so in the table instead (scripts/transfer_table.py).
+fit_failed() {  # fit_failed RUN
+  [ -n "$(/usr/bin/python3 -c "import h5py, sys; a = h5py.File(sys.argv[1], 'r').attrs['failures']; print(a.decode() if isinstance(a, bytes) else a)" "$out/$1/calibration/calibration.h5")" ]
+}
 
 # Predictions: the quick cell's calibrated.prm on another DEM cell (its gap at the
 # shear's start, as unloaded height; its strain; cells resolving the length).
@@ -90,11 +95,14 @@ predict() {  # predict CALIBRATED_RUN TARGET_RUN NAME
     "$gouge" fe "$prm" --output "$out/$3" > "$out/$3.log"
   fi
 }
-predict quick quick fe_quick
-predict quick tall fe_tall
-predict quick dense fe_dense
-predict dense dense fe_dense_self
+if ! fit_failed quick; then
+  predict quick quick fe_quick
+  predict quick tall fe_tall
+  predict quick dense fe_dense
+fi
+fit_failed dense || predict dense dense fe_dense_self
 compare() {  # compare FE FIELDS NAME [--cross-cell]
+  [ -f "$out/$1/fe.h5" ] || return 0
   [ -f "$out/$3/compare.h5" ] || "$gouge" compare "$out/$1/fe.h5" "$2" --output "$out/$3" --quiet "${@:4}"
 }
 compare fe_quick "$out/quick/cg/fields.h5" cmp_quick

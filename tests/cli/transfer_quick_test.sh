@@ -12,8 +12,14 @@ trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 bash "$source/scripts/transfer_test.sh" --no-setup --gouge "$gouge" --output "$dir/t" --disks 200 --length 30 \
   --strain 0.5 --profile-points 0 > "$dir/log" 2>&1 || fail "transfer_test.sh: $(tail -20 "$dir/log")"
+# Five rows: each a comparison, or (for a calibration that is a failed fit, exit 3) the
+# reason it has no model; the quick cell's own fit must succeed, the others predict with it.
 [ "$(grep -c '^| .*(predicted)\|^| .*(calibrated on itself)' "$dir/t/transfer.md")" = 5 ] ||
-  fail "transfer.md lacks its five comparisons: $(cat "$dir/t/transfer.md")"
+  fail "transfer.md lacks its five rows: $(cat "$dir/t/transfer.md")"
+[ -f "$dir/t/cmp_quick/compare.h5" ] && [ -f "$dir/t/cmp_tall/compare.h5" ] && [ -f "$dir/t/cmp_dense_peak/compare.h5" ] ||
+  fail "the quick cell's predictions are missing: $(cat "$dir/t/transfer.md")"
+[ -f "$dir/t/cmp_dense_self_peak/compare.h5" ] || grep -q '^| dense .*(calibrated on itself) | – | no model: ' "$dir/t/transfer.md" ||
+  fail "the dense cell has neither its comparison nor the reason for its failed fit: $(cat "$dir/t/transfer.md")"
 /usr/bin/python3 - "$dir/t" <<'PY' || fail "$(cat "$dir/t/transfer.md")"
 import csv, os, sys
 import h5py

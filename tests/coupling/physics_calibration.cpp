@@ -1,23 +1,27 @@
-// The calibration's round trip (docs/coupling.md, "Round trip"): known parameters →
-// the column → the observation operator → noise with the DEM's correlation →
-// `calibrate()` recovers them within their reported intervals. Over 20 noise draws the
-// 68 % intervals of the identified parameters must cover the truth in roughly 68 % of
-// the cases; the count is printed (measured: 79 of 120, 66 %; 113 within 3σ). The data
-// are made with the same column, cells, steps and observation operator as the fit (an
-// inverse crime): this tests only the calibration of the intervals against the stated
-// noise, and cannot detect errors of the model or its discretisation; model adequacy is
-// what the transfer test (docs/coupling.md, "Transfer test") and issue 26's open round
-// trips against a finer or different truth address. Also the
-// zero-stiffness mode of the perfectly plastic column at exactly ψ = 0 over a grid of
-// materials of the quick cell (the reason for the calibration's least ψ, 0.01°).
+// The calibration's round trips (docs/coupling.md, "Round trip"; DESIGN.md, "Round trips
+// without an inverse crime"): known parameters → a truth the fit does not share (a finer
+// column, DEM-like correlated noise with estimated errors, a law with a feature the fit
+// lacks) → the observation operator → `calibrate()` at its defaults. For the first two,
+// the 68 % intervals of the identified parameters must cover the truth in 68 % of the
+// cases within 3 binomial standard deviations and 90 % of them within 3σ; for the third,
+// which no interval covers, the calibration must say that its model misses the data.
+// Each prints its counts and mean Birge ratio (GOUGE_ROUND_TRIP_DRAWS sets the draws per
+// truth: 8, 8 and 6 by default, the docs' table). The round trip before 2026-12-24 made
+// its data with the fit's own 8-cell column and noise of exactly the stated errors: an
+// inverse crime that tested the optimiser only. Also the zero-stiffness mode of the
+// perfectly plastic column at exactly ψ = 0 over a grid of materials of the quick cell
+// (the reason for the calibration's least ψ, 0.01°).
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
-#include <random>
+#include <string>
+#include <vector>
 
 #include "coupling/calibration.hpp"
+#include "round_trip.hpp"
 
 namespace gouge::coupling {
 namespace {
@@ -35,123 +39,91 @@ MaterialParameters truth() {
   return m;
 }
 
-// A DEM-like data set of a cell of height 30 sheared to γ = 0.6: the column's μ*(γ) and
-// Δh(γ) sampled 1000 times per unit strain with AR(1) noise of integrated correlation
-// time τ = 15 samples (the quick scene's μ* has 16), binned as a run's series are; one
-// profile window over γ ∈ [0.3, 0.6] observed at bins two kernel widths apart with
-// independent noise of the stated errors.
-struct Synthetic {
-  CalibrationData data;
-  CalibrationSettings settings;
-};
+// The parameters whose meaning every truth shares with the fit (ν is held at the truth, as
+// a probe gives it; G_c follows G).
+const std::vector<Parameter> shared = {Parameter::shear_modulus,      Parameter::internal_length,
+                                       Parameter::friction_angle,     Parameter::residual_friction_angle,
+                                       Parameter::friction_hardening, Parameter::dilatancy_angle};
 
-Synthetic synthetic(const MaterialParameters& m, std::mt19937_64& random) {
-  Synthetic s;
-  CalibrationData& d = s.data;
-  d.cell_length = 30;
-  d.pressure = 1e-3;
-  d.shear_velocity = 1e-4;
-  d.mean_radius = 1;
-  d.initial_gap = 30;
-  d.strain_max = 0.6;
-  s.settings.cells = 8;
-  s.settings.degree = 2;
-  s.settings.steps = 30;
-  s.settings.profile_points = 0;
-  s.settings.verbose = false;
-  // ν as an elastic probe would give it (the round trip of the probe-less case, ν free,
-  // is not yet within its intervals: docs/coupling.md, "Round trip").
-  s.settings.hold = {{Parameter::poisson_ratio, m.poisson_ratio}};
-  ProfileObservation o;
-  o.strain_from = 0.3;
-  o.strain_to = 0.6;
-  o.gap = d.initial_gap;
-  o.mid_plane = 0.5 * d.initial_gap;
-  o.kernel_width = 1;
-  o.kernel_cutoff = 3;
-  for (double y = 0.5; y < d.initial_gap; y += 2) o.y.push_back(y);
-  d.profiles.push_back(o);
-  const ForwardResult r = simulate(m, forward_settings(d, s.settings));
-  if (!r.converged) throw std::runtime_error("the truth does not converge: " + r.failure);
-
-  std::normal_distribution<double> normal;
-  const double tau = 15, a = (tau - 1) / (tau + 1);  // τ_int = (1 + a)/(1 − a)
-  auto series = [&](const std::vector<double>& model, const double sigma) {
-    std::vector<double> strain, value;
-    double noise = sigma * normal(random);
-    for (int k = 1; k <= 600; ++k) {
-      const double g = k / 1000.0;
-      const auto it = std::lower_bound(r.strain.begin(), r.strain.end(), g);
-      const std::size_t j = std::min<std::size_t>(it - r.strain.begin(), r.strain.size() - 1);
-      const double lo = j == 0 ? 0.0 : r.strain[j - 1], vlo = j == 0 ? 0.0 : model[j - 1];
-      const double t = (g - lo) / (r.strain[j] - lo);
-      noise = a * noise + std::sqrt(1 - a * a) * sigma * normal(random);
-      strain.push_back(g);
-      value.push_back((1 - t) * vlo + t * model[j] + noise);
-    }
-    return bin_curve(strain, value, 0.02, d.strain_max, 0.3);
-  };
-  d.mu = series(r.mu, 0.02);
-  d.dilation = series(r.dilation, 0.02);
-  d.dilation_fit_to = d.strain_max;
-  d.critical_state_from = 0.3;
-  d.mu_s = r.mu.back();
-  d.mu_s_err = 0.005;
-  ProfileObservation& p = d.profiles.front();
-  const WindowProfiles& w = r.windows.front();
-  const std::vector<double> v = observe(w, w.velocity, p), sp = observe(w, w.spin, p),
-                            c = observe(w, w.cosserat_rotation, p);
-  for (std::size_t b = 0; b < p.y.size(); ++b) {
-    p.velocity.push_back(v[b] + 0.03 * normal(random));
-    p.velocity_err.push_back(0.03);
-    p.spin.push_back(sp[b] + 0.05 * normal(random));
-    p.spin_err.push_back(0.05);
-    p.cosserat.push_back(c[b] + 0.05 * normal(random));
-    p.cosserat_err.push_back(0.05);
-    p.skew_stress.push_back(NAN);
-    p.skew_stress_err.push_back(NAN);
-  }
-  return s;
+int draws_from_environment(const int fallback) {
+  const char* n = std::getenv("GOUGE_ROUND_TRIP_DRAWS");
+  return n ? std::max(1, std::atoi(n)) : fallback;
 }
 
-TEST(CalibrationRoundTrip, IntervalsCoverTheTruth) {
+// The coverage a test asserts, over the draws the calibration does not itself flag as a
+// model misfit: the count within 3 binomial standard deviations of 68 % of the cases, at
+// least 90 % of them within 3σ (Gaussian: 99.7 %; the tails are heavier, the peak
+// friction and the softening modulus trading nonlinearly); and no more than one draw in
+// eight flagged (a fit caught in a wrong minimum, or the flag's false alarm: 0.1 % for
+// noise of exactly the stated errors, more where they are estimated).
+void expect_coverage(const round_trip::Coverage& c, const int least_cases) {
+  EXPECT_EQ(c.failed, 0);
+  ASSERT_GE(c.cases, least_cases);
+  EXPECT_TRUE(c.within_binomial_band()) << c.covered << " of " << c.cases << " covered";
+  EXPECT_GE(c.within_three_fraction(), 0.9);
+  EXPECT_LE(8 * c.flagged, c.draws);
+}
+
+// (a) A truth at a finer resolution than the fit's: 4 times its default cells and 8 times
+// its default steps (64 cells, 120 steps; the step is the coarser of the two discretisations
+// of μ*(γ), whose elastic rise takes less than one default step). The column is the exact
+// 1D reduction of the 2D deal.II model (tests/continuum/physics_column.cpp: every profile
+// equal to 2e-10), so this truth is the 2D model on a mesh 4 times finer than the fit's.
+// Profiles with independent noise of the stated errors: only the resolution differs.
+TEST(CalibrationRoundTrip, FinerTruthIntervalsCoverIt) {
   const MaterialParameters m = truth();
-  std::mt19937_64 random(2026);
-  int covered = 0, cases = 0, within_three = 0;
-  double seconds = 0;
-  for (int draw = 0; draw < 20; ++draw) {
-    Synthetic s = synthetic(m, random);
-    const auto start = std::chrono::steady_clock::now();
-    const CalibrationResult r = calibrate(s.data, s.settings);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    ASSERT_TRUE(r.converged) << "draw " << draw << ": " << r.message;
-    for (std::size_t i = 0; i < parameter_count; ++i) {
-      const ParameterResult& p = r.parameters[i];
-      if (!p.identified) continue;
-      const double t = value_of(m, static_cast<Parameter>(i));
-      ++cases;
-      covered += std::abs(p.value - t) <= p.error ? 1 : 0;
-      within_three += std::abs(p.value - t) <= 3 * p.error ? 1 : 0;
-      if (draw == 0)
-        std::cout << "  " << info(static_cast<Parameter>(i)).name << ": " << p.value << " ± " << p.error << " (truth "
-                  << t << ")\n";
-    }
-  }
-  const double fraction = static_cast<double>(covered) / cases;
-  std::cout << "round trip: the 68 % intervals cover the truth in " << covered << " of " << cases << " cases ("
-            << fraction << "); within 3 sigma: " << within_three << "; " << seconds / 20 << " s per calibration\n";
-  ASSERT_GT(cases, 40);  // at least the friction angles, softening and dilatancy identified in every draw
-  // Binomial: with p = 0.68 and n ≈ 100, one standard deviation is 0.05; allow 3 of them.
-  EXPECT_GT(fraction, 0.53);
-  EXPECT_LT(fraction, 0.83);
-  // The tails are heavier than a Gaussian's (the peak and the softening trade against each
-  // other nonlinearly): measured 113 of 120 within 3σ (the header; docs/coupling.md).
-  EXPECT_GE(within_three, 0.9 * cases);
+  const ForwardResult t = simulate(m, round_trip::truth_settings(4, 8));
+  const int draws = draws_from_environment(8);
+  const round_trip::Coverage c = round_trip::run("finer truth", t, m, shared, round_trip::Noise::independent_profiles,
+                                                 draws, 2026, round_trip::fit_settings(m.poisson_ratio));
+  expect_coverage(c, 4 * draws);
+}
+
+// (b) The finer truth with DEM-like noise: profiles correlated across the bins (the kernel's
+// smoothing) and in time (AR(1) over the window's snapshots), their errors estimated from
+// batch means as cg's bootstrap estimates them; μ*(γ) and Δh(γ) with AR(1) noise of the
+// DEM's correlation time, their errors estimated by bin_curve() from the series.
+TEST(CalibrationRoundTrip, CorrelatedNoiseIntervalsCoverTheTruth) {
+  const MaterialParameters m = truth();
+  const ForwardResult t = simulate(m, round_trip::truth_settings(4, 8));
+  const int draws = draws_from_environment(8);
+  const round_trip::Coverage c =
+      round_trip::run("correlated noise", t, m, shared, round_trip::Noise::correlated_estimated, draws, 3026,
+                      round_trip::fit_settings(m.poisson_ratio));
+  expect_coverage(c, 4 * draws);
+}
+
+// (c) A truth with a feature the fitted law lacks: couple stresses that never yield (the
+// invariant weight a3 = 0, one of the FE's documented cases) where the fit holds a3 at the
+// FE default 1/4. Not a cohesion: at the cell's constant p0 a constant cohesion is exactly
+// a larger friction angle (μ* = τ/p0), which no misfit shows and no interval can cover.
+// The fitted law follows the elastic couple stresses only in part; the parameters it
+// shares with the truth are biased and their intervals do not cover them (measured
+// 2026-12-24, 6 draws: 1 of 12 covered, 5 within 3σ, Birge ratio 2.7, ψ = 5.6 ± 0.5° for
+// 3°). No error budget of the noise or the discretisation covers a missing feature, so
+// what the test asserts is that the calibration says so: every draw's χ² is beyond the
+// noise's 0.1 % quantile and its result carries the model-misfit warning, which
+// `gouge calibrate` prints and writes (calibration.h5 `model_misfit`). The coverage is
+// printed.
+TEST(CalibrationRoundTrip, UnmodelledFeatureIsReportedAsAModelMisfit) {
+  const MaterialParameters m = truth();
+  const continuum::ConstitutiveLaw fitted = constitutive_law(m);
+  continuum::DruckerPragerCosserat plasticity = *fitted.plasticity();
+  plasticity.a3 = 0;
+  const ForwardResult t =
+      simulate(continuum::ConstitutiveLaw(fitted.elasticity(), plasticity), round_trip::truth_settings(4, 8));
+  const int draws = draws_from_environment(6);
+  const round_trip::Coverage c =
+      round_trip::run("unmodelled feature", t, m, shared, round_trip::Noise::correlated_estimated, draws, 4026,
+                      round_trip::fit_settings(m.poisson_ratio));
+  EXPECT_EQ(c.failed, 0);
+  EXPECT_EQ(c.flagged, c.draws - c.failed);
+  EXPECT_GT(c.mean_birge(), 1.5);
 }
 
 // G of the quick cell's probe, ν, ℓ and φ over the ranges calibrations reach: at exactly
-// ψ = 0 the column's velocity leaves the plates' in some (printed: 15 of 24 at
-// 2026-12-23), at ψ = 0.01° in none.
+// ψ = 0 the column's tangent is singular in some (printed: 17 of 24 at 2026-12-24; the
+// column refuses such a step, as its rate problem is not unique), at ψ = 0.01° in none.
 TEST(ForwardModelGrid, ZeroDilatancyHasAZeroStiffnessModeAndTheLeastCalibratedOneNot) {
   int failed_at_zero = 0, failed_at_least = 0, sets = 0;
   for (const double phi : {10.0, 16.0, 23.0})
