@@ -187,6 +187,8 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   refused({run_file.string(), "--hold", "friction_hardening=2"}, "(-inf, 0]", "hardening_unphysical");
   refused({run_file.string(), "--hold", "shear_modulus=-1"}, "--hold shear_modulus -1", "modulus_unphysical");
   refused({run_file.string(), "--plate-rotation", "spinning"}, "auto, fixed, free", "plate_rotation");
+  refused({run_file.string(), "--shear-modulus", "tangent"}, "probe, secant, free", "shear_modulus_source");
+  refused({run_file.string(), "--most-cells", "1"}, "--most-cells", "most_cells_range");
   refused({run_file.string(), "--bounds", "friction_angle=70:80"}, "exclude", "bounds_exclude");
   // Fields of another cell.
   const fs::path other = dir / "other_cell.h5";
