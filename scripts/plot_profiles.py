@@ -16,9 +16,11 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 
 def main():
@@ -28,24 +30,23 @@ def main():
     args = parser.parse_args()
     output = args.output or os.path.join(os.path.dirname(os.path.abspath(args.fields)), "profiles.png")
 
-    with h5py.File(args.fields, "r") as f:
-        if f.attrs.get("format", b"") not in (b"gouge-cg-fields 1", "gouge-cg-fields 1"):
-            sys.exit(f"{args.fields} is not a gouge cg fields file")
-        p = f["profile"]
-        y = p["y"][:]
-        get = lambda name: p[name][:]  # noqa: E731
-        kernel = f.attrs["kernel"]
-        kernel = kernel.decode() if isinstance(kernel, bytes) else kernel
-        width = float(f.attrs["width"])
-        snapshots = len(f["window/source_index"])
-        names = ("velocity_x", "spin", "continuum_rotation", "cosserat_rotation", "cosserat_rotation_homothetic",
-                 "cosserat_rotation_antithetic", "stress_yx", "stress_yy", "solid_fraction", "density")
-        missing = [n for n in names if n not in p]
-        if missing:
-            sys.exit(f"{args.fields} lacks {', '.join(missing)} (made with gouge cg --fields); rerun gouge cg "
-                     f"with --fields {','.join(names)} or without --fields")
-        fields = {n: get(n) for n in names}
-        errors = {n: f["profile_error"][n][:] for n in fields} if "profile_error" in f else {}
+    try:
+        f = gouge.read_fields(args.fields)
+    except gouge.FormatError as e:
+        sys.exit(f"plot_profiles.py: {e}")
+    p = f["profile"]
+    y = p["y"]
+    kernel = gouge.text(f.attrs["kernel"])
+    width = float(f.attrs["width"])
+    snapshots = len(f["window/source_index"])
+    names = ("velocity_x", "spin", "continuum_rotation", "cosserat_rotation", "cosserat_rotation_homothetic",
+             "cosserat_rotation_antithetic", "stress_yx", "stress_yy", "solid_fraction", "density")
+    missing = [n for n in names if n not in p]
+    if missing:
+        sys.exit(f"{args.fields} lacks {', '.join(missing)} (made with gouge cg --fields); rerun gouge cg "
+                 f"with --fields {','.join(names)} or without --fields")
+    fields = {n: p[n] for n in names}
+    errors = {n: f["profile_error"][n] for n in fields} if "profile_error" in f else {}
 
     # Only where there is material (the layer between the plates' disks, padded).
     inside = np.isfinite(fields["velocity_x"]) & (fields["solid_fraction"] > 0.05)

@@ -4,14 +4,17 @@ AE(t)/a0 against t/t_c over the shear stage -- and a panel of the preparation.
 
 usage: plot_run.py RUN.h5 [OUT.png]
 """
+import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 
 def main():
@@ -19,12 +22,14 @@ def main():
         sys.exit(__doc__)
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + "_timeseries.png"
-    with h5py.File(path, "r") as f:
-        ts = f["timeseries"]
-        data = {name: ts[name][()] for name in ts}
-        t_c, h0, a0 = (ts.attrs[k] for k in ("t_c", "h0", "a0"))
-        summary = dict(f["summary"].attrs)
-    shear = data["stage"] == 2
+    try:
+        run = gouge.read_run(path)
+    except gouge.FormatError as e:
+        sys.exit(f"plot_run.py: {e}")
+    data = run["timeseries"].datasets
+    t_c, h0, a0 = (run["timeseries"].attrs[k] for k in ("t_c", "h0", "a0"))
+    summary = run["summary"].attrs
+    shear = run.rows(gouge.Stage.SHEAR)
     if shear.sum() < 2:
         sys.exit(f"{path}: no shear stage to plot yet")
     t = data["time"][shear]
@@ -48,9 +53,7 @@ def main():
     axes[3].semilogy(t, np.maximum(data["acoustic_emission"][shear] / a0, 1e-30), lw=0.4)
     axes[3].set_ylabel(r"AE $/a_0$")
     axes[3].set_xlabel(r"$t/t_c$")
-    status = summary.get("status", b"")
-    status = status.decode() if isinstance(status, bytes) else status
-    fig.suptitle(f"{path}  ({status})", fontsize=9)
+    fig.suptitle(f"{path}  ({run.status})", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     print(out)

@@ -38,33 +38,31 @@ for entry in "${runs[@]}"; do
     [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || { tail -5 "$out/$name.$choice.log" >&2; exit "$status"; }
   done
 done
-/usr/bin/python3 - "$out" "${runs[@]}" <<'PY'
+PYTHONPATH=python /usr/bin/python3 - "$out" "${runs[@]}" <<'PY'
 import csv, sys
-import h5py, numpy as np
+import numpy as np
+import gouge
 out, runs = sys.argv[1], [r.split("=", 1)[0] for r in sys.argv[2:]]
-def text(a):
-    return a.decode() if isinstance(a, bytes) else str(a)
 rows = []
 for name in runs:
     for choice in ("probe", "secant", "free"):
-        with h5py.File(f"{out}/{name}/{choice}/calibration.h5", "r") as f:
-            p = f["parameters"]
-            d, m = f["data"], f["model"]
-            rms = {}
-            for key, strain_key, err_key in (("dilation", "dilation_strain", "dilation_err"), ("mu", "mu_strain", "mu_err")):
-                g, y, e = d[strain_key][()], d[key][()], d[err_key][()]
-                keep = g <= d.attrs["dilation_fit_to"] if key == "dilation" else np.ones_like(g, bool)
-                model = np.interp(g[keep], m["strain"][()], m[key][()])
-                rms[key] = float(np.sqrt(np.mean(((model - y[keep]) / e[keep]) ** 2)))
-            n_free = len([x for x in text(f["identifiability"].attrs["free"]).split(",") if x])
-            dof = int(f.attrs["residual_count"]) - n_free
-            rows.append({"run": name, "choice": choice, "G": p["shear_modulus"].attrs["value"],
-                         "length": p["internal_length"].attrs["value"],
-                         "friction_angle": p["friction_angle"].attrs["value"],
-                         "dilatancy_angle": p["dilatancy_angle"].attrs["value"],
-                         "chi2": f.attrs["chi2"], "dof": dof, "birge": f.attrs["birge_ratio"],
-                         "rms_z_h": rms["dilation"], "rms_z_mu": rms["mu"],
-                         "misfit": "yes" if text(f.attrs["model_misfit"]) else "no"})
+        f = gouge.read_calibration(f"{out}/{name}/{choice}/calibration.h5")
+        p, d, m = f["parameters"], f["data"], f["model"]
+        rms = {}
+        for key, strain_key, err_key in (("dilation", "dilation_strain", "dilation_err"), ("mu", "mu_strain", "mu_err")):
+            g, y, e = d[strain_key], d[key], d[err_key]
+            keep = g <= d.attrs["dilation_fit_to"] if key == "dilation" else np.ones_like(g, bool)
+            model = np.interp(g[keep], m["strain"], m[key])
+            rms[key] = float(np.sqrt(np.mean(((model - y[keep]) / e[keep]) ** 2)))
+        n_free = len([x for x in gouge.text(f["identifiability"].attrs["free"]).split(",") if x])
+        dof = int(f.attrs["residual_count"]) - n_free
+        rows.append({"run": name, "choice": choice, "G": p["shear_modulus"].attrs["value"],
+                     "length": p["internal_length"].attrs["value"],
+                     "friction_angle": p["friction_angle"].attrs["value"],
+                     "dilatancy_angle": p["dilatancy_angle"].attrs["value"],
+                     "chi2": f.attrs["chi2"], "dof": dof, "birge": f.attrs["birge_ratio"],
+                     "rms_z_h": rms["dilation"], "rms_z_mu": rms["mu"],
+                     "misfit": "yes" if gouge.text(f.attrs["model_misfit"]) else "no"})
 with open(f"{out}/shear_modulus_choice.csv", "w", newline="") as fh:
     w = csv.DictWriter(fh, fieldnames=list(rows[0]))
     w.writeheader()

@@ -52,3 +52,9 @@ if(GOUGE_WITH_CONTINUUM)
   set_tests_properties(reliability_fe-input PROPERTIES LABELS fast)
 endif()
 
+# The Python reader (python/gouge) on a small run, its fields and an FE run gouge makes.
+if(TARGET gouge_continuum)
+  add_test(NAME python_reader
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_python_reader.py $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_reader PROPERTIES LABELS regression)
+endif()

@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""python/gouge on files gouge makes: a 150-disk run (in-run fields, probe), its cg
+fields and a small FE run, made with gouge.run(); each reader returns what the file holds
+(checked against h5py directly and against the run's own relations: the shear stage's
+rows are the ones with stage 2, every file carries the run's id), and refuses a file of another format, a truncated one, an absent one and one
+that lacks a required group, naming the role, the path and what is wrong.
+
+usage: test_python_reader.py GOUGE SOURCE_DIR
+"""
+import os
+import shutil
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+gouge_binary, source = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(source, "python"))
+sys.path.insert(0, os.path.join(source, "tests", "scripts"))
+from checks import check, finish  # noqa: E402
+import gouge  # noqa: E402
+
+
+def refused(reader, path, *fragments):
+    try:
+        reader(path)
+    except gouge.FormatError as e:
+        missing = [f for f in fragments if f not in str(e)]
+        check(not missing, f"{reader.__name__}({os.path.basename(path)}) names {fragments}: '{e}'")
+        return
+    check(False, f"{reader.__name__}({path}) was not refused")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    run = gouge.run("dem", os.path.join(source, "examples", "shear_cell_quick.prm"),
+                    "--set", "Cell/Number of disks=150", "--set", "Cell/Cell length=24",
+                    "--set", "Protocol/Compression time=300", "--set", "Protocol/Relaxation maximum time=1500",
+                    "--set", "Protocol/Shear strain=0.2", "--set", "Protocol/Elastic probe=true",
+                    "--set", "Output/In-run fields=true", "--set", "Output/VTK=false",
+                    output=os.path.join(tmp, "run"), gouge=gouge_binary)
+    path = os.path.join(tmp, "run", "run.h5")
+    with h5py.File(path, "r") as f:
+        stage = f["timeseries/stage"][()]
+        mu = f["timeseries/mu_eff"][()]
+        check(np.array_equal(run.series("mu_eff"), mu[stage == 2]), "series() is the shear stage's rows")
+        check(np.array_equal(run.series("mu_eff", None), mu), "series(stage=None) is every row")
+        check(np.array_equal(run.rows(gouge.Stage.PROBE), stage == 4), "Stage.PROBE is stage 4")
+        check(run.run_id == f.attrs["run_id"].decode() if isinstance(f.attrs["run_id"], bytes)
+              else run.run_id == f.attrs["run_id"], "run_id")
+        names = sorted(f["snapshots"])
+        check(run.snapshot_names() == names, f"{len(names)} snapshots named")
+        last = run.snapshot(-1)
+        check(np.array_equal(last["particles/position"], f[f"snapshots/{names[-1]}/particles/position"][()]),
+              "snapshot(-1) reads the last snapshot's positions")
+    check(run.status == "finished", f"status {run.status}")
+    with h5py.File(path, "r") as f:
+        check(run.probe is not None and run.probe["shear_modulus"] == f["probe"].attrs["shear_modulus"],
+              "the probe's attributes")
+    check(run.attrs["format"] == gouge.FORMATS["run"], "format attribute")
+
+    fields = gouge.read_fields(os.path.join(tmp, "run", "fields.h5"))
+    check(fields.attrs["run_id"] == run.run_id, "the in-run fields carry the run's id")
+    check(fields["profile/y"].shape == fields["profile/velocity_x"].shape, "profile arrays of one length")
+    cg = gouge.run("cg", path, "--strain-window", "0.1:1e9", "--no-vtk", "--bootstrap", "50",
+                   output=os.path.join(tmp, "cg"), gouge=gouge_binary)
+    check(cg.attrs["run_id"] == run.run_id and "profile_error" in cg, "cg's fields, with errors")
+
+    fe = gouge.run("fe", os.path.join(source, "examples", "shear_layer_fe_small.prm"),
+                   output=os.path.join(tmp, "fe"), gouge=gouge_binary)
+    check(fe.attrs["status"] == "completed", f"fe status {fe.attrs['status']}")
+    steps = fe["load_steps/step"]
+    check(fe["profiles/stress_xy"].shape == (len(steps), len(fe["profiles/y"])), "fe profiles: steps x levels")
+    check(isinstance(gouge.read(os.path.join(tmp, "fe", "fe.h5")), gouge.Group), "read() by format")
+
+    # Refusals: another format, truncated, absent, a required group missing.
+    refused(gouge.read_fields, path, "FIELDS.h5", path, "gouge-dem-run 1", "gouge-cg-fields 1")
+    refused(gouge.read_calibration, os.path.join(tmp, "fe", "fe.h5"), "CALIBRATION.h5", "gouge-fe")
+    truncated = os.path.join(tmp, "truncated.h5")
+    with open(path, "rb") as src, open(truncated, "wb") as dst:
+        dst.write(src.read(os.path.getsize(path) // 3))
+    refused(gouge.read_run, truncated, "RUN.h5", truncated, "cannot be read as HDF5")
+    refused(gouge.read_run, os.path.join(tmp, "absent.h5"), "RUN.h5", "no such file")
+    broken = os.path.join(tmp, "broken.h5")
+    shutil.copy(path, broken)
+    with h5py.File(broken, "a") as f:
+        del f["summary"]
+    refused(gouge.read_run, broken, "RUN.h5", "/summary", "gouge-dem-run 1")
+    with h5py.File(broken, "a") as f:
+        f.attrs["format"] = "gouge-dem-run 2"
+    refused(gouge.read_run, broken, "format is 'gouge-dem-run 2'")
+    try:
+        gouge.run("cg", os.path.join(tmp, "absent.h5"), output=os.path.join(tmp, "cg2"), gouge=gouge_binary)
+        check(False, "gouge.run of a failing command raises")
+    except gouge.CommandError as e:
+        check(e.returncode == 2, f"CommandError with the exit code 2: {e}")
+finish()
