@@ -247,6 +247,15 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
   if (run.status != "finished")
     throw io::InputError("file", "RUN.h5", run_file.string(),
                          "a finished run (its status is '" + run.status + "': calibrate from a finished run)");
+  if (run.probe &&
+      !(run.probe->shear_modulus > 0 && run.probe->constrained_modulus > 4.0 / 3.0 * run.probe->shear_modulus)) {
+    std::ostringstream why;
+    why << "a run whose elastic probe measured moduli (its /probe has G = " << run.probe->shear_modulus
+        << " and M = " << run.probe->constrained_modulus << "; an elastic packing has G > 0 and M > 4G/3, i.e. nu in "
+        << "(-1, 0.5): the packing was not at rest when probed; rerun gouge dem with a longer 'Protocol/Relaxation "
+        << "maximum time')";
+    throw io::InputError("file", "RUN.h5", run_file.string(), why.str());
+  }
   const CalibrationData data = calibration_data(run, fields);
   if (!o.output_given) o.output = run_file.parent_path() / "calibration";
   CalibrationResult result = calibrate(data, o.settings);

@@ -189,6 +189,23 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   refused({run_file.string(), "--plate-rotation", "spinning"}, "auto, fixed, free", "plate_rotation");
   refused({run_file.string(), "--shear-modulus", "tangent"}, "probe, secant, free", "shear_modulus_source");
   refused({run_file.string(), "--most-cells", "1"}, "--most-cells", "most_cells_range");
+  // A probe of a packing that moved while probed (as on 150 disks relaxed for 1500 time
+  // units: G = -0.93): not a modulus, refused naming it and what lets the packing settle.
+  {
+    const fs::path unrelaxed = dir / "unrelaxed_probe.h5";
+    fs::copy_file(run_file, unrelaxed);
+    const io::Hdf5Object file(H5Fopen(unrelaxed.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "");
+    const io::Hdf5Object probe = file.create_group("probe");
+    for (const auto& [name, value] : {std::pair{"shear_modulus", -0.93},
+                                      {"shear_modulus_err", 0.18},
+                                      {"constrained_modulus", 0.33},
+                                      {"constrained_modulus_err", 2e-6},
+                                      {"poisson_ratio", 0.87},
+                                      {"poisson_ratio_err", 0.02}})
+      probe.set_attribute(name, value);
+  }
+  refused({(dir / "unrelaxed_probe.h5").string()}, "G = -0.93", "unrelaxed_probe");
+  refused({(dir / "unrelaxed_probe.h5").string()}, "Relaxation maximum time", "unrelaxed_probe_hint");
   refused({run_file.string(), "--bounds", "friction_angle=70:80"}, "exclude", "bounds_exclude");
   // Fields of another cell.
   const fs::path other = dir / "other_cell.h5";
