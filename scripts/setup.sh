@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(cmake make g++ pkg-config
-          libdeal.ii-dev libeigen3-dev libvtk9-dev libhdf5-openmpi-dev
+          libdeal.ii-dev libeigen3-dev liblapack-dev libvtk9-dev libhdf5-openmpi-dev
           libgtest-dev libgmock-dev libbenchmark-dev libceres-dev
           python3-matplotlib python3-h5py python3-numpy)
 
