@@ -18,13 +18,11 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def text(value):
-    return value.decode() if isinstance(value, bytes) else str(value)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 
 def main():
@@ -34,23 +32,24 @@ def main():
     args = parser.parse_args()
     output = args.output or os.path.join(os.path.dirname(os.path.abspath(args.compare)), "compare.png")
 
-    with h5py.File(args.compare, "r") as f:
-        if text(f.attrs.get("format", "")) != "gouge-compare 1":
-            sys.exit(f"{args.compare} is not a gouge compare file")
-        y = f["profile/y"][:]
-        layer = f["profile/layer"][:].astype(bool)
-        bulk = f["profile/bulk"][:].astype(bool)
-        names = ["velocity", "shear_rate", "spin", "cosserat_rotation", "stress_yx", "stress_yy"]
-        prof = {n: {k: f["profile"][n][k][:] for k in ("dem", "dem_error", "fe_observed")} for n in names}
-        rms = {n: float(f["profile"][n]["discrepancy"].attrs["rms_z"]) for n in names}
-        c = f["strain_curves"]
-        curves = {k: c[k][:] for k in c if isinstance(c[k], h5py.Dataset)}
-        rms_mu = float(c["discrepancy_mu"].attrs["rms_z"])
-        rms_h = float(c["discrepancy_h"].attrs["rms_z"])
-        wall_lo, wall_hi = float(f.attrs["dem_wall_bottom"]), float(f.attrs["dem_wall_top"])
-        window = (float(f.attrs["window_strain_lo"]), float(f.attrs["window_strain_hi"]))
-        widths = {k: (float(f["band_widths"][k].attrs["dem"]), float(f["band_widths"][k].attrs["fe"]))
-                  for k in ("erf_fit", "fwhm")}
+    try:
+        f = gouge.read_compare(args.compare)
+    except gouge.FormatError as e:
+        sys.exit(f"plot_compare.py: {e}")
+    y = f["profile/y"]
+    layer = f["profile/layer"].astype(bool)
+    bulk = f["profile/bulk"].astype(bool)
+    names = ["velocity", "shear_rate", "spin", "cosserat_rotation", "stress_yx", "stress_yy"]
+    prof = {n: {k: f["profile"][n][k] for k in ("dem", "dem_error", "fe_observed")} for n in names}
+    rms = {n: float(f["profile"][n]["discrepancy"].attrs["rms_z"]) for n in names}
+    c = f["strain_curves"]
+    curves = c.datasets
+    rms_mu = float(c["discrepancy_mu"].attrs["rms_z"])
+    rms_h = float(c["discrepancy_h"].attrs["rms_z"])
+    wall_lo, wall_hi = float(f.attrs["dem_wall_bottom"]), float(f.attrs["dem_wall_top"])
+    window = (float(f.attrs["window_strain_lo"]), float(f.attrs["window_strain_hi"]))
+    widths = {k: (float(f["band_widths"][k].attrs["dem"]), float(f["band_widths"][k].attrs["fe"]))
+              for k in ("erf_fit", "fwhm")}
 
     fig, axes = plt.subplots(1, 8, figsize=(26, 5.2))
     # mu*(gamma), h(gamma)
