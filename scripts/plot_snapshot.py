@@ -9,9 +9,9 @@
 
 usage: plot_snapshot.py RUN.h5 [SNAPSHOT_INDEX (default: last)] [OUT_PREFIX]
 """
+import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -19,25 +19,32 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection, LineCollection
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
+
 
 def load(path, index):
-    with h5py.File(path, "r") as f:
-        names = sorted(f["snapshots"])
-        if not names:
-            sys.exit(f"{path}: no snapshots")
-        name = names[index]
-        previous = names[names.index(name) - 1] if names.index(name) > 0 else None
-        g = f["snapshots"][name]
-        snap = {"name": name, **dict(g.attrs)}
-        for k, v in g["particles"].items():
-            snap[k] = v[()]
-        for k, v in g["contacts"].items():
-            snap["contact_" + k] = v[()]
-        snap["L"] = f["timeseries"].attrs["cell_length"]
-        snap["previous_displacement"] = None
-        if previous is not None and f["snapshots"][previous].attrs["stage"] == 2:
-            snap["previous_displacement"] = f["snapshots"][previous]["particles"]["displacement"][()]
-            snap["previous_strain"] = f["snapshots"][previous].attrs["shear_strain"]
+    try:
+        run = gouge.read_run(path)
+    except gouge.FormatError as e:
+        sys.exit(f"plot_snapshot.py: {e}")
+    names = run.snapshot_names()
+    if not names:
+        sys.exit(f"{path}: no snapshots")
+    k = range(len(names))[index]
+    g = run.snapshot(k)
+    snap = {"name": names[k], **g.attrs}
+    for key, v in g["particles"].datasets.items():
+        snap[key] = v
+    for key, v in g["contacts"].datasets.items():
+        snap["contact_" + key] = v
+    snap["L"] = run["timeseries"].attrs["cell_length"]
+    snap["previous_displacement"] = None
+    if k > 0:
+        previous = run.snapshot(k - 1)
+        if previous.attrs["stage"] == int(gouge.Stage.SHEAR):
+            snap["previous_displacement"] = previous["particles/displacement"]
+            snap["previous_strain"] = previous.attrs["shear_strain"]
     return snap
 
 
