@@ -22,6 +22,7 @@ void BM_ForwardLoadPath(benchmark::State& state) {
   s.pressure = 1e-3;
   s.strain_max = 0.6;
   s.steps = 15;
+  s.graded_start = false;  // 15 equal steps: the load path the dense solver's figures were taken on
   s.cells = static_cast<unsigned int>(state.range(0));
   s.windows = {{0.3, 0.6}};
   for (auto _ : state) {

@@ -127,14 +127,23 @@ CosseratColumn::CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings&
   states_.assign(points_.size(), PlasticState{});
   stresses_.assign(points_.size(), GeneralisedVector{});
   fixed_.assign(n, false);
-  for (std::size_t i = 0; i < n_u_; ++i) node_height_.push_back(static_cast<double>(i) * h / pu);
-  for (std::size_t i = 0; i < n_u_; ++i) node_height_.push_back(static_cast<double>(i) * h / pu);
-  for (std::size_t i = 0; i < n_w_; ++i) node_height_.push_back(static_cast<double>(i) * h / pw);
   top_ux_ = n_u_ - 1;
   top_uy_ = 2 * n_u_ - 1;
   fixed_[0] = fixed_[n_u_] = true;  // u_x, u_y at the bottom
   fixed_[top_ux_] = true;           // u_x at the top
   if (settings.rotation_fixed) fixed_[2 * n_u_] = fixed_[n - 1] = true;
+  // The free unknowns in the order of their nodes' heights, which makes the Jacobian
+  // banded (an element couples only its own nodes).
+  std::vector<double> height;
+  for (std::size_t i = 0; i < n_u_; ++i) height.push_back(static_cast<double>(i) * h / pu);
+  for (std::size_t i = 0; i < n_u_; ++i) height.push_back(static_cast<double>(i) * h / pu);
+  for (std::size_t i = 0; i < n_w_; ++i) height.push_back(static_cast<double>(i) * h / pw);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!fixed_[i]) free_.push_back(i);
+  std::stable_sort(free_.begin(), free_.end(),
+                   [&](const std::size_t a, const std::size_t b) { return height[a] < height[b]; });
+  free_index_.assign(n, -1);
+  for (std::size_t a = 0; a < free_.size(); ++a) free_index_[free_[a]] = static_cast<int>(a);
   pressure_load_norm_ = settings.normal_pressure;
 }
 
@@ -220,15 +229,7 @@ bool CosseratColumn::solve_step(const double top_displacement, const Response re
   for (std::size_t i = 0; i < u.size(); ++i)
     if (fixed_[i] && i != top_ux_) u[i] = 0.0;
 
-  // The free unknowns in the order of their nodes' heights, which makes the Jacobian
-  // banded (an element couples only its own nodes).
-  std::vector<std::size_t> free;
-  for (std::size_t i = 0; i < u.size(); ++i)
-    if (!fixed_[i]) free.push_back(i);
-  std::stable_sort(free.begin(), free.end(),
-                   [&](const std::size_t a, const std::size_t b) { return node_height_[a] < node_height_[b]; });
-  std::vector<int> free_index(u.size(), -1);
-  for (std::size_t a = 0; a < free.size(); ++a) free_index[free[a]] = static_cast<int>(a);
+  const std::vector<std::size_t>& free = free_;
   const auto norm = [&](const std::vector<double>& r) {
     double m = 0;
     for (std::size_t i : free) m = std::max(m, std::abs(r[i]));
@@ -248,7 +249,7 @@ bool CosseratColumn::solve_step(const double top_displacement, const Response re
       }
       entries.clear();
       for (const JacobianEntry& e : jacobian) {
-        const int row = free_index[e.row], column = free_index[e.column];
+        const int row = free_index_[e.row], column = free_index_[e.column];
         if (row >= 0 && column >= 0) entries.push_back({row, column, e.value});
       }
       std::vector<double> du(m);

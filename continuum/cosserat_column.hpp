@@ -91,7 +91,8 @@ class CosseratColumn {
   std::vector<PlasticState> states_;
   std::vector<GeneralisedVector> stresses_;
   std::vector<bool> fixed_;
-  std::vector<double> node_height_;  // of each unknown's node
+  std::vector<std::size_t> free_;  // the free unknowns, by their nodes' heights (a banded Jacobian)
+  std::vector<int> free_index_;    // each unknown's place in free_ (-1: fixed)
   std::size_t top_ux_ = 0, top_uy_ = 0;
   double force_x_ = 0, force_y_ = 0, top_displacement_ = 0, previous_top_ = 0;
   bool has_previous_ = false;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <future>
 #include <sstream>
@@ -349,14 +350,20 @@ bool predictions(const CalibrationData& data, const ForwardResult& r, double* ou
 // The correlation of a profile's noise between its bins: each bin is a kernel sum over
 // the same grains, so noise that is white at the grains' scale correlates between bins
 // d apart as the kernel's autocorrelation ∫ψ(y)ψ(y + d)dy / ∫ψ² (the Gaussian's:
-// exp(−d²/4w²), 0.37 at the bins' spacing of 2w), computed on a grid of w/50.
+// exp(−d²/4w²), 0.37 at the bins' spacing of 2w), computed on a grid of w/50, once per
+// separation (the bins are evenly spaced: n separations, not n², on every χ² evaluation).
 Eigen::MatrixXd bin_correlation(const ProfileObservation& o) {
   const homogenization::Kernel kernel(homogenization::parse_kernel_type(o.kernel), o.kernel_width, o.kernel_cutoff);
   const double reach = kernel.support_1d(), dy = o.kernel_width / 50;
+  std::map<double, double> at_separation;
   const auto autocorrelation = [&](const double d) {
-    double sum = 0;
-    for (double y = -reach; y <= reach; y += dy) sum += kernel.value_1d(y) * kernel.value_1d(y + d);
-    return sum * dy;
+    const auto [it, fresh] = at_separation.try_emplace(std::abs(d), 0.0);
+    if (fresh) {
+      double sum = 0;
+      for (double y = -reach; y <= reach; y += dy) sum += kernel.value_1d(y) * kernel.value_1d(y + std::abs(d));
+      it->second = sum * dy;
+    }
+    return it->second;
   };
   const double zero = autocorrelation(0);
   const auto n = static_cast<Eigen::Index>(o.y.size());

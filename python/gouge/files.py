@@ -198,6 +198,12 @@ class Run(_Snapshots, Group):
 def read_run(path) -> Run:
     """A DEM run file (docs/data-format.md, "run.h5"); snapshots are read on demand."""
     g = _open(path, "run", "RUN.h5", lazy=("snapshots",))
+    # One entry per sample in every series: series() indexes each with the stage's rows.
+    rows = len(g["timeseries/stage"])
+    for name, values in g["timeseries"].datasets.items():
+        if values.shape[:1] != (rows,):
+            raise FormatError(f"RUN.h5 {os.fspath(path)}: /timeseries/{name} has extents {values.shape}, "
+                              f"expected {rows} rows (one per sample of /timeseries/stage)")
     run = Run(g.name, g.attrs, g.datasets, g.groups)
     run.path = os.fspath(path)
     return run

@@ -3,7 +3,8 @@
 fields and a small FE run, made with gouge.run(); each reader returns what the file holds
 (checked against h5py directly and against the run's own relations: the shear stage's
 rows are the ones with stage 2, every file carries the run's id), and refuses a file of another format, a truncated one, an absent one and one
-that lacks a required group, naming the role, the path and what is wrong.
+that lacks a required group or whose series differ in length, naming the role, the path
+and what is wrong.
 
 usage: test_python_reader.py GOUGE SOURCE_DIR
 """
@@ -86,6 +87,13 @@ with tempfile.TemporaryDirectory() as tmp:
     with h5py.File(broken, "a") as f:
         del f["summary"]
     refused(gouge.read_run, broken, "RUN.h5", "/summary", "gouge-dem-run 1")
+    short = os.path.join(tmp, "short_series.h5")
+    shutil.copy(path, short)
+    with h5py.File(short, "a") as f:
+        mu = f["timeseries/mu_eff"][()]
+        del f["timeseries/mu_eff"]
+        f["timeseries/mu_eff"] = mu[:-1]
+    refused(gouge.read_run, short, "RUN.h5", "/timeseries/mu_eff", f"expected {len(mu)} rows")
     with h5py.File(broken, "a") as f:
         f.attrs["format"] = "gouge-dem-run 2"
     refused(gouge.read_run, broken, "format is 'gouge-dem-run 2'")
