@@ -19,7 +19,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-import h5py
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "examples" / "shear_cell_quick.prm"
@@ -132,36 +133,38 @@ SUMMARY = ("mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual", "critical_
            "mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")
 
 
-def status_of(folder):
+def read_run(folder):
+    """The folder's run.h5, or None while there is none to read (not started, or cut off)."""
     try:
-        with h5py.File(folder / "run.h5", "r") as f:
-            status = f["summary"].attrs["status"]
-            return status.decode() if isinstance(status, bytes) else str(status)
-    except (OSError, KeyError):
+        return gouge.read_run(folder / "run.h5")
+    except gouge.FormatError:
+        return None
+
+
+def status_of(folder, run=None):
+    run = read_run(folder) if run is None else run
+    if run is None or "status" not in run["summary"].attrs:
         return "not started"
+    return run.status
 
 
-def done(folder):
-    return status_of(folder).startswith(FINAL) and (folder / "cpu_seconds.txt").exists()
+def done(folder, run=None):
+    return status_of(folder, run).startswith(FINAL) and (folder / "cpu_seconds.txt").exists()
 
 
 def row_of(study, name, knobs, folder):
-    row = {"study": study, "case": name, **knobs, "status": status_of(folder)}
-    if not done(folder):  # a run that has just ended has no CPU time yet
+    run = read_run(folder)  # once: status, summary and series of the row
+    row = {"study": study, "case": name, **knobs, "status": status_of(folder, run)}
+    if not done(folder, run):  # a run that has just ended has no CPU time yet
         return None
-    with h5py.File(folder / "run.h5", "r") as f:
-        s = f["summary"].attrs
-        for key in SUMMARY:
-            row[key] = float(s[key]) if key in s else math.nan
-        row["steps"] = int(s["steps"])
-        row["disks"] = int(s["disks"])
-        ts = f["timeseries"]
-        stage = ts["stage"][:]
-        top, bottom = ts["plate_top_y"][:], ts["plate_bottom_y"][:]
-        shear = stage == 2
-        gap = float((top[shear] - bottom[shear]).mean()) if shear.any() else math.nan
-        prm = f.attrs["parameters"]
-    prm = prm.decode() if isinstance(prm, bytes) else str(prm)
+    s = run["summary"].attrs
+    for key in SUMMARY:
+        row[key] = float(s[key]) if key in s else math.nan
+    row["steps"] = int(s["steps"])
+    row["disks"] = int(s["disks"])
+    top, bottom = (run.series(k, gouge.Stage.SHEAR) for k in ("plate_top_y", "plate_bottom_y"))
+    gap = float((top - bottom).mean()) if len(top) else math.nan
+    prm = gouge.text(run.attrs["parameters"])
     v0 = p0 = None
     for line in prm.splitlines():
         words = line.split("#")[0].split("=")

@@ -14,9 +14,14 @@ and writes the Markdown tables into docs/accuracy.md (between its markers).
 import argparse
 import csv
 import math
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs" / "accuracy"
@@ -268,22 +273,19 @@ def cost_models(model, md):
 
 
 def strain_length_models(model, md, runs):
-    import h5py
     long_runs = sorted((runs / "strain_length").glob("long_s*/run.h5"))
     series = []
     for path in long_runs:
         try:
-            with h5py.File(path, "r") as f:
-                if not str(f["summary"].attrs["status"]).startswith(("finished", "b'finished")):
-                    continue
-                ts = f["timeseries"]
-                stage = ts["stage"][:]
-                start = float(f["summary"].attrs["critical_state_start_strain"])
-                strain = ts["shear_strain"][:]
-                keep = (stage == 2) & (strain >= start)
-                series.append((strain[keep], ts["mu_eff"][:][keep]))
-        except OSError:
+            run = gouge.read_run(path)
+        except gouge.FormatError:
+            continue  # not written yet, or cut off: the runs that finished are the table
+        if not run.status.startswith("finished"):
             continue
+        start = float(run["summary"].attrs["critical_state_start_strain"])
+        strain, mu = (run.series(k, gouge.Stage.SHEAR) for k in ("shear_strain", "mu_eff"))
+        keep = strain >= start
+        series.append((strain[keep], mu[keep]))
     if not series:
         return
     md.append("### Strain averaged: statistical error against its length\n")

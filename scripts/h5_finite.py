@@ -1,11 +1,18 @@
 """The NaN and Inf in an HDF5 file: every floating-point dataset and attribute, compound
 fields included. Used by scripts/stability_matrix.py and tests/fuzz/fuzz.py."""
-import h5py
+import os
+import sys
+
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 
 def non_finite(path):
-    """(names holding a NaN, names holding an Inf), each like '/timeseries/x' or '/@h0'."""
+    """(names holding a NaN, names holding an Inf), each like '/timeseries/x' or '/@h0'.
+    Any HDF5 file (a run's output of any kind, or one a fuzz case wrote); an absent or
+    unreadable one raises gouge.FormatError."""
     nan, inf = [], []
 
     def check(name, value):
@@ -21,15 +28,9 @@ def non_finite(path):
         if np.isinf(a).any():
             inf.append(name)
 
-    with h5py.File(path, "r") as f:
-        for key, value in f.attrs.items():
-            check("/@" + key, value)
-
-        def visit(name, obj):
-            for key, value in obj.attrs.items():
-                check("/" + name + "@" + key, value)
-            if isinstance(obj, h5py.Dataset):
-                check("/" + name, obj[()])
-
-        f.visititems(visit)
+    for name, value, attrs in gouge.walk(path):
+        for key, attribute in attrs.items():
+            check(name + "@" + key, attribute)  # the root's: '/@key'
+        if value is not None:
+            check(name, value)
     return nan, inf

@@ -38,8 +38,11 @@ import sys
 import time
 from pathlib import Path
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+# By name: `gouge` here is the binary's path (run_fe, run_cg).
+from gouge import FormatError, read_fe, read_fields, read_run, text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 FE_SCENE = ROOT / "examples" / "shear_layer_fe_small.prm"
@@ -160,32 +163,40 @@ def fwhm(y, f):
     return float(yr - yl), touches
 
 
+def read(reader, path):
+    """The file by its reader, or the study stops naming what is wrong with it."""
+    try:
+        return reader(path)
+    except FormatError as e:
+        sys.exit(f"knob_study.py: {e}")
+
+
 def fe_read(folder):
     r = {}
     path = folder / "fe.h5"
     if not path.exists():
         return r
-    with h5py.File(path, "r") as f:
-        r["status"] = f.attrs["status"].decode() if isinstance(f.attrs["status"], bytes) else str(f.attrs["status"])
-        ls = f["load_steps"]
-        mu = ls["friction"][:]
-        bw = ls["band_width"][:]
-        ux = ls["top_displacement_x"][:]
-        r["steps"] = int(len(mu) - 1)
-        r["final_displacement"] = float(ux[-1])
-        r["cuts"] = int(np.sum(ls["cuts"][:] > 0))
-        r["newton_iterations"] = int(np.sum(ls["newton_iterations"][:]))
-        r["friction_final"] = float(mu[-1])
-        r["friction_peak"] = float(np.max(mu))
-        r["band_width_final"] = float(bw[-1])
-        late = ux >= 0.9 * ux[-1]
-        r["band_width_late_mean"] = float(np.mean(bw[late]))
-        y = f["profiles/y"][:]
-        inc = f["profiles/plastic_strain_increment"][-1]
-        prof = inc if np.nanmax(inc) > 0 else f["profiles/shear_strain_rate"][-1]
-        w, touches = fwhm(y, prof)
-        r["band_width_py"] = w
-        r["band_touches_wall"] = touches
+    f = read(read_fe, path)
+    r["status"] = text(f.attrs["status"])
+    ls = f["load_steps"]
+    mu = ls["friction"]
+    bw = ls["band_width"]
+    ux = ls["top_displacement_x"]
+    r["steps"] = int(len(mu) - 1)
+    r["final_displacement"] = float(ux[-1])
+    r["cuts"] = int(np.sum(ls["cuts"] > 0))
+    r["newton_iterations"] = int(np.sum(ls["newton_iterations"]))
+    r["friction_final"] = float(mu[-1])
+    r["friction_peak"] = float(np.max(mu))
+    r["band_width_final"] = float(bw[-1])
+    late = ux >= 0.9 * ux[-1]
+    r["band_width_late_mean"] = float(np.mean(bw[late]))
+    y = f["profiles/y"]
+    inc = f["profiles/plastic_strain_increment"][-1]
+    prof = inc if np.nanmax(inc) > 0 else f["profiles/shear_strain_rate"][-1]
+    w, touches = fwhm(y, prof)
+    r["band_width_py"] = w
+    r["band_touches_wall"] = touches
     return r
 
 
@@ -258,24 +269,24 @@ def cg_cases():
 
 
 def cg_profiles(folder):
-    with h5py.File(folder / "fields.h5", "r") as f:
-        out = {"y": f["profile/y"][:], "snapshots": int(len(f["window/shear_strain"][:])),
-               "support": float(f.attrs["support_1d"]), "bins": int(f.attrs["profile_bins"])}
-        for q in CG_FIELDS:
-            out[q] = f["profile/" + q][:]
-            out[q + "_err"] = f["profile_error/" + q][:] if "profile_error" in f else np.full_like(out[q], np.nan)
+    f = read(read_fields, folder / "fields.h5")
+    out = {"y": f["profile/y"], "snapshots": int(len(f["window/shear_strain"])),
+           "support": float(f.attrs["support_1d"]), "bins": int(f.attrs["profile_bins"])}
+    for q in CG_FIELDS:
+        out[q] = f["profile/" + q]
+        out[q + "_err"] = f["profile_error/" + q] if "profile_error" in f else np.full_like(out[q], np.nan)
     return out
 
 
 def run_cg(gouge, runs):
-    with h5py.File(CG_RUN, "r") as f:
-        t = f["timeseries"]
-        g = t["shear_strain"][:]
-        m = (g >= 1) & (g <= 2)
-        lo = float(np.mean(t["plate_bottom_y"][:][m])) + INTERIOR_MARGIN
-        hi = float(np.mean(t["plate_top_y"][:][m])) - INTERIOR_MARGIN
-        gap = float(np.mean(t["plate_top_y"][:][m] - t["plate_bottom_y"][:][m]))
-        params = f.attrs["parameters"].decode()
+    f = read(read_run, CG_RUN)
+    t = f["timeseries"]
+    g = t["shear_strain"]
+    m = (g >= 1) & (g <= 2)
+    lo = float(np.mean(t["plate_bottom_y"][m])) + INTERIOR_MARGIN
+    hi = float(np.mean(t["plate_top_y"][m])) - INTERIOR_MARGIN
+    gap = float(np.mean(t["plate_top_y"][m] - t["plate_bottom_y"][m]))
+    params = text(f.attrs["parameters"])
     v0 = float([l for l in params.splitlines() if "set Shear velocity" in l][0].split("=")[1].split("#")[0])
     # the scales of `gouge compare` (docs/coupling.md): V = 2 v0 for velocity, V/H for spin
     scale = {"velocity_x": 2 * v0, "spin": 2 * v0 / gap}

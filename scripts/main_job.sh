@@ -17,7 +17,7 @@ gouge=build/apps/gouge
 probe=(--set 'Protocol/Elastic probe=true' --set 'Output/In-run fields=true')
 status=""
 if [ -f "$out/run.h5" ]; then
-  status=$(/usr/bin/python3 -c "import h5py,sys; s=h5py.File(sys.argv[1],'r')['summary'].attrs['status']; print(s.decode() if isinstance(s, bytes) else s)" "$out/run.h5" 2>/dev/null || true)
+  status=$(/usr/bin/python3 scripts/attribute.py "$out/run.h5" /summary@status 2>/dev/null || true)
 fi
 if [ "$status" = "finished" ] && [ "$out/run.h5" -nt "$gouge" ] && [ "$out/run.h5" -nt "$scene" ]; then
   echo "main job: $out/run.h5 is finished and up to date"

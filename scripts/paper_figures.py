@@ -17,7 +17,6 @@ import math
 import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -26,6 +25,8 @@ import numpy as np
 from matplotlib.collections import LineCollection
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 import plot_snapshot  # noqa: E402
 import quakes as quake_catalogue  # noqa: E402
 from plot_snapshot import contact_segments, symmetric_limit  # noqa: E402
@@ -37,6 +38,14 @@ BEGIN, END = "<!-- table: made by scripts/paper_figures.py -->", "<!-- end of ta
 
 
 # ----------------------------------------------------------------------------- data
+
+def read_run(path):
+    """The run.h5 of a study's run, or the script stops naming what is wrong with it."""
+    try:
+        return gouge.read_run(path)
+    except gouge.FormatError as e:
+        sys.exit(f"paper_figures.py: {e}")
+
 
 def read_study(study):
     """Rows of the sweep's summary.csv, numbers as floats, each marked `main` when its
@@ -166,13 +175,11 @@ def fig_modes_mu(rows, out):
 
 def fig_test(run, out):
     """Fig. test: mu*, e, h/h0, AE/a0 against t/t_c, with the catalogue's quakes marked."""
-    with h5py.File(run, "r") as f:
-        ts = f["timeseries"]
-        t_c, h0, a0 = (ts.attrs[k] for k in ("t_c", "h0", "a0"))
-        shear = ts["stage"][()] == 2
-        d = {k: ts[k][()][shear] for k in ("time", "mu_eff", "void_ratio", "heat", "acoustic_emission")}
-        quakes, series = quake_catalogue.from_run(f)
-        mu_s = f["summary"].attrs["mu_s"]
+    f = read_run(run)
+    t_c, h0, a0 = (f["timeseries"].attrs[k] for k in ("t_c", "h0", "a0"))
+    d = {k: f.series(k, gouge.Stage.SHEAR) for k in ("time", "mu_eff", "void_ratio", "heat", "acoustic_emission")}
+    quakes, series = quake_catalogue.from_run(f)
+    mu_s = f["summary"].attrs["mu_s"]
     t0 = d["time"][0]
     t = (d["time"] - t0) / t_c
     fig, axes = plt.subplots(4, 1, figsize=(7, 9), sharex=True)
@@ -201,22 +208,24 @@ def fig_test(run, out):
 
 def snapshot_pair(run, strain, span):
     """The shear-stage snapshot nearest `strain` and the one `span` of strain before it."""
-    with h5py.File(run, "r") as f:
-        names = [n for n in sorted(f["snapshots"]) if f["snapshots"][n].attrs["stage"] == 2]
-        strains = np.array([f["snapshots"][n].attrs["shear_strain"] for n in names])
-        if len(names) < 2:
-            sys.exit(f"{run}: fewer than two shear-stage snapshots")
-        k = int(np.argmin(np.abs(strains - strain)))
-        j = int(np.argmin(np.abs(strains - (strains[k] - span))))
-        j = min(j, k - 1) if k > 0 else 0
-        k = max(k, j + 1)
-        snaps = []
-        for n in (names[j], names[k]):
-            g = f["snapshots"][n]
-            s = {"name": n, **dict(g.attrs), "L": f["timeseries"].attrs["cell_length"]}
-            s.update({k_: v[()] for k_, v in g["particles"].items()})
-            s.update({"contact_" + k_: v[()] for k_, v in g["contacts"].items()})
-            snaps.append(s)
+    f = read_run(run)
+    # Chosen by their attributes, read with the file: only the two snapshots drawn are read.
+    attrs = f.snapshot_attrs()
+    shear = [i for i, a in enumerate(attrs) if a["stage"] == int(gouge.Stage.SHEAR)]
+    strains = np.array([attrs[i]["shear_strain"] for i in shear])
+    if len(shear) < 2:
+        sys.exit(f"{run}: fewer than two shear-stage snapshots")
+    k = int(np.argmin(np.abs(strains - strain)))
+    j = int(np.argmin(np.abs(strains - (strains[k] - span))))
+    j = min(j, k - 1) if k > 0 else 0
+    k = max(k, j + 1)
+    snaps = []
+    for i in (shear[j], shear[k]):
+        g = f.snapshot(i)
+        s = {"name": f.snapshot_names()[i], **g.attrs, "L": f["timeseries"].attrs["cell_length"]}
+        s.update(g["particles"].datasets)
+        s.update({"contact_" + k_: v for k_, v in g["contacts"].datasets.items()})
+        snaps.append(s)
     return snaps
 
 
@@ -271,10 +280,13 @@ def fig_slid_roll(run, cg, out, strain):
     rotating disks at mu = 0.5, each panel on its own colour scale."""
     _, s = snapshot_pair(run, strain, 0.0)
     fig, axes = plt.subplots(4, 1, figsize=(8, 15))
-    with h5py.File(cg, "r") as f:
-        x, y = f["grid/x"][()], f["grid/y"][()]
-        vort = 2 * f["mean/continuum_rotation"][()]
-        window = f.attrs.get("strain_window", None)
+    try:
+        f = gouge.read_fields(cg)
+    except gouge.FormatError as e:
+        sys.exit(f"paper_figures.py: {e}")
+    x, y = f["grid/x"], f["grid/y"]
+    vort = 2 * f["mean/continuum_rotation"]
+    window = f.attrs.get("strain_window", None)
     finite = vort[np.isfinite(vort)]  # NaN where no material (outside the plates)
     vmax = symmetric_limit(finite)
     im = axes[0].pcolormesh(x, y, vort, cmap="RdBu_r", vmin=-vmax, vmax=vmax, shading="auto")
@@ -313,10 +325,9 @@ def quake_table(rows):
     for r in rows:
         if not (r["ok"] and r["main"] and r["mu"] == 0.5):
             continue
-        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
-            for q in quake_catalogue.from_run(f)[0]:
-                table.append({"run": r["run"], "rotation": r["rotation"], "mu": r["mu"], "seed": r["seed"],
-                              **{k: q[k] for k in quake_catalogue.FIELDS if k not in ("start", "end")}})
+        for q in quake_catalogue.from_run(read_run(os.path.join(r["dir"], "run.h5")))[0]:
+            table.append({"run": r["run"], "rotation": r["rotation"], "mu": r["mu"], "seed": r["seed"],
+                          **{k: q[k] for k in quake_catalogue.FIELDS if k not in ("start", "end")}})
     return table
 
 
@@ -501,8 +512,7 @@ def quarter_means(rows, rotation, mu):
         path = os.path.join(r["dir"], "run.h5")
         if not (r["ok"] and r["main"] and r["rotation"] == rotation and r["mu"] == mu and os.path.exists(path)):
             continue
-        with h5py.File(path, "r") as f:
-            _, series = quake_catalogue.from_run(f)
+        _, series = quake_catalogue.from_run(read_run(path))
         edges = np.linspace(series["shear_strain"][0], series["shear_strain"][-1], 5)
         which = np.clip(np.digitize(series["shear_strain"], edges) - 1, 0, 3)
         per_run.append([series["mu_eff"][which == q].mean() for q in range(4)])
@@ -517,10 +527,9 @@ def energy_shares(run_dir):
     (nan without the run's file)."""
     if not os.path.exists(os.path.join(run_dir, "run.h5")):
         return math.nan, math.nan
-    with h5py.File(os.path.join(run_dir, "run.h5"), "r") as f:
-        ts = f["timeseries"]
-        keep = (ts["stage"][()] == 2) & (ts["shear_strain"][()] >= f["summary"].attrs["critical_state_start_strain"])
-        d = {k: ts[k][()][keep] for k in ("heat", "viscous_dissipation", "drive_work", "load_work")}
+    f = read_run(os.path.join(run_dir, "run.h5"))
+    keep = f.series("shear_strain", gouge.Stage.SHEAR) >= f["summary"].attrs["critical_state_start_strain"]
+    d = {k: f.series(k, gouge.Stage.SHEAR)[keep] for k in ("heat", "viscous_dissipation", "drive_work", "load_work")}
     work = (d["drive_work"][-1] - d["drive_work"][0]) + (d["load_work"][-1] - d["load_work"][0])
     return ((d["heat"][-1] - d["heat"][0]) / work, (d["viscous_dissipation"][-1] - d["viscous_dissipation"][0]) / work)
 

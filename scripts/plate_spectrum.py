@@ -12,10 +12,13 @@ average sampled every K steps, relative to its average over every step: aliasing
 as an error that does not shrink with the sample count.
 """
 import argparse
+import os
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
 
 
 def main():
@@ -25,14 +28,13 @@ def main():
     ap.add_argument("--interval", type=int, nargs="*", default=[50, 100, 200, 500, 1000, 2000, 5000, 36000],
                     help="sample intervals K in steps to test")
     a = ap.parse_args()
-    with h5py.File(a.run, "r") as f:
-        ts = f["timeseries"]
-        t = ts["time"][:]
-        stage = ts["stage"][:]
-        strain = ts["shear_strain"][:]
-        fn = ts["force_normal"][:]
-        params = f.attrs["parameters"]
-        params = params.decode() if isinstance(params, bytes) else params
+    try:
+        run = gouge.read_run(a.run)
+    except gouge.FormatError as e:
+        sys.exit(f"plate_spectrum: {e}")
+    t, strain, fn = (run.series(k, gouge.Stage.SHEAR) for k in ("time", "shear_strain", "force_normal"))
+    params = gouge.text(run.attrs["parameters"])
+
     def entry(name):
         for line in params.splitlines():
             if line.strip().startswith("set " + name):
@@ -40,7 +42,7 @@ def main():
         sys.exit("plate_spectrum: no entry '%s' in the run's parameters" % name)
 
     dt, length, pressure = entry("Time step"), entry("Cell length"), entry("Pressure")
-    sel = (stage == 2) & (strain >= a.from_strain)
+    sel = strain >= a.from_strain
     t, fn = t[sel], fn[sel] / (pressure * length)
     if len(t) < 64:
         sys.exit("plate_spectrum: fewer than 64 shear samples after strain %g" % a.from_strain)

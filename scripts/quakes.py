@@ -49,17 +49,14 @@ def catalogue(time, strain, mu, void_ratio, heat, emission, mu_s, threshold=0.05
     return quakes
 
 
-def from_run(f, threshold=0.05, tolerance=0.005):
-    """The catalogue of an open run.h5 (h5py File) over its critical state, and the
-    critical-state series it came from."""
-    ts = f["timeseries"]
-    summary = f["summary"].attrs
-    stage = ts["stage"][()]
-    strain = ts["shear_strain"][()]
+def from_run(run, threshold=0.05, tolerance=0.005):
+    """The catalogue of a run (gouge.Run, of gouge.read_run) over its critical state, and
+    the critical-state series it came from."""
+    summary = run["summary"].attrs
     start = summary.get("critical_state_start_strain", 0.0)
-    keep = (stage == 2) & (strain >= start)
-    series = {k: ts[k][()][keep] for k in ("time", "shear_strain", "mu_eff", "void_ratio", "heat",
-                                             "acoustic_emission")}
+    keep = run.series("shear_strain") >= start  # series(): the shear stage's rows
+    series = {k: run.series(k)[keep] for k in ("time", "shear_strain", "mu_eff", "void_ratio", "heat",
+                                                "acoustic_emission")}
     mu_s = float(summary.get("mu_s", np.mean(series["mu_eff"]) if keep.any() else 1.0))
     quakes = catalogue(series["time"], series["shear_strain"], series["mu_eff"], series["void_ratio"],
                        series["heat"], series["acoustic_emission"], mu_s, threshold, tolerance)

@@ -34,11 +34,13 @@ import subprocess
 import sys
 import time
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 import h5_finite  # noqa: E402
+# By name: `gouge` here is the binary's path (run_case, main).
+from gouge import read_run  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "examples", "shear_cell_quick.prm")
@@ -183,12 +185,11 @@ def run_case(c, gouge, runs, quick):
     summary = {}
     if os.path.exists(run_h5):
         try:
-            with h5py.File(run_h5, "r") as f:
-                if "summary" in f:
-                    summary = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f["summary"].attrs.items()}
-                if "timeseries/void_ratio" in f and f["timeseries/void_ratio"].size:
-                    r["void_ratio"] = float(f["timeseries/void_ratio"][-1])
-        except Exception as e:  # an unreadable file is a finding too
+            run = read_run(run_h5)
+            summary = run["summary"].attrs
+            if "timeseries/void_ratio" in run and run["timeseries/void_ratio"].size:
+                r["void_ratio"] = float(run["timeseries/void_ratio"][-1])
+        except Exception as e:  # an unreadable file, or one not a whole run.h5, is a finding too
             r["problems"].append("run.h5 unreadable: %s" % e)
     for name in sorted(os.listdir(out)) if os.path.isdir(out) else []:
         if name.endswith(".h5"):

@@ -21,8 +21,11 @@ import os
 import re
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import gouge  # noqa: E402
+from gouge import text  # noqa: E402
 
 
 def prm_value(text, name):
@@ -37,22 +40,32 @@ def set_value(text, name, value):
                   count=1, flags=re.M)
 
 
+def read(reader, path):
+    """The file by its reader, or the script stops naming what is wrong with it."""
+    try:
+        return reader(path)
+    except gouge.FormatError as e:
+        sys.exit(f"transfer_table.py: {e}")
+
+
+def shear(run, name):
+    return run.series(name, gouge.Stage.SHEAR)
+
+
 def shear_start(run_path):
     """The gap at the shear's start and the run's last shear strain."""
-    with h5py.File(run_path, "r") as f:
-        ts = f["timeseries"]
-        shear = ts["stage"][:] == 2
-        if not shear.any():
-            sys.exit(f"transfer_table.py: {run_path} has no shear stage")
-        gap = (ts["plate_top_y"][shear] - ts["plate_bottom_y"][shear])[0]
-        strain = ts["shear_strain"][shear][-1]
+    run = read(gouge.read_run, run_path)
+    if not run.rows(gouge.Stage.SHEAR).any():
+        sys.exit(f"transfer_table.py: {run_path} has no shear stage")
+    gap = (shear(run, "plate_top_y") - shear(run, "plate_bottom_y"))[0]
+    strain = shear(run, "shear_strain")[-1]
     return float(gap), float(strain)
 
 
 def scene(cal_dir, target):
     text = open(os.path.join(cal_dir, "calibrated.prm")).read()
-    with h5py.File(os.path.join(cal_dir, "calibration.h5"), "r") as f:
-        calibrated_gap = float(f["data"].attrs["initial_gap"])
+    calibration = read(gouge.read_calibration, os.path.join(cal_dir, "calibration.h5"))
+    calibrated_gap = float(calibration["data"].attrs["initial_gap"])
     height0 = float(prm_value(text, "Height"))
     cells0 = int(prm_value(text, "Cells y"))
     gap, strain = shear_start(target)
@@ -65,10 +78,8 @@ def scene(cal_dir, target):
 
 
 def peak_window(run_path):
-    with h5py.File(run_path, "r") as f:
-        ts = f["timeseries"]
-        shear = ts["stage"][:] == 2
-        g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
+    run = read(gouge.read_run, run_path)
+    g, mu = shear(run, "shear_strain"), shear(run, "mu_eff")
     # the peak of the strain-binned mean (bins of 0.02), not of one noisy sample
     edges = np.arange(0, g.max() + 0.02, 0.02)
     idx = np.digitize(g, edges)
@@ -90,40 +101,34 @@ WIDTHS = ["erf_fit", "interquantile", "integral", "fwhm"]
 
 
 def run_facts(path):
-    with h5py.File(path, "r") as f:
-        s = f["summary"].attrs
-        ts = f["timeseries"]
-        shear = ts["stage"][:] == 2
-        g, mu = ts["shear_strain"][shear], ts["mu_eff"][shear]
-        gap = ts["plate_top_y"][shear] - ts["plate_bottom_y"][shear]
-        early = g <= 0.2
-        probe = f["probe"].attrs if "probe" in f else None
-        return {
-            "disks": int(s["disks"]), "relaxed": int(s["relaxed"]), "mu_s": float(s["mu_s"]),
-            "mu_s_err": float(s["mu_s_err"]), "gap0": float(gap[0]), "gap_end": float(gap[-1]),
-            "early_mu": float(mu[early].mean()), "early_mu_max": float(mu[early].max()),
-            "G": float(probe["shear_modulus"]) if probe is not None else float("nan"),
-            "G_err": float(probe["shear_modulus_err"]) if probe is not None else float("nan"),
-            "nu": float(probe["poisson_ratio"]) if probe is not None else float("nan"),
-            "status": text(s["status"]),
-        }
-
-
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
+    run = read(gouge.read_run, path)
+    s = run["summary"].attrs
+    g, mu = shear(run, "shear_strain"), shear(run, "mu_eff")
+    gap = shear(run, "plate_top_y") - shear(run, "plate_bottom_y")
+    early = g <= 0.2
+    probe = run.probe
+    return {
+        "disks": int(s["disks"]), "relaxed": int(s["relaxed"]), "mu_s": float(s["mu_s"]),
+        "mu_s_err": float(s["mu_s_err"]), "gap0": float(gap[0]), "gap_end": float(gap[-1]),
+        "early_mu": float(mu[early].mean()), "early_mu_max": float(mu[early].max()),
+        "G": float(probe["shear_modulus"]) if probe is not None else float("nan"),
+        "G_err": float(probe["shear_modulus_err"]) if probe is not None else float("nan"),
+        "nu": float(probe["poisson_ratio"]) if probe is not None else float("nan"),
+        "status": run.status,
+    }
 
 
 def compare_facts(folder):
-    with h5py.File(os.path.join(folder, "compare.h5"), "r") as f:
-        bands = f["band_widths"].attrs if "band_widths" in f else {}
-        verdict = tuple(text(bands.get(k, "")) for k in ("dem_verdict", "fe_verdict"))
-        window = (float(f.attrs["window_strain_lo"]), float(f.attrs["window_strain_hi"]))
-        grain = float(f.attrs["grain_diameter"])
-        # The start of the shear, where a dense packing peaks: mean z of mu* over gamma <= 0.2.
-        c = f["strain_curves"]
-        z = (c["fe_mu"][:] - c["dem_mu"][:]) / c["dem_mu_error"][:]
-        early = (c["fe_strain"][:] <= 0.2) & np.isfinite(z)
-        early_z = float(np.mean(z[early])) if early.any() else float("nan")
+    f = read(gouge.read_compare, os.path.join(folder, "compare.h5"))
+    bands = f["band_widths"].attrs if "band_widths" in f else {}
+    verdict = tuple(text(bands.get(k, "")) for k in ("dem_verdict", "fe_verdict"))
+    window = (float(f.attrs["window_strain_lo"]), float(f.attrs["window_strain_hi"]))
+    grain = float(f.attrs["grain_diameter"])
+    # The start of the shear, where a dense packing peaks: mean z of mu* over gamma <= 0.2.
+    c = f["strain_curves"]
+    z = (c["fe_mu"] - c["dem_mu"]) / c["dem_mu_error"]
+    early = (c["fe_strain"] <= 0.2) & np.isfinite(z)
+    early_z = float(np.mean(z[early])) if early.any() else float("nan")
     rows = {}
     with open(os.path.join(folder, "compare.csv")) as c:
         for r in csv.DictReader(c):
@@ -144,9 +149,8 @@ def calibration_failures(out, run):
     path = os.path.join(out, run, "calibration", "calibration.h5")
     if not os.path.exists(path):
         return ""
-    with h5py.File(path, "r") as f:
-        a = f.attrs.get("failures", "")
-    return (a.decode() if isinstance(a, bytes) else str(a)).replace("\n", "; ").replace("|", "/")
+    a = read(gouge.read_calibration, path).attrs.get("failures", "")
+    return text(a).replace("\n", "; ").replace("|", "/")
 
 
 def table(out, wall, dem_wall):

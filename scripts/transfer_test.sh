@@ -38,7 +38,7 @@ scene=examples/shear_cell_quick.prm
 mkdir -p "$out"
 start=$(date +%s)
 finished() {
-  [ -f "$1/run.h5" ] && [ "$(/usr/bin/python3 -c "import h5py,sys; s=h5py.File(sys.argv[1],'r')['summary'].attrs['status']; print(s.decode() if isinstance(s, bytes) else s)" "$1/run.h5" 2>/dev/null)" = finished ]
+  [ -f "$1/run.h5" ] && [ "$(/usr/bin/python3 scripts/attribute.py "$1/run.h5" /summary@status 2>/dev/null)" = finished ]
 }
 # dem NAME --set ... : one DEM run (resumed from its checkpoint when it was cut short).
 dem() {
@@ -83,7 +83,7 @@ calibrate dense "$out/dense/cg_peak/fields.h5" "$out/dense/cg/fields.h5"
 # A failed fit (exit 3: e.g. a calibrated scene that gouge fe cannot run) has no model to
 # predict with: its rows say so in the table instead (scripts/transfer_table.py).
 fit_failed() {  # fit_failed RUN
-  [ -n "$(/usr/bin/python3 -c "import h5py, sys; a = h5py.File(sys.argv[1], 'r').attrs['failures']; print(a.decode() if isinstance(a, bytes) else a)" "$out/$1/calibration/calibration.h5")" ]
+  [ -n "$(/usr/bin/python3 scripts/attribute.py "$out/$1/calibration/calibration.h5" @failures)" ]
 }
 
 # Predictions: the quick cell's calibrated.prm on another DEM cell (its gap at the

@@ -110,15 +110,20 @@ class Group:
         return list(self.datasets) + list(self.groups)
 
 
+def _attrs(obj) -> Dict[str, object]:
+    return {k: _value(v) for k, v in obj.attrs.items()}
+
+
 def _read_group(g: h5py.Group, name: str, lazy=()) -> Group:
     """The group whole, except the groups named in `lazy` (paths from the root), which are
-    read without their members (their names only: Run.snapshot reads one on demand)."""
-    out = Group(name, {k: _value(v) for k, v in g.attrs.items()})
+    read without their members' members: each member's name and attributes only (a
+    snapshot's step, strain and stage, to choose one by; Run.snapshot reads it on demand)."""
+    out = Group(name, _attrs(g))
     for key, member in g.items():
         path = f"{name}/{key}".lstrip("/")
         if isinstance(member, h5py.Group) and path in lazy:
-            out.groups[key] = Group(path, {k: _value(v) for k, v in member.attrs.items()},
-                                    groups={k: Group(f"{path}/{k}") for k in member})
+            out.groups[key] = Group(path, _attrs(member),
+                                    groups={k: Group(f"{path}/{k}", _attrs(member[k])) for k in member})
         elif isinstance(member, h5py.Group):
             out.groups[key] = _read_group(member, path, lazy)
         else:
@@ -158,6 +163,11 @@ class _Snapshots:
 
     def snapshot_names(self):
         return sorted(self.groups["snapshots"].groups) if "snapshots" in self.groups else []
+
+    def snapshot_attrs(self):
+        """Each snapshot's attributes (step, time, shear_strain, stage), in the order of
+        snapshot_names(): read with the file, to choose snapshots without reading them."""
+        return [self.groups["snapshots"].groups[n].attrs for n in self.snapshot_names()]
 
     def snapshot(self, index: int) -> Group:
         """The index-th snapshot's group, read from the file now."""
@@ -248,6 +258,8 @@ READERS = {"run": read_run, "fields": read_fields, "fe": read_fe, "calibration":
 def read(path) -> Group:
     """Any Gouge file, by its `format` attribute."""
     path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise FormatError(f"{path}: no such file")
     try:
         with h5py.File(path, "r") as f:
             found = text(f.attrs.get("format", ""))
@@ -256,4 +268,6 @@ def read(path) -> Group:
     for kind, fmt in FORMATS.items():
         if found == fmt and kind in READERS:
             return READERS[kind](path)
-    raise FormatError(f"{path}: format '{found}' is none of Gouge's: {', '.join(sorted(FORMATS.values()))}")
+    # A checkpoint is Gouge's too, but only `gouge dem --resume` reads it.
+    readable = sorted(FORMATS[kind] for kind in READERS)
+    raise FormatError(f"{path}: format '{found}' is none of those read here: {', '.join(readable)}")

@@ -15,8 +15,10 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(sys.argv[1], "scripts"))
+sys.path.insert(0, os.path.join(sys.argv[1], "python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
+import gouge  # noqa: E402
 import paper_figures  # noqa: E402
 import quakes  # noqa: E402
 
@@ -61,6 +63,26 @@ one = quakes.catalogue(*args, mu_s=0.5)
 two = quakes.catalogue(*args, mu_s=0.5, tolerance=0.0)
 check(len(one) == 1 and abs(one[0]["size"] - 0.25) < 1e-12, f"a rise below the tolerance does not end a quake: {one}")
 check(len(two) == 2, f"without the tolerance the same drop is two quakes: {two}")
+
+# The catalogue of a run.h5 (read with gouge.read_run): the sawtooth as the shear stage,
+# after preparation rows whose own drops must not count.
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "run.h5")
+    prep = 3
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = gouge.FORMATS["run"]
+        summary = f.create_group("summary")
+        summary.attrs["mu_s"] = 0.5
+        summary.attrs["critical_state_start_strain"] = 0.0
+        ts = f.create_group("timeseries")
+        stage = [gouge.Stage.COMPRESSION] * prep + [gouge.Stage.SHEAR] * len(t)
+        ts["stage"] = np.array(stage, dtype=np.int64)
+        for name, values, before in (("time", t, -1.0), ("shear_strain", strain, 0.0), ("mu_eff", mu, 9.0),
+                                     ("void_ratio", e, 0.3), ("heat", heat, 0.0), ("acoustic_emission", ae, 1.0)):
+            ts[name] = np.concatenate([before * np.arange(prep, 0, -1), values])
+    from_run, series = quakes.from_run(gouge.read_run(path))
+    check(from_run == cat and np.array_equal(series["mu_eff"], mu),
+          f"from_run: the shear stage's catalogue, {len(from_run)} quakes as of the series")
 
 # A synthetic study: mu_s(mu) = 0.1 + 0.3 * mu / (mu + 0.5) for rotating disks (below
 # mu between the crossings 0.1 + 0.3 mu / (mu + 0.5) = mu), five packings offset by

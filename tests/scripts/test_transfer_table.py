@@ -18,11 +18,24 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(sys.argv[1], "scripts"))
+sys.path.insert(0, os.path.join(sys.argv[1], "python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
+import gouge  # noqa: E402
 import transfer_table  # noqa: E402
 
 
+def run_file(path, **series):
+    """A run.h5 of the given time series, with what the reader asks of one (its format,
+    /summary, the stage, strain and mu* series)."""
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = gouge.FORMATS["run"]
+        f.create_group("summary")
+        ts = f.create_group("timeseries")
+        rows = len(series["stage"])
+        series.setdefault("mu_eff", np.zeros(rows))
+        for name, values in series.items():
+            ts[name] = values
 
 CALIBRATED = """# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).
 # Run: gouge fe calibrated.prm --output DIR
@@ -52,16 +65,16 @@ with tempfile.TemporaryDirectory() as d:
         f.write(CALIBRATED)
     M = 2 * 0.04 * (1 - 0.4) / (1 - 2 * 0.4)
     with h5py.File(os.path.join(cal, "calibration.h5"), "w") as f:
+        f.attrs["format"] = gouge.FORMATS["calibration"]
+        f.create_group("parameters")
+        f.create_group("model")
         f.create_group("data").attrs["initial_gap"] = 47.1 * (1 - 0.001 / M)  # the gap of Height 47.1
     run = os.path.join(d, "run.h5")
     gap0, strain = 90.5, 1.75
-    with h5py.File(run, "w") as f:
-        ts = f.create_group("timeseries")
-        stage = np.array([0, 1, 2, 2, 2])
-        ts["stage"] = stage
-        ts["plate_bottom_y"] = np.zeros(5)
-        ts["plate_top_y"] = np.array([120.0, 95.0, gap0, gap0 + 0.3, gap0 + 0.1])
-        ts["shear_strain"] = np.array([0.0, 0.0, 0.0, 1.0, strain])
+    stage = [gouge.Stage.COMPRESSION, gouge.Stage.RELAXATION] + [gouge.Stage.SHEAR] * 3
+    run_file(run, stage=np.array(stage, dtype=np.int64), plate_bottom_y=np.zeros(5),
+             plate_top_y=np.array([120.0, 95.0, gap0, gap0 + 0.3, gap0 + 0.1]),
+             shear_strain=np.array([0.0, 0.0, 0.0, 1.0, strain]))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         transfer_table.scene(cal, run)
@@ -79,11 +92,8 @@ with tempfile.TemporaryDirectory() as d:
     # A peak of mu* at strain 0.31 (the bin [0.30, 0.32]) on a flat 0.3.
     peaked = os.path.join(d, "peaked.h5")
     g = np.arange(0, 1, 0.001)
-    with h5py.File(peaked, "w") as f:
-        ts = f.create_group("timeseries")
-        ts["stage"] = np.full(g.size, 2)
-        ts["shear_strain"] = g
-        ts["mu_eff"] = 0.3 + 0.1 * ((g >= 0.30) & (g < 0.32))
+    run_file(peaked, stage=np.full(g.size, int(gouge.Stage.SHEAR)), shear_strain=g,
+             mu_eff=0.3 + 0.1 * ((g >= 0.30) & (g < 0.32)))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         transfer_table.peak_window(peaked)
