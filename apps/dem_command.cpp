@@ -15,6 +15,7 @@
 #include "dem/io/run_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_lock.hpp"
+#include "io/version.hpp"
 #include "error_model.hpp"
 #include "in_run_recorder.hpp"
 #include "dem/io/scene_prm.hpp"
@@ -134,7 +135,8 @@ class DemRun {
       protocol = std::make_unique<dem::Protocol>(parsed_.scene);
       run_id_ = io::new_run_id();
     }
-    io::write_text_atomically(options_.output / "used_parameters.prm", parsed_.used_text);
+    io::write_text_atomically(options_.output / "used_parameters.prm",
+                              std::string("# Written by gouge ") + gouge::version + "\n" + parsed_.used_text);
     dem::Protocol& run = *protocol;
     run.set_threads(options_.threads);
     in_run_ = InRunRecorder::attach(run, options_.resume ? &checkpoint : nullptr);

@@ -14,6 +14,7 @@
 #include "continuum/shear_layer_parameters.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/parameter_override.hpp"
+#include "io/version.hpp"
 
 namespace gouge::apps {
 namespace {
@@ -72,7 +73,8 @@ int run(const ShearLayerParameters& params, const std::string& used, bool root) 
     if (root) std::cout << "gouge fe: reduced: " << r << "\n";
   if (root) {
     std::filesystem::create_directories(params.output_directory);
-    io::write_text_atomically(params.output_directory + "/used_parameters.prm", used);
+    io::write_text_atomically(params.output_directory + "/used_parameters.prm",
+                              std::string("# Written by gouge ") + gouge::version + "\n" + used);
   }
   continuum::RunSummary s;
   {

@@ -5,12 +5,15 @@
 #include <string_view>
 
 #include "advise_command.hpp"
-#include "calibrate_command.hpp"
 #include "cg_command.hpp"
 #include "command_line.hpp"
-#include "compare_command.hpp"
 #include "dem_command.hpp"
+#include "io/version.hpp"
 #include "sweep_command.hpp"
+#ifdef GOUGE_WITH_COUPLING
+#include "calibrate_command.hpp"
+#include "compare_command.hpp"
+#endif
 #ifdef GOUGE_WITH_CONTINUUM
 #include "fe_command.hpp"
 #endif
@@ -27,15 +30,20 @@ constexpr Command commands[] = {
     {"sweep", "run a parameter study of DEM runs on all cores", gouge::apps::sweep_main},
     {"advise", "the cheapest DEM settings for a tolerance, from measured errors", gouge::apps::advise_main},
     {"cg", "coarse-grain a DEM run into continuum fields", gouge::apps::cg_main},
+#ifdef GOUGE_WITH_COUPLING
     {"calibrate", "identify the FE model's parameters from a DEM run", gouge::apps::calibrate_main},
+#endif
 #ifdef GOUGE_WITH_CONTINUUM
     {"fe", "run the Cosserat finite-element shear layer", gouge::apps::fe_main},
 #endif
+#ifdef GOUGE_WITH_COUPLING
     {"compare", "compare the FE layer with the coarse-grained DEM", gouge::apps::compare_main},
+#endif
 };
 
 void print_usage(std::FILE* out) {
-  std::fputs("usage: gouge <command> [arguments]\ncommands:\n", out);
+  std::fprintf(out, "gouge %s\nusage: gouge <command> [arguments]\n       gouge --version\ncommands:\n",
+               gouge::version);
   for (const Command& c : commands)
     std::fprintf(out, "  %-9.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data(), static_cast<int>(c.name.size()), c.name.data());
@@ -55,6 +63,10 @@ int main(int argc, char** argv) {
   const std::string_view first = argc < 2 ? "" : argv[1];
   if (first == "--help" || first == "-h") {
     print_usage(stdout);
+    return gouge::apps::exit_done;
+  }
+  if (first == "--version") {
+    std::printf("gouge %s\n", gouge::version);
     return gouge::apps::exit_done;
   }
   for (const Command& c : commands)

@@ -14,7 +14,7 @@ add_library(gouge_continuum_core
   fe_hdf5.cpp
   fe_hdf5_reader.cpp
   cosserat_column.cpp)
-target_include_directories(gouge_continuum_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gouge_continuum_core PUBLIC ${GOUGE_INCLUDE_DIRS})
 # LAPACK's banded LU (dgbsv) for the column's Newton solves.
 find_package(LAPACK REQUIRED)
 target_link_libraries(gouge_continuum_core PUBLIC gouge_hdf5 PRIVATE LAPACK::LAPACK gouge_warnings)
@@ -30,7 +30,7 @@ if(GOUGE_WITH_CONTINUUM)
     shear_layer_solve.cpp
     shear_layer_run.cpp
     fe_output.cpp)
-  target_include_directories(gouge_continuum PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(gouge_continuum PUBLIC ${GOUGE_INCLUDE_DIRS})
   # deal_ii_setup_target uses the plain target_link_libraries signature, so
   # every link of this target uses it too (CMake forbids mixing): gouge_warnings
   # is an INTERFACE target of compile options only.

@@ -2,7 +2,7 @@
 # "Coupling contract"). It reads the other stages through their files only, and uses
 # the continuum's deal.II-free core (gouge_continuum_core), plain C++.
 add_library(gouge_coupling band_width.cpp)
-target_include_directories(gouge_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gouge_coupling PUBLIC ${GOUGE_INCLUDE_DIRS})
 target_link_libraries(gouge_coupling PUBLIC gouge_continuum_core PRIVATE gouge_warnings)
 # The observation operator and `gouge compare` read fields.h5: with the DEM stages only.
 if(TARGET gouge_homogenization)
@@ -14,7 +14,8 @@ endif()
 # "gouge calibrate"). A library of its own so that the comparison does not link Ceres.
 if(TARGET gouge_homogenization)
   find_package(Ceres REQUIRED)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp scene_check.cpp)
   target_link_libraries(gouge_calibration PUBLIC gouge_coupling gouge_homogenization gouge_hdf5 Ceres::ceres
-                        PRIVATE gouge_warnings)
+                        PRIVATE Eigen3::Eigen gouge_warnings)
 endif()

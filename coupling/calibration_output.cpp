@@ -10,6 +10,7 @@
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 #include "io/run_identity.hpp"
+#include "io/version.hpp"
 
 namespace gouge::coupling {
 
@@ -209,7 +210,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
   std::ostringstream s;
   s << std::setprecision(10);
   s << "# The DEM's cell with the material calibrated by `gouge calibrate` (calibration.h5).\n"
-    << "# Run: gouge fe calibrated.prm --output DIR\n"
+    << "# Run: gouge fe calibrated.prm --output DIR (written by gouge " << gouge::version << ")\n"
     << "# Height is unloaded: the elastic pressure step compacts it to the DEM's gap at the shear's\n"
     << "# start, " << data.initial_gap << ".\n"
 

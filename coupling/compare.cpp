@@ -17,6 +17,7 @@
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 #include "io/run_identity.hpp"
+#include "io/version.hpp"
 #include "observation.hpp"
 
 namespace gouge::coupling {
@@ -725,7 +726,7 @@ std::string compare_markdown(const CompareResult& r) {
       o << std::setprecision(p) << v;
     return o.str();
   };
-  s << "# gouge compare\n\n"
+  s << "# gouge compare\n\nWritten by gouge " << gouge::version << ".  \n"
     << "FE: `" << r.fe_path << "`  \nDEM fields: `" << r.fields_path << "`  \nDEM run: `" << r.run_path << "`\n\n"
     << "Window: shear strain " << f(r.window_strain_lo, 4) << " to " << f(r.window_strain_hi, 4) << " (" << r.snapshots
     << " snapshots; " << r.fe_steps.size() << " FE steps inside). Kernel " << r.kernel << ", w = " << f(r.width, 4)

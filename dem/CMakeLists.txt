@@ -11,7 +11,7 @@ add_library(gouge_dem
   shear_cell.cpp
   snapshot.cpp
   thread_schedule.cpp)
-target_include_directories(gouge_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gouge_dem PUBLIC ${GOUGE_INCLUDE_DIRS})
 target_link_libraries(gouge_dem PRIVATE gouge_warnings)
 # Threads and vectorised loops through OpenMP (docs/performance.md). Vectorised square
 # roots need errno left alone; nothing here reads errno.

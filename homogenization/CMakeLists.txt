@@ -13,7 +13,7 @@ add_library(gouge_homogenization
   in_run_fields.cpp
   in_run_fields_hdf5.cpp
   profile_csv.cpp)
-target_include_directories(gouge_homogenization PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(gouge_homogenization PUBLIC ${GOUGE_INCLUDE_DIRS})
 target_link_libraries(gouge_homogenization PUBLIC gouge_dem_io gouge_hdf5 HDF5::HDF5 PRIVATE gouge_warnings)
 if(GOUGE_WITH_VTK)
   target_sources(gouge_homogenization PRIVATE fields_vtk.cpp)

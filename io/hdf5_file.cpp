@@ -1,4 +1,5 @@
 #include "io/hdf5_file.hpp"
+#include "io/version.hpp"
 
 #include <fcntl.h>
 #include <sys/statvfs.h>
@@ -366,8 +367,11 @@ Hdf5Object create_file(const std::filesystem::path& path) {
   // when the last one goes, where no error can be seen).
   Hdf5Object access(check(H5Pcreate(H5P_FILE_ACCESS), "create property list", path.string()), H5Pclose, path.string());
   if (H5Pset_fclose_degree(access.id(), H5F_CLOSE_SEMI) < 0) fail("set the close degree", path.string());
-  return created(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose, "create file",
-                 path.string());
+  Hdf5Object file = created(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose,
+                            "create file", path.string());
+  // Which Gouge wrote it, beside each kind's own format version.
+  file.set_attribute("gouge_version", std::string(gouge::version));
+  return file;
 }
 
 Hdf5Object open_file_read(const std::filesystem::path& path) {
@@ -602,6 +606,7 @@ void write_hdf5_atomically(const std::filesystem::path& target, const std::strin
       Hdf5Object file = created(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose,
                                 "create file", temporary.string());
       file.set_attribute("format", format);
+      file.set_attribute("gouge_version", std::string(gouge::version));
       fill(file);
       if (finite == Finite::required) {
         const std::string bad = first_non_finite(file);

@@ -65,7 +65,8 @@ class Hdf5Object {
   std::string where_;
 };
 
-Hdf5Object create_file(const std::filesystem::path& path);  // truncates
+// Truncates; the root carries `gouge_version`, the version of Gouge that wrote the file.
+Hdf5Object create_file(const std::filesystem::path& path);
 Hdf5Object open_file_read(const std::filesystem::path& path);
 
 // Writes `target` atomically: `write` fills a temporary file beside it, which is then

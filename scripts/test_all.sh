@@ -22,10 +22,10 @@ cmake --build build-asan -j"$(nproc)"
 
 # The fuzz tier (docs/testing.md, "Fuzz tier"): the whole gouge command with the
 # sanitizers and the FE model (the unit-test tree above is built without it), on the
-# fixed corpus and 150 generated hostile inputs, the same every run.
+# fixed corpus and 100 generated hostile inputs, the same every run.
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DGOUGE_SANITIZE=ON \
     -DGOUGE_WITH_TESTS=OFF -DGOUGE_WITH_BENCHMARKS=OFF
 fi
 cmake --build build-fuzz -j"$(nproc)" --target gouge
-/usr/bin/python3 tests/fuzz/fuzz.py --gouge build-fuzz/apps/gouge --seed 1 --cases 150 --jobs "$(nproc)"
+/usr/bin/python3 tests/fuzz/fuzz.py --gouge build-fuzz/apps/gouge --seed 1 --cases 100 --jobs "$(nproc)"

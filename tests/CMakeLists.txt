@@ -27,6 +27,8 @@ if(GOUGE_WITH_DEM)
 endif()
 if(GOUGE_WITH_DEM OR GOUGE_WITH_CONTINUUM)
   add_subdirectory(continuum)
+endif()
+if(TARGET gouge_coupling)
   add_subdirectory(coupling)
 endif()
 
@@ -43,3 +45,13 @@ set_tests_properties(transfer_table_script PROPERTIES LABELS fast)
 add_test(NAME fuzz_judge_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz_judge.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(fuzz_judge_script PROPERTIES LABELS fast)
+
+# The installed library as another project uses it: the engine alone without deal.II
+# or Ceres, examples/downstream against it, every component of this build
+# (tests/install/install_test.sh; docs/install.md). About a minute: it builds the engine.
+if(TARGET gouge AND TARGET gouge_continuum AND TARGET gouge_calibration)
+  add_test(NAME install_downstream
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  set_tests_properties(install_downstream PROPERTIES LABELS regression)
+endif()
