@@ -28,6 +28,8 @@ class ConstitutiveLaw {
   bool is_plastic() const { return plasticity_.has_value(); }
   const CosseratElasticity& elasticity() const { return elasticity_; }
   const std::optional<DruckerPragerCosserat>& plasticity() const { return plasticity_; }
+  // The state of every point before loading (its void ratio the law's initial one).
+  PlasticState initial_state() const { return plasticity_ ? continuum::initial_state(*plasticity_) : PlasticState{}; }
 
   // Stress, consistent tangent dS/dE and new state for the total generalised
   // strain E, from the converged state `old_state`. `strength_factor` scales

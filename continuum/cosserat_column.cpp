@@ -124,7 +124,7 @@ CosseratColumn::CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings&
   const std::size_t n = 2 * n_u_ + n_w_;
   solution_.assign(n, 0.0);
   previous_.assign(n, 0.0);
-  states_.assign(points_.size(), PlasticState{});
+  states_.assign(points_.size(), law_.initial_state());
   stresses_.assign(points_.size(), GeneralisedVector{});
   fixed_.assign(n, false);
   top_ux_ = n_u_ - 1;
@@ -326,6 +326,7 @@ Profiles CosseratColumn::profiles() const {
     out[Profile::stress_zz].push_back(s[zz]);
     out[Profile::couple_stress].push_back(s[my] * l);
     out[Profile::plastic_strain].push_back(states_[q].equivalent_plastic_strain);
+    out[Profile::void_ratio].push_back(states_[q].void_ratio);
   }
   return out;
 }

@@ -28,7 +28,46 @@ Hardening linear_with_floor(double initial, double modulus, double floor, double
 }
 
 const GeneralisedVector unit_normal_vector = {{1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0}};
+
+// The dilatancy over a step of plastic multiplier dl from the state `old`: beta, and the
+// plastic volume change g = beta dl with its derivative g' = dg/d(dl) (header: backward
+// Euler in e). The constant law: beta, beta dl, beta.
+struct Dilatancy {
+  double beta, g, dg;
+  double state_parameter;  // psi_s at the end of the step (0 for the constant law)
+  double void_ratio;       // e at the end of the step
+};
+
+Dilatancy dilatancy(const DruckerPragerCosserat& pl, const PlasticState& old, double dl) {
+  const CriticalStateDilatancy& cs = pl.critical_state;
+  const double swell = 1.0 + old.void_ratio;
+  if (!cs.enabled) {
+    const double b = pl.dilatancy_coefficient;
+    return {b, b * dl, b, 0.0, old.void_ratio + swell * b * dl};
+  }
+  const double b0 = -cs.dilatancy_rate * (old.void_ratio - cs.critical_void_ratio);
+  const double d = 1.0 + cs.dilatancy_rate * swell * dl;
+  const double beta = b0 / d;
+  const double e = old.void_ratio + swell * beta * dl;
+  return {beta, beta * dl, b0 / (d * d), e - cs.critical_void_ratio, e};
+}
+
+// mu(gp) (1 - k_mu psi_s) over the step, and its derivative in dl.
+Hardening state_friction(const DruckerPragerCosserat& pl, const Hardening& mu, const Dilatancy& dil,
+                         const PlasticState& old) {
+  const CriticalStateDilatancy& cs = pl.critical_state;
+  if (!cs.enabled || cs.strength_rate == 0.0) return mu;
+  const double factor = 1.0 - cs.strength_rate * dil.state_parameter;
+  const double dfactor = -cs.strength_rate * (1.0 + old.void_ratio) * dil.dg;
+  return {mu.value * factor, mu.slope * factor + mu.value * dfactor};
+}
 }  // namespace
+
+PlasticState initial_state(const DruckerPragerCosserat& plasticity) {
+  PlasticState s;
+  s.void_ratio = plasticity.critical_state.initial_void_ratio;
+  return s;
+}
 
 void validate(const DruckerPragerCosserat& p) {
   if (!(p.friction_coefficient >= 0.0 && p.friction_coefficient < 1.0))
@@ -43,6 +82,30 @@ void validate(const DruckerPragerCosserat& p) {
     out_of_range("Residual friction angle", p.residual_friction_coefficient, "[0, sin(friction angle)]", " (as sin)");
   if (!(p.residual_cohesion >= 0.0 && p.residual_cohesion <= p.cohesion))
     out_of_range("Residual cohesion", p.residual_cohesion, "[0, cohesion]");
+  const CriticalStateDilatancy& cs = p.critical_state;
+  if (!cs.enabled) return;
+  if (!(cs.critical_void_ratio > 0.0 && cs.critical_void_ratio <= 10.0))
+    out_of_range("Critical void ratio", cs.critical_void_ratio, "(0, 10]");
+  if (!(cs.initial_void_ratio > 0.0 && cs.initial_void_ratio <= 10.0))
+    out_of_range("Initial void ratio", cs.initial_void_ratio, "(0, 10]");
+  if (!(cs.dilatancy_rate >= 0.0 && cs.dilatancy_rate <= 1e6))
+    out_of_range("State dilatancy", cs.dilatancy_rate, "[0, 1e6]");
+  if (!(cs.strength_rate >= 0.0 && cs.strength_rate <= 1e6))
+    out_of_range("State strength", cs.strength_rate, "[0, 1e6]");
+  // The constant dilatancy has no meaning beside the state's.
+  if (p.dilatancy_coefficient != 0.0)
+    out_of_range("Dilatancy angle", p.dilatancy_coefficient, "0 with the critical-state dilatancy",
+                 " (as sin psi; the dilatancy is then -k_d (e - e_c))");
+  // Both stay sines at the start (e only moves toward e_c): |beta| <= 1, mu < 1.
+  const double psi0 = cs.initial_void_ratio - cs.critical_void_ratio;
+  if (!(cs.dilatancy_rate * std::abs(psi0) <= 1.0))
+    out_of_range("State dilatancy", cs.dilatancy_rate,
+                 "[0, 1 / |e0 - e_c|] = [0, " + std::to_string(1.0 / std::abs(psi0)) + "]",
+                 " (k_d |e0 - e_c| is the initial sin psi)");
+  const double factor = 1.0 - cs.strength_rate * psi0;
+  if (!(factor > 0.0 && p.friction_coefficient * factor < 1.0))
+    out_of_range("State strength", cs.strength_rate, "values with 0 < sin(phi) (1 - k_mu (e0 - e_c)) < 1",
+                 " (sin(phi) (1 - k_mu (e0 - e_c)) = " + std::to_string(p.friction_coefficient * factor) + ")");
 }
 
 double mean_pressure(const GeneralisedVector& s) { return -(s[xx] + s[yy] + s[zz]) / 3.0; }
@@ -80,7 +143,6 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
   const auto trial = res.stress;
 
   const double K = el.bulk_modulus();
-  const double beta = pl.dilatancy_coefficient;
   const double mu0 = strength_factor * pl.friction_coefficient,
                mur = strength_factor * pl.residual_friction_coefficient;
   const double c0 = strength_factor * pl.cohesion, cr = strength_factor * pl.residual_cohesion;
@@ -106,6 +168,7 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
   struct Eval {
     double f, df, tau, dtau, dl, ddl, p, dp;
     Hardening mu, c;
+    Dilatancy dil;
   };
   auto evaluate = [&](const double r) {
     Eval e{};
@@ -119,9 +182,10 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
     e.dtau = (e.tau > 0.0) ? 0.5 * dt2 / e.tau : 0.0;
     e.dl = r * e.tau;
     e.ddl = e.tau + r * e.dtau;
-    e.p = p_trial + K * beta * e.dl;
-    e.dp = K * beta * e.ddl;
-    e.mu = linear_with_floor(mu0, pl.friction_hardening, mur, gp_old + e.dl);
+    e.dil = dilatancy(pl, old, e.dl);
+    e.p = p_trial + K * e.dil.g;
+    e.dp = K * e.dil.dg * e.ddl;
+    e.mu = state_friction(pl, linear_with_floor(mu0, pl.friction_hardening, mur, gp_old + e.dl), e.dil, old);
     e.c = linear_with_floor(c0, pl.cohesion_hardening, cr, gp_old + e.dl);
     e.f = e.tau - e.mu.value * e.p - e.c.value;
     e.df = e.dtau - e.mu.slope * e.ddl * e.p - e.mu.value * e.dp - e.c.slope * e.ddl;
@@ -150,7 +214,8 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
     // layer under compression, and the tests exclude it).
     res.apex = true;
     res.plastic = true;
-    const auto mu = linear_with_floor(mu0, pl.friction_hardening, mur, gp_old);
+    const auto mu =
+        state_friction(pl, linear_with_floor(mu0, pl.friction_hardening, mur, gp_old), dilatancy(pl, old, 0.0), old);
     const auto c = linear_with_floor(c0, pl.cohesion_hardening, cr, gp_old);
     const double p_apex = (mu.value > 0.0) ? -c.value / mu.value : p_trial;
     res.stress.fill(0.0);
@@ -198,14 +263,16 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
     dS_dr[i] -= e.dp * unit_normal_vector[i];
   }
   res.state.equivalent_plastic_strain = gp_old + e.dl;
+  res.state.void_ratio = e.dil.void_ratio;
   for (unsigned int i = 0; i < n_generalised; ++i)
-    res.state.plastic_strain[i] = old.plastic_strain[i] + e.dl * (Ps[i] / e.tau + beta / 3.0 * unit_normal_vector[i]);
+    res.state.plastic_strain[i] =
+        old.plastic_strain[i] + e.dl * (Ps[i] / e.tau + e.dil.beta / 3.0 * unit_normal_vector[i]);
 
   // Consistent tangent by implicit differentiation of f(r(S_trial), S_trial) = 0:
   //   dS/dS_trial = dS/dS_trial|_r + dS/dr (x) dr/dS_trial,  C = (dS/dS_trial) D.
   GeneralisedVector dp_dS{}, f_S{}, dr_dS{};
   for (unsigned int i = 0; i < n_generalised; ++i) {
-    dp_dS[i] = -unit_normal_vector[i] / 3.0 + K * beta * r * tS[i];
+    dp_dS[i] = -unit_normal_vector[i] / 3.0 + K * e.dil.dg * r * tS[i];
     f_S[i] = tS[i] - (e.mu.slope * e.p + e.c.slope) * r * tS[i] - e.mu.value * dp_dS[i];
     dr_dS[i] = -f_S[i] / e.df;
   }

@@ -13,11 +13,29 @@
 // a1 + a2 = 1/2 recovers the classical J2 for symmetric stress without couple
 // stress. Written with the projectors of cosserat_elasticity.hpp:
 //   tau^2 = (a1+a2)|P_dev S|^2 + (a1-a2)|P_skew S|^2 + a3 |P_couple S|^2.
+//
+// The critical-state dilatancy (docs/continuum.md, section 4b) makes the void ratio e a
+// state variable of each point, with the state parameter psi_s = e - e_c of Been &
+// Jefferies (1985):
+//   beta = -k_d psi_s,   mu = mu(gp) (1 - k_mu psi_s),   de = (1 + e) beta d(gp),
+// so that a loose packing (psi_s > 0) compacts and a dense one (psi_s < 0) dilates and
+// is stronger, both toward e_c, where the flow is isochoric at mu(gp). This is the
+// linear form of Li & Dafalias' (2000) d = d0 (exp(m psi_s) M - eta) at eta = M. The
+// update is backward Euler in e as in gp: beta = beta_old / (1 + k_d (1 + e_old) dgp).
 #pragma once
 
 #include "continuum/cosserat_elasticity.hpp"
 
 namespace gouge::continuum {
+// Off by default: the dilatancy is then the constant beta = sin(psi).
+struct CriticalStateDilatancy {
+  bool enabled = false;
+  double critical_void_ratio = 0.25;  // e_c
+  double initial_void_ratio = 0.25;   // e of the layer before shear (the imperfection-free start)
+  double dilatancy_rate = 0.0;        // k_d: beta = -k_d (e - e_c)
+  double strength_rate = 0.0;         // k_mu: mu = mu(gp) (1 - k_mu (e - e_c))
+};
+
 struct DruckerPragerCosserat {
   double friction_coefficient = 0.5;           // mu0 = sin(phi)
   double dilatancy_coefficient = 0.0;          // beta = sin(psi)
@@ -38,6 +56,7 @@ struct DruckerPragerCosserat {
   double a1 = 0.375;
   double a2 = 0.125;
   double a3 = 0.25;
+  CriticalStateDilatancy critical_state;
 };
 
 // As validate(CosseratElasticity): io::InputError naming the entry.
@@ -46,7 +65,13 @@ void validate(const DruckerPragerCosserat& plasticity);
 struct PlasticState {
   GeneralisedVector plastic_strain{};      // E^p (includes eps^p_zz)
   double equivalent_plastic_strain = 0.0;  // gp
+  // e: follows the plastic volume change, de = (1 + e) tr(dE^p), under either dilatancy
+  // law; the critical-state law reads it. initial_state() starts it.
+  double void_ratio = 0.0;
 };
+
+// The state before any loading: no plastic strain, e = the law's initial void ratio.
+PlasticState initial_state(const DruckerPragerCosserat& plasticity);
 
 struct ReturnMappingResult {
   GeneralisedVector stress{};

@@ -48,7 +48,7 @@ Profiles ShearLayer::Implementation::compute_profiles() const {
                                    Profile::continuum_rotation, Profile::cosserat_rotation, Profile::shear_strain,
                                    Profile::stress_xx,          Profile::stress_yy,         Profile::stress_xy,
                                    Profile::stress_yx,          Profile::stress_zz,         Profile::couple_stress,
-                                   Profile::plastic_strain};
+                                   Profile::plastic_strain,     Profile::void_ratio};
   constexpr unsigned int n_f = std::size(at_points);
   std::vector<double> sums(n_y * n_f, 0.0), weights(n_y, 0.0);
 
@@ -79,7 +79,8 @@ Profiles ShearLayer::Implementation::compute_profiles() const {
                           s[xy],
                           s[zz],
                           s[my] * prm.elasticity.internal_length,  // m_y
-                          state_at(qp).equivalent_plastic_strain};
+                          state_at(qp).equivalent_plastic_strain,
+                          state_at(qp).void_ratio};
       static_assert(sizeof(v) / sizeof(v[0]) == n_f, "one value per entry of at_points");
       const double w = fe_values.JxW(q);
       weights[level] += w;

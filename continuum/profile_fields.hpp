@@ -27,6 +27,7 @@ enum class Profile : unsigned int {
   stress_zz,
   couple_stress,
   plastic_strain,
+  void_ratio,
   // Increments between two converged load steps (zero at the pressure step).
   velocity_x,
   velocity_y,
@@ -61,6 +62,10 @@ inline constexpr ProfileInfo profile_table[] = {
     ProfileInfo{Profile::stress_zz, "stress_zz", "stress", "out-of-plane normal stress σ_zz (plane strain)"},
     ProfileInfo{Profile::couple_stress, "couple_stress", "stress·length", "m_y: couple per area on planes y = const"},
     ProfileInfo{Profile::plastic_strain, "plastic_strain", "1", "accumulated plastic multiplier γp"},
+    ProfileInfo{Profile::void_ratio, "void_ratio", "1",
+                "the state's void ratio e: 'Initial void ratio' moved by the plastic volume change, de = (1 + e) "
+                "tr(dE^p) (solid fraction 1/(1 + e)); 0 in an elastic layer, which has no state. Optional on "
+                "reading (files before it lack it)"},
     ProfileInfo{Profile::velocity_x, "velocity_x", "length/time", "Δu_x / Δt"},
     ProfileInfo{Profile::velocity_y, "velocity_y", "length/time", "Δu_y / Δt"},
     ProfileInfo{Profile::spin, "spin", "1/time", "Δω / Δt (the grains' angular velocity in the DEM)"},

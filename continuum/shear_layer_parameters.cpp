@@ -150,6 +150,21 @@ void visit_real_entries(Parameters& p, Visit&& visit) {
         "keeps the skew-symmetric stress elastic.");
   visit("Plasticity", "Invariant weight a3", p.plasticity.a3, non_negative,
         "Weight of m_i m_i / l^2 in tau^2 (default 1/4; 0: couple stresses stay elastic).");
+  visit("Plasticity", "Critical void ratio", p.plasticity.critical_state.critical_void_ratio,
+        RealRange{0.0, 10.0, "", true},
+        "e_c of the critical-state dilatancy: the void ratio the layer reaches in steady shear (the DEM's "
+        "critical state; e = 1 / solid fraction - 1). Read with 'Dilatancy law = critical state'.");
+  visit("Plasticity", "Initial void ratio", p.plasticity.critical_state.initial_void_ratio,
+        RealRange{0.0, 10.0, "", true},
+        "e0 of every point before shear (the DEM's relaxed packing). Read with 'Dilatancy law = critical state'.");
+  visit("Plasticity", "State dilatancy", p.plasticity.critical_state.dilatancy_rate,
+        RealRange{0.0, 1e6, " (and k_d |e0 - e_c| <= 1)"},
+        "k_d: sin(psi) = -k_d (e - e_c), so a loose layer compacts and a dense one dilates toward e_c "
+        "(docs/continuum.md, section 4b). Read with 'Dilatancy law = critical state'.");
+  visit("Plasticity", "State strength", p.plasticity.critical_state.strength_rate,
+        RealRange{0.0, 1e6, " (and 0 < sin(phi) (1 - k_mu (e0 - e_c)) < 1)"},
+        "k_mu: mu = mu(gp) (1 - k_mu (e - e_c)), the dense packing's peak. Read with 'Dilatancy law = critical "
+        "state'.");
   visit("Imperfection", "Amplitude", p.imperfection_amplitude, RealRange{0.0, 0.99},
         "Relative strength reduction a: strength factor 1 - a exp(-((y-y0)/w)^2), uniform in x.");
   visit("Imperfection", "Position", p.imperfection_position, RealRange{0.0, 1.0}, "y0 / H.");
@@ -228,7 +243,20 @@ void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
   add_angle(prm, "Residual friction angle", "0", plasticity.residual_friction_coefficient,
             "Floor of the friction angle under softening, degrees.", " (and <= 'Friction angle')");
   add_angle(prm, "Dilatancy angle", "0", plasticity.dilatancy_coefficient,
-            "psi in degrees; beta = sin(psi); non-associated when psi < phi.", " (and <= 'Friction angle')");
+            "psi in degrees; beta = sin(psi); non-associated when psi < phi. The constant dilatancy law's; 0 with "
+            "the critical-state law.",
+            " (and <= 'Friction angle')");
+  {
+    const std::string entry = "Dilatancy law";
+    prm.declare_entry(entry, plasticity.critical_state.enabled ? "critical state" : "constant",
+                      Patterns::Selection("constant|critical state"),
+                      "constant: beta = sin('Dilatancy angle') throughout; critical state: beta = -k_d (e - e_c) "
+                      "with the void ratio e a state of each point ('Critical void ratio', 'Initial void ratio', "
+                      "'State dilatancy', 'State strength'; docs/continuum.md, section 4b). Allowed: constant or "
+                      "critical state.");
+    prm.add_action(entry,
+                   [this](const std::string& value) { plasticity.critical_state.enabled = value != "constant"; });
+  }
   reals("Plasticity");
   prm.leave_subsection();
 

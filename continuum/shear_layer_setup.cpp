@@ -96,7 +96,7 @@ void ShearLayer::Implementation::setup_dofs() {
 
   const unsigned int n_q = quadrature.size();
   const std::size_t n_points = triangulation.n_active_cells() * n_q;
-  states.assign(material.is_plastic() ? n_points : 0, PlasticState{});
+  states.assign(material.is_plastic() ? n_points : 0, material.initial_state());
   trial_states = states;
   stresses.assign(n_points, GeneralisedVector{});
   trial_stresses = stresses;

@@ -25,7 +25,7 @@ endfunction()
 gouge_add_test(NAME continuum_core_tests LABELS fast
   SOURCES fast_core_headers.cpp fast_cosserat_elasticity.cpp fast_cosserat_plasticity.cpp
           fast_constitutive_law.cpp fast_closed_form.cpp fast_band_width.cpp fast_fe_hdf5.cpp
-          fast_profile_fields.cpp
+          fast_profile_fields.cpp fast_critical_state.cpp
   LIBS gouge_continuum_core)
 # Prints the profiles table of docs/data-format-fe.md (fast_profile_fields.cpp
 # checks that the doc holds it).

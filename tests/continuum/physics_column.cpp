@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace gouge::continuum;
 
@@ -91,4 +92,91 @@ TEST(CosseratColumn, EqualsTheTwoDimensionalModelThroughASofteningBand) {
   ShearLayerParameters p = example_parameters("shear_layer_fe_small.prm");
   p.cells_x = 2;                        // the fields do not depend on x: two cells hold them
   expect_column_equals_layer(p, 1e-7);  // measured 2e-10 (the Newton tolerance is 1e-9)
+}
+
+namespace {
+// A layer of the critical-state law (docs/continuum.md, section 4b): 20 high, no
+// imperfection, sheared to strain 0.5 in 30 steps.
+ShearLayerParameters critical_state_layer(double initial_void_ratio) {
+  ShearLayerParameters p;
+  p.length = 10;
+  p.height = 20;
+  p.cells_x = 2;
+  p.cells_y = 8;
+  p.elasticity = {0.05, 0.25, 0.05, 1.0};
+  p.plasticity_enabled = true;
+  p.plasticity.friction_coefficient = std::sin(20 * M_PI / 180);
+  p.plasticity.critical_state.enabled = true;
+  p.plasticity.critical_state.critical_void_ratio = 0.25;
+  p.plasticity.critical_state.initial_void_ratio = initial_void_ratio;
+  p.plasticity.critical_state.dilatancy_rate = 2.0;
+  p.plasticity.critical_state.strength_rate = 2.0;
+  p.final_top_displacement = 0.5 * p.height;
+  p.load_steps = 30;
+  p.vtu_interval = 0;
+  p.write_hdf5 = false;
+  return p;
+}
+}  // namespace
+
+TEST(CosseratColumn, EqualsTheTwoDimensionalModelWithTheCriticalStateLaw) {
+  const ShearLayerParameters p = critical_state_layer(0.20);  // dense: dilates through a peak
+  expect_column_equals_layer(p, 1e-7);
+  ShearLayer layer(p, MPI_COMM_WORLD);
+  ASSERT_TRUE(layer.run(RunOptions{}).completed);
+  const Profiles f = layer.profiles();
+  const auto& e = f[Profile::void_ratio];
+  EXPECT_GT(*std::max_element(e.begin(), e.end()), 0.20 + 0.01);  // the state moved toward e_c ...
+  EXPECT_LE(*std::max_element(e.begin(), e.end()), 0.25);         // ... and not past it
+}
+
+// The zero-stiffness mode: a perfectly plastic layer without dilatancy (the constant law
+// at psi = 0), and a loose one of the critical-state law, whose compaction unloads the
+// confined sigma_xx and sigma_zz and softens it. The column refuses the first plastic
+// step: its tangent is singular (pivots ~1e-84 of the largest). The 2D model is its exact
+// reduction, so its Jacobian has the same null mode in the x-uniform fields, but its
+// direct solver (MUMPS) does not report it: the run completes, and the solution it
+// returns is one of many, the same on every run (an imperfection of 1e-6 moves it by
+// about 1e-6, as in the dense, unique layer). This test records that gap (docs/continuum.md,
+// section 4b): when the 2D model learns to detect the mode, its expectation flips.
+TEST(CosseratColumn, TheTwoDimensionalModelDoesNotDetectTheColumnsZeroStiffnessMode) {
+  const auto plastic_strain = [](ShearLayerParameters p, double imperfection, RunSummary& s) {
+    p.imperfection_amplitude = imperfection;
+    p.imperfection_position = 0.3;
+    p.imperfection_width = 0.1;
+    ShearLayer layer(p, MPI_COMM_WORLD);
+    s = layer.run(RunOptions{});
+    const Profiles f = layer.profiles();
+    return f[Profile::plastic_strain];
+  };
+  ShearLayerParameters no_dilatancy = critical_state_layer(0.25);
+  no_dilatancy.plasticity.critical_state.enabled = false;
+  struct Case {
+    const char* name;
+    ShearLayerParameters p;
+    bool unique;
+  };
+  for (const Case& c :
+       {Case{"dense, critical state", critical_state_layer(0.20), true}, Case{"psi = 0", no_dilatancy, false},
+        Case{"loose, critical state", critical_state_layer(0.30), false}}) {
+    CosseratColumn column(c.p.material(), column_of(c.p));
+    unsigned int its = 0, failed_at = 0;
+    ASSERT_TRUE(column.solve_step(0.0, Response::elastic, its));
+    for (unsigned int k = 1; k <= c.p.load_steps && !failed_at; ++k)
+      if (!column.solve_step(c.p.final_top_displacement * k / c.p.load_steps, Response::elastoplastic, its))
+        failed_at = k;
+    RunSummary perturbed, plain;
+    const double moved = relative_difference(plastic_strain(c.p, 1e-6, perturbed), plastic_strain(c.p, 0.0, plain));
+    std::printf(
+        "%s: the column %s; the 2D model completes (%u cuts), its plastic strain moved by %.1e by an "
+        "imperfection of 1e-6\n",
+        c.name, failed_at ? ("refuses step " + std::to_string(failed_at)).c_str() : "follows it", plain.total_cuts,
+        moved);
+    EXPECT_EQ(failed_at == 0, c.unique);
+    if (!c.unique) {
+      EXPECT_EQ(column.last_failure(), StepFailure::singular_tangent);
+    }
+    EXPECT_TRUE(plain.completed && perturbed.completed) << plain.message << perturbed.message;
+    EXPECT_LT(moved, 1e-4);
+  }
 }
