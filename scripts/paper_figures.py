@@ -5,16 +5,20 @@ runs at mu = 0.5).
 
 Writes into OUT: test.png, mu_mu.png, modes_mu.png, dfield.png, slid_roll.png,
 quakes.png; the data behind them, mu_mu.csv, modes_mu.csv, quakes.csv; and
-reproduction.md, the table of the paper's numbers against Gouge's. With --docs FILE the
-table also replaces the part of FILE between its table markers.
+reproduction.md, the table of the paper's numbers against Gouge's (also comparison.csv),
+each row judged by one rule, agrees(), or by the criterion its tolerance column states.
+With --docs FILE the table also replaces the part of FILE between its table markers.
 
 usage: paper_figures.py --study DIR --fields DIR --output OUT [--size DIR] [--docs FILE]
                         [--wall-time S] [--fields-wall-time S]
 """
 import argparse
+import collections
 import csv
+import functools
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -97,6 +101,19 @@ def main_v0(rows, mu):
     return next(r["v0"] for r in rows if r["mu"] == mu and r["main"])
 
 
+def disks(rows, default):
+    """The cell's number of disks, from a run's used_parameters.prm (a --set may change
+    the study's 400); `default` where no run has the file (synthetic studies)."""
+    for r in rows:
+        path = os.path.join(r["dir"], "used_parameters.prm")
+        if os.path.exists(path):
+            with open(path) as f:
+                m = re.search(r"^\s*set Number of disks\s*=\s*(\d+)", f.read(), re.M)
+            if m:
+                return int(m.group(1))
+    return default
+
+
 def label(rotation):
     return "rotating" if rotation else "non-rotating"
 
@@ -115,7 +132,7 @@ def fig_mu_mu(rows, out, size_rows=()):
                        label=f"{label(rotation)}, 1600 disks (the paper's cell), mean")
             for mu, mean, err, n in m:
                 table.append({"quantity": key, "rotation": rotation, "mu": mu, "v0": main_v0(size_rows, mu),
-                              "mean": mean, "error": err, "packings": n, "disks": 1600})
+                              "mean": mean, "error": err, "packings": n, "disks": disks(size_rows, 1600)})
         for rotation, color in ((True, "C0"), (False, "C3")):
             pts = [r for r in rows if r["ok"] and r["main"] and r["rotation"] == rotation]
             ax.scatter([r["mu"] for r in pts], [r[key] for r in pts], s=12, color=color, alpha=0.45,
@@ -124,10 +141,9 @@ def fig_mu_mu(rows, out, size_rows=()):
             plot_means(ax, m, color=color, lw=1.2, label=f"{label(rotation)}, mean")
             for mu, mean, err, n in m:
                 table.append({"quantity": key, "rotation": rotation, "mu": mu, "v0": main_v0(rows, mu),
-                              "mean": mean, "error": err, "packings": n, "disks": 400})
-        lim = [min(mus(rows)), max(mus(rows))]
-        ax.plot(lim, lim, "k--", lw=0.8, label=name + r" $= \mu$")
+                              "mean": mean, "error": err, "packings": n, "disks": disks(rows, 400)})
         ax.set_xscale("log")
+        identity_line(ax, rows, name)
         ax.set_yscale("log" if key == "mu_h" else "linear")
         if key == "mu_s":
             ax.set_ylim(0, 1.15 * max(r["mu_s"] for r in rows if r["ok"] and r["main"]))
@@ -143,11 +159,48 @@ def fig_mu_mu(rows, out, size_rows=()):
     return table
 
 
+def identity_line(ax, rows, name):
+    """The dashed `name` = mu over the whole x axis: on a log x axis a straight segment
+    between two points is not the line y = x, so it is drawn through a dense grid, and
+    its crossing with the data can be read off the figure."""
+    ax.set_xlim(min(mus(rows)) / 1.5, max(mus(rows)) * 1.5)
+    grid = np.geomspace(*ax.get_xlim(), 400)
+    ax.plot(grid, grid, "k--", lw=0.8, label=name + r" $= \mu$")
+
+
+def v0_bands(rows):
+    """(mu from, mu to, v0) of each run of consecutive mu sharing one main v0; the ends
+    lie halfway (in log mu) between the neighbouring mu of different v0."""
+    m = mus(rows)
+    v0 = [main_v0(rows, mu) for mu in m]
+    cuts = [math.sqrt(a * b) for a, b, va, vb in zip(m, m[1:], v0, v0[1:]) if va != vb]
+    ends = [m[0] / 1.5] + cuts + [m[-1] * 1.5]
+    bands = []
+    for a, b in zip(ends, ends[1:]):
+        bands.append((a, b, next(v for mu, v in zip(m, v0) if a < mu < b)))
+    return bands
+
+
+def mark_v0(ax, bands):
+    """Dotted lines where v0 changes and each band's v0 at the top: the modes are divided
+    by v0, and their jumps at those lines are the noise floor, which does not scale with it."""
+    bottom, top = ax.get_ylim()
+    ax.set_ylim(bottom, top * 5)  # room above the data for the labels (log y)
+    for a, _, _ in bands[1:]:
+        ax.axvline(a, color="0.5", ls=":", lw=0.8)
+    for a, b, v0 in bands:
+        ax.text(math.sqrt(a * b), 0.98, "v0 = " + np.format_float_scientific(v0, trim="-", exp_digits=1),
+                transform=ax.get_xaxis_transform(), rotation=90, ha="center", va="top", fontsize=6, color="0.3",
+                bbox=dict(fc="white", ec="none", alpha=0.75, pad=0.5))
+    ax.plot([], [], color="0.5", ls=":", lw=0.8, label="v0 changes (each band's v0 at the top)")
+
+
 def fig_modes_mu(rows, out):
     """Fig. modes_mu: mean |V| of the four contact-motion modes over v0, per packing."""
     fig, axes = plt.subplots(2, 1, figsize=(6.5, 8), sharex=True)
     table = []
     over_v0 = [dict(r, **{key: r[key] / r["v0"] for key, _, _ in MODES}) for r in rows]
+    bands = v0_bands(rows)
     for ax, rotation, panel in ((axes[0], False, "(a) non-rotating"), (axes[1], True, "(b) rotating")):
         for k, (key, name, marker) in enumerate(MODES):
             if not rotation and key == "mean_abs_rolling":
@@ -162,10 +215,12 @@ def fig_modes_mu(rows, out):
                               "mean_over_v0": mean, "error": err, "packings": n})
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.set_xlim(bands[0][0], bands[-1][1])
+        mark_v0(ax, bands)
         ax.set_ylabel(r"$\langle |V| \rangle / v_0$")
         ax.set_title(panel, fontsize=9)
-        ax.legend(fontsize=7)
-    axes[1].set_xlabel(r"microscopic friction $\mu$ (v0 per $\mu$: examples/paper_study.prm)")
+        ax.legend(fontsize=7, loc="lower center" if rotation else "lower left")  # clear of the v0 labels at the top
+    axes[1].set_xlabel(r"microscopic friction $\mu$ (v0 per $\mu$: examples/paper_study.prm, marked at the top)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "modes_mu.png"), dpi=130)
     plt.close(fig)
@@ -374,133 +429,441 @@ def fig_quakes(table, out):
 def fmt(mean, err, digits=3):
     if math.isnan(mean):
         return "—"
-    return f"{mean:.{digits}g} ± {err:.1g}" if not math.isnan(err) else f"{mean:.{digits}g}"
+    if math.isnan(err):
+        return f"{mean:.{digits}g}"
+    return f"{mean:.{digits}g} ± {err:.1g}" if err < 10 else f"{mean:.{digits}g} ± {err:.0f}"
 
 
-def crossings(rows, rotation):
-    """Where the mean mu_s - mu changes sign, interpolated linearly in log mu."""
+Row = collections.namedtuple("Row", "claim paper gouge ok tolerance")
+Cell = collections.namedtuple("Cell", "name rows quakes")
+RULE = "|Δ| ≤ 2σ or 10 % of the paper's value"
+NOT_JUDGED = "not judged: the paper gives no number"
+
+
+def agrees(value, error, paper, paper_error=0.0):
+    """The table's one rule for a number the paper states: `value` agrees when it lies
+    within 2σ of `paper`, σ being Gouge's standard error `error` in quadrature with the
+    paper's `paper_error` (0 where the paper gives none), or within 10 % of `paper`.
+    Returns (agrees, the tolerance applied, in words). Without an error (nan: fewer than
+    two packings, or a grid point) only the 10 % is left."""
+    sigma = math.hypot(error, paper_error) if not math.isnan(error) else (paper_error or math.nan)
+    two_sigma = 0.0 if math.isnan(sigma) else 2 * sigma
+    band = 0.1 * abs(paper)
+    ok = bool(abs(value - paper) <= max(two_sigma, band))  # False for a nan value
+    if math.isnan(sigma):
+        return ok, f"|Δ| ≤ 10 % = {short(band)} (no σ)"
+    how = f" (σ with the paper's ±{short(paper_error)} in quadrature)" if paper_error else ""
+    return ok, f"|Δ| ≤ 2σ = {short(two_sigma)}{how} or 10 % = {short(band)}"
+
+
+def short(x):
+    """Two digits, without an exponent where the number is large."""
+    return f"{x:.2g}" if abs(x) < 100 else f"{x:.0f}"
+
+
+def at_least(value, error, bound):
+    """A lower bound the paper states ("at least three orders of magnitude"): met at or
+    above it; below it, the one rule against the bound decides."""
+    ok, tol = agrees(value, error, bound)
+    return ok or value >= bound, f"≥ {bound:.0f}; below it, {tol}"
+
+
+def claim_of(claim, cell):
+    return f"{claim}; {cell.name}"
+
+
+def not_run(claim, cell, paper, tolerance=RULE):
+    """The row of a claim this cell has no runs for: shown, so no claim goes missing."""
+    return Row(claim_of(claim, cell), paper, "not run", None, tolerance)
+
+
+def value_row(claim, cell, paper, value, paper_text=None, digits=3):
+    """A number the paper states against Gouge's (mean, error, packings), by the one rule."""
+    m, e, n = value
+    text = paper_text or f"{paper:g}"
+    if n == 0:
+        return not_run(claim, cell, text)
+    ok, tol = agrees(m, e, paper)
+    return Row(claim_of(claim, cell), text, fmt(m, e, digits), ok, tol)
+
+
+def cells(rows, quakes, size_rows=(), size_quakes=()):
+    """The study's cell and the paper's: every claim is shown for both."""
+    return (Cell(f"{disks(rows, 400)} disks", list(rows), list(quakes)),
+            Cell(f"{disks(size_rows, 1600)} disks (the paper's cell)", list(size_rows), list(size_quakes)))
+
+
+def main_runs(rows, rotation, mu):
+    return [r for r in rows if r["ok"] and r["main"] and r["rotation"] == rotation and r["mu"] == mu]
+
+
+def nearest_mu(values, target):
+    """The mu of `values` nearest `target` on the figures' log axis."""
+    return min(values, key=lambda mu: abs(math.log(mu / target)))
+
+
+def crossings_with_error(rows, rotation):
+    """(mu, error) where the mean mu_s - mu changes sign, interpolated linearly in log mu;
+    the error propagates the two neighbouring means' standard errors (nan without them)."""
     pts = [(mu, *mean_over_seeds(rows, "mu_s", rotation, mu)) for mu in mus(rows)]
     pts = [p for p in pts if p[3] > 0]
     out = []
     for (m0, s0, e0, _), (m1, s1, e1, _) in zip(pts, pts[1:]):
         d0, d1 = s0 - m0, s1 - m1
         if d0 * d1 < 0:
-            x = math.log(m0) + (math.log(m1) - math.log(m0)) * d0 / (d0 - d1)
-            out.append(math.exp(x))
+            span = math.log(m1 / m0)
+            c = math.exp(math.log(m0) + span * d0 / (d0 - d1))
+            out.append((c, c * span * math.hypot(d1 * e0, d0 * e1) / (d0 - d1) ** 2))
     return out
 
 
-def comparison(rows, quakes, size_rows=()):
-    """(claim, paper, Gouge, agrees) rows for every number the paper states; `size_rows`
-    are runs on the paper's 1600-disk cell, compared with the study's 400 disks."""
-    lo, hi = min(mus(rows)), max(mus(rows))
+def crossings(rows, rotation):
+    """Where the mean mu_s - mu changes sign, interpolated linearly in log mu."""
+    return [c for c, _ in crossings_with_error(rows, rotation)]
+
+
+def limit_rows(cs, lo, hi):
     res = []
+    for mu, limit, paper in ((lo, "0", {True: 0.1, False: 0.1}), (hi, "∞", {True: 0.34, False: 1.43})):
+        for rot in (True, False):
+            for cell in cs:
+                res.append(value_row(f"μ_s as μ → {limit}, {label(rot)} (μ = {mu:g})", cell, paper[rot],
+                                     mean_over_seeds(cell.rows, "mu_s", rot, mu)))
+    return res
 
-    def ms(key, rot, mu):
-        return mean_over_seeds(rows, key, rot, mu)
 
-    for rot, paper in ((True, 0.1), (False, 0.1)):
-        m, e, n = ms("mu_s", rot, lo)
-        res.append((f"μ_s as μ → 0, {label(rot)} (μ = {lo:g})", f"{paper}", fmt(m, e),
-                    abs(m - paper) <= max(2 * (e if not math.isnan(e) else 0), 0.1 * paper)))
-    for rot, paper in ((True, 0.34), (False, 1.43)):
-        m, e, n = ms("mu_s", rot, hi)
-        res.append((f"μ_s as μ → ∞, {label(rot)} (μ = {hi:g})", f"{paper}", fmt(m, e),
-                    abs(m - paper) <= max(2 * (e if not math.isnan(e) else 0), 0.1 * paper)))
-    for mu in mus(size_rows):
-        big = mean_over_seeds(size_rows, "mu_s", False, mu)
-        small = ms("mu_s", False, mu)
-        if big[2] == 0 or small[2] == 0:
+def cell_size_rows(cs):
+    """The two cells side by side at each mu of the paper's cell (non-rotating): the
+    evidence of the cell size, no claim of the paper's."""
+    small, big = cs
+    res = []
+    for mu in mus(big.rows):
+        a, b = (mean_over_seeds(c.rows, "mu_s", False, mu) for c in (big, small))
+        if a[2] and b[2]:
+            res.append(Row(f"μ_s, non-rotating, μ = {mu:g}: {big.name} against {small.name}", "—",
+                           f"{fmt(a[0], a[1])} against {fmt(b[0], b[1])}", None,
+                           NOT_JUDGED + " (the two cells compared)"))
+    return res
+
+
+def crossing_row(cell, rot, paper):
+    """One end of the paper's window: where this rotation's mu_s crosses mu."""
+    end = "lower" if rot else "upper"
+    claim = f"{end} end of the window ({label(rot)} μ_s = μ)"
+    if not seed_means(cell.rows, "mu_s", rot):
+        return not_run(claim, cell, f"{paper:g}")
+    c = crossings_with_error(cell.rows, rot)
+    if len(c) != 1:
+        return Row(claim_of(claim, cell), f"{paper:g}", f"{len(c)} crossings: {[round(x, 3) for x, _ in c]}",
+                   False, RULE + ", of the one crossing there should be")
+    ok, tol = agrees(c[0][0], c[0][1], paper)
+    return Row(claim_of(claim, cell), f"{paper:g}", fmt(c[0][0], c[0][1], 2), ok, tol)
+
+
+def window_rows(cs):
+    """The paper's window 0.28 < mu < 1.42 is where rotating mu_s < mu < non-rotating
+    mu_s: its ends are the two crossings of mu_s = mu, one per rotation."""
+    res = []
+    for cell in cs:
+        lower, upper = crossing_row(cell, True, 0.28), crossing_row(cell, False, 1.42)
+        res += [lower, upper]
+        claim = "window where rotating μ_s < μ < non-rotating μ_s"
+        if "not run" in (lower.gouge, upper.gouge):
+            res.append(not_run(claim, cell, "0.28 < μ < 1.42", "both ends by the rule: " + RULE))
             continue
-        res.append((f"μ_s, non-rotating, μ = {mu:g}: the paper's 1600-disk cell against 400 disks",
-                    "1.43 as μ → ∞" if mu == max(mus(size_rows)) else "—",
-                    f"{fmt(big[0], big[1])} against {fmt(small[0], small[1])}",
-                    abs(big[0] - 1.43) <= max(2 * big[1], 0.143) if mu == max(mus(size_rows)) else None))
-    c_big = crossings(size_rows, False)
-    if len(c_big) == 1:
-        res.append(("upper end of the window (non-rotating μ_s = μ) on the paper's 1600-disk cell", "1.42",
-                    f"{c_big[0]:.2g}", abs(math.log(c_big[0] / 1.42)) < math.log(1.25)))
-    quarters = quarter_means(rows, False, hi)
-    if quarters:
-        res.append((f"critical state, non-rotating μ = {hi:g}: mean μ* over each quarter of the strain", "—",
-                    ", ".join(fmt(m, e) for m, e in quarters), None))
-    # The paper's window 0.28 < mu < 1.42 is where rotating mu_s < mu < non-rotating
-    # mu_s: its ends are the two crossings of mu_s = mu, one per rotation.
-    c_rot, c_non = crossings(rows, True), crossings(rows, False)
-    ends = (c_rot[0] if len(c_rot) == 1 else math.nan, c_non[0] if len(c_non) == 1 else math.nan)
-    res.append(("window where rotating μ_s < μ < non-rotating μ_s", "0.28 < μ < 1.42",
-                f"{ends[0]:.2g} < μ < {ends[1]:.2g}" if not any(map(math.isnan, ends)) else
-                f"crossings of μ_s = μ: rotating {[round(x, 3) for x in c_rot]}, non-rotating "
-                f"{[round(x, 3) for x in c_non]}",
-                not any(map(math.isnan, ends)) and abs(math.log(ends[0] / 0.28)) < math.log(1.25)
-                and abs(math.log(ends[1] / 1.42)) < math.log(1.25)))
-    below = [mu for mu in mus(rows) if 0.28 <= mu <= 1.42 and ms("mu_s", False, mu)[0] <= mu]
-    res.append(("non-rotating μ_s > μ throughout 0.28 < μ < 1.42", "yes",
-                "yes" if not below else f"no at μ = {', '.join(f'{x:g}' for x in below)}", not below))
+        c_rot, c_non = crossings(cell.rows, True), crossings(cell.rows, False)
+        both = len(c_rot) == 1 and len(c_non) == 1
+        res.append(Row(claim_of(claim, cell), "0.28 < μ < 1.42",
+                       f"{c_rot[0]:.2g} < μ < {c_non[0]:.2g}" if both else
+                       f"crossings of μ_s = μ: rotating {[round(x, 3) for x in c_rot]}, non-rotating "
+                       f"{[round(x, 3) for x in c_non]}",
+                       bool(lower.ok and upper.ok), f"both ends by the rule: lower {lower.tolerance}; "
+                                                     f"upper {upper.tolerance}"))
+    return res
+
+
+def throughout_rows(cs):
+    """Inside the paper's window, non-rotating mu_s above mu and rotating mu_s below it."""
+    res = []
+    for rot, side in ((False, ">"), (True, "<")):
+        claim = f"{label(rot)} μ_s {side} μ throughout 0.28 < μ < 1.42"
+        crit = f"mean μ_s {side} μ at every μ of the cell in [0.28, 1.42]"
+        for cell in cs:
+            inside = [(mu, m) for mu, m, _, _ in seed_means(cell.rows, "mu_s", rot) if 0.28 <= mu <= 1.42]
+            if not inside:
+                res.append(not_run(claim, cell, "yes", crit))
+                continue
+            wrong = [mu for mu, m in inside if not (m > mu if side == ">" else m < mu)]
+            res.append(Row(claim_of(claim, cell), "yes",
+                           "yes" if not wrong else f"no at μ = {', '.join(f'{x:g}' for x in wrong)}",
+                           not wrong, crit))
+    return res
+
+
+def rock_friction_rows(cs, study_mus):
+    """The concluding remarks, rotating disks at mu = 0.6-0.9: mu_s rises 0.30 -> 0.35
+    while mu_h falls 0.28 -> 0.22; and mu_h about 0.25 at mu = 0.5 (the quake section)."""
+    res = []
+    for key, name, papers in (("mu_s", "μ_s", ((0.6, "0.30"), (0.9, "0.35"))),
+                              ("mu_h", "μ_h", ((0.6, "0.28"), (0.9, "0.22")))):
+        for target, paper in papers:
+            mu = nearest_mu(study_mus, target)
+            for cell in cs:
+                res.append(value_row(f"{name} at μ = {target:g} (the study's nearest μ = {mu:g}), rotating",
+                                     cell, float(paper), mean_over_seeds(cell.rows, key, True, mu), paper))
+    if 0.5 in study_mus:
+        for cell in cs:
+            res.append(value_row("μ_h at μ = 0.5, rotating", cell, 0.25, mean_over_seeds(cell.rows, "mu_h", True, 0.5),
+                                 "≈ 0.25"))
+    return res
+
+
+def peak_rows(cs):
+    res = []
     for rot, paper in ((True, 0.5), (False, 1.0)):
-        pts = [(mu, ms("mu_h", rot, mu)[0]) for mu in mus(rows)]
-        pts = [p for p in pts if not math.isnan(p[1])]
-        peak = max(pts, key=lambda p: p[1])
-        res.append((f"μ_h peaks at, {label(rot)}", f"μ ≈ {paper}", f"μ = {peak[0]:g} (μ_h = {peak[1]:.3g})",
-                    abs(math.log(peak[0] / paper)) <= math.log(2.01)))
-    a, ea, _ = ms("mu_h", False, hi)
-    b, eb, _ = ms("mu_h", True, hi)
-    ratio = a / b
-    err = ratio * math.hypot(ea / a, eb / b) if not (math.isnan(ea) or math.isnan(eb)) else math.nan
-    res.append((f"μ_h non-rotating / rotating at μ = {hi:g}", "almost 10", fmt(ratio, err, 2), 5 <= ratio <= 20))
+        claim = f"μ_h peaks at, {label(rot)}"
+        for cell in cs:
+            pts = [(mu, m) for mu, m, _, _ in seed_means(cell.rows, "mu_h", rot)]
+            if not pts or not pts[0][0] <= paper <= pts[-1][0]:
+                res.append(not_run(claim, cell, f"μ ≈ {paper}", RULE + ", on the μ of the largest mean μ_h"))
+                continue
+            peak = max(pts, key=lambda p: p[1])
+            ok, tol = agrees(peak[0], math.nan, paper)
+            res.append(Row(claim_of(claim, cell), f"μ ≈ {paper}", f"μ = {peak[0]:g} (μ_h = {peak[1]:.3g})", ok,
+                           "the μ of the largest mean μ_h: " + tol))
+    return res
+
+
+def percent(change, err):
+    return f"{100 * change:+.1f} %" if math.isnan(err) else f"{100 * change:+.1f} ± {100 * err:.1f} %"
+
+
+def ratio_of_means(a, b):
+    """a/b and its error from the two means' relative errors (nan without them)."""
+    r = a[0] / b[0]
+    return r, (abs(r) * math.hypot(a[1] / a[0], b[1] / b[0]) if not (math.isnan(a[1]) or math.isnan(b[1]))
+               else math.nan)
+
+
+def rotation_ratio_rows(cs, hi):
+    """"For larger values [of mu] it is affected by almost one order of magnitude"."""
+    res = []
+    claim = f"μ_h non-rotating / rotating at μ = {hi:g}"
+    for cell in cs:
+        a, b = (mean_over_seeds(cell.rows, "mu_h", rot, hi) for rot in (False, True))
+        if not (a[2] and b[2]):
+            res.append(not_run(claim, cell, "almost 10"))
+            continue
+        r, e = ratio_of_means(a, b)
+        ok, tol = agrees(r, e, 10.0)
+        res.append(Row(claim_of(claim, cell), "almost 10", fmt(r, e, 2), ok, tol))
+    return res
+
+
+def share_means(rows, rotation, mu):
+    """Friction heat and viscous dissipation per unit of plate work, mean over the packings
+    (nan without the runs' files)."""
+    shares = [energy_shares(r["dir"]) for r in main_runs(rows, rotation, mu)]
+    return tuple(float(np.nanmean([x[k] for x in shares])) if any(not math.isnan(x[k]) for x in shares)
+                 else math.nan for k in (0, 1))
+
+
+def heat_share_rows(cs, hi):
+    """"Well below 1" is no number: the criterion below is stated in the table."""
+    res = []
+    crit = "μ_h / μ_s < 0.7 (taken as well below 1)"
+    paper = "well below 1 (μ_h falls at large μ, μ_s does not)"
     for rot in (True, False):
-        a, _, _ = ms("mu_h", rot, hi)
-        b, _, _ = ms("mu_s", rot, hi)
-        shares = [energy_shares(r["dir"]) for r in rows if r["ok"] and r["main"] and r["rotation"] == rot
-                  and r["mu"] == hi]
-        heat, viscous = (float(np.mean([x[k] for x in shares])) for k in (0, 1))
-        res.append((f"μ_h / μ_s at μ = {hi:g}, {label(rot)}", "well below 1 (μ_h falls at large μ, μ_s does not)",
-                    f"{a / b:.3f}; of the plate work, friction heat {heat:.3f}, viscous {viscous:.4f}",
-                    a / b < 0.7))
+        claim = f"μ_h / μ_s at μ = {hi:g}, {label(rot)}"
+        for cell in cs:
+            h, s = (mean_over_seeds(cell.rows, key, rot, hi) for key in ("mu_h", "mu_s"))
+            if not (h[2] and s[2]):
+                res.append(not_run(claim, cell, paper, crit))
+                continue
+            heat, viscous = share_means(cell.rows, rot, hi)
+            text = f"{h[0] / s[0]:.3f}" + (f"; of the plate work, friction heat {heat:.3f}, viscous {viscous:.4f}"
+                                           if not math.isnan(heat) else "")
+            res.append(Row(claim_of(claim, cell), paper, text, h[0] / s[0] < 0.7, crit))
+    return res
+
+
+def heat_over_viscous(rows, rotation):
+    """(mu, mean, error, packings) of friction heat / viscous dissipation over the critical
+    state at each mu whose runs have their files."""
+    out = []
+    for mu in mus(rows):
+        shares = [energy_shares(r["dir"]) for r in main_runs(rows, rotation, mu)]
+        v = [h / w if w > 0 else math.inf for h, w in shares if not math.isnan(h)]
+        if v:
+            err = float(np.std(v, ddof=1) / math.sqrt(len(v))) if len(v) > 1 and math.inf not in v else math.nan
+            out.append((mu, float(np.mean(v)), err, len(v)))
+    return out
+
+
+def viscous_rows(cs):
+    """"The frictional dissipation is at least three orders of magnitude larger than the
+    viscous dissipation", in the critical state of every run: judged on the smallest
+    ratio over the cell's mu."""
+    res = []
+    paper = "≥ 1e3 (at least three orders of magnitude)"
+    for rot in (True, False):
+        claim = f"friction heat / viscous dissipation in the critical state, {label(rot)}, the smallest over μ"
+        for cell in cs:
+            if not seed_means(cell.rows, "mu_s", rot):
+                res.append(not_run(claim, cell, paper, "≥ 1000; below it, " + RULE))
+                continue
+            per_mu = heat_over_viscous(cell.rows, rot)
+            if not per_mu:
+                res.append(Row(claim_of(claim, cell), paper, "no run.h5 files", None, "≥ 1000; below it, " + RULE))
+                continue
+            mu, m, e, _ = min(per_mu, key=lambda x: x[1])
+            ok, tol = at_least(m, e, 1e3)
+            above = [f"{x[0]:g}" for x in per_mu if x[1] >= 1e3]
+            res.append(Row(claim_of(claim, cell), paper, f"{fmt(m, e)} at μ = {mu:g}; "
+                           + (f"≥ 1e3 at μ = {', '.join(above)}" if above else "below 1e3 at every μ"), ok, tol))
+    return res
+
+
+def side_rows(cs, lo, hi):
+    """Small mu dissipates more than simple shear (mu_h > mu), large mu less (mu_h < mu)."""
+    res = []
+    for mu, side, size in ((lo, ">", "small"), (hi, "<", "large")):
+        for rot in (True, False):
+            claim = f"μ_h {side} μ at {size} μ, {label(rot)} (μ = {mu:g})"
+            crit = f"mean μ_h {side} μ"
+            for cell in cs:
+                m, e, n = mean_over_seeds(cell.rows, "mu_h", rot, mu)
+                if n == 0:
+                    res.append(not_run(claim, cell, "yes", crit))
+                    continue
+                res.append(Row(claim_of(claim, cell), "yes", f"μ_h = {fmt(m, e)}", m > mu if side == ">" else m < mu,
+                               crit))
+    return res
+
+
+def quarter_rows(cs, hi):
+    res = []
+    claim = f"critical state, non-rotating μ = {hi:g}: mean μ* over each quarter of the strain"
+    for cell in cs:
+        if not main_runs(cell.rows, False, hi):
+            res.append(not_run(claim, cell, "—", NOT_JUDGED))
+            continue
+        quarters = quarter_means(cell.rows, False, hi)
+        res.append(Row(claim_of(claim, cell), "—", ", ".join(fmt(m, e) for m, e in quarters) if quarters
+                       else "fewer than two run.h5 files", None, NOT_JUDGED + " (a check of the critical state)"))
+    return res
+
+
+def rotation_effect_rows(cs, lo):
+    """"For small values of mu the strength [and the heat] is not affected by grain
+    rotation": the rotating mean judged against the non-rotating one, both with errors."""
+    res = []
     for key in ("mu_s", "mu_h"):
-        a, ea, _ = ms(key, True, lo)
-        b, eb, _ = ms(key, False, lo)
-        d = (a - b) / b
-        e = abs(a / b) * math.hypot(ea / a, eb / b) if not (math.isnan(ea) or math.isnan(eb)) else math.nan
-        res.append((f"rotation changes {key.replace('mu_', 'μ_')} at μ = {lo:g} by", "nothing",
-                    f"{100 * d:+.1f} ± {100 * e:.1f} %", abs(d) <= max(2 * e if not math.isnan(e) else 0, 0.1)))
-    for mu, rot in ((lo, True), (lo, False), (hi, True), (hi, False)):
-        modes = sorted(((ms(k, rot, mu)[0] / main_v0(rows, mu), n) for k, n, _ in MODES
-                        if rot or k != "mean_abs_rolling"), reverse=True)
-        order = " > ".join(n for _, n in modes)
-        if mu == lo:
-            paper = "sliding and rigid body dominant"
-            # Dislocation equals sliding when almost every contact slides, so the two
-            # dominant modes share the top three with it.
-            ok = set(n for _, n in modes[:3]) >= {"sliding", "rigid body"}
-        else:
-            paper = "sliding negligible" + (", rolling small" if rot else ", rolling absent")
-            slid = dict((n, v) for v, n in modes)["sliding"]
-            ok = slid < 0.1 * modes[0][0]
-        res.append((f"modes at μ = {mu:g}, {label(rot)}", paper, order + " (|V|/v0: " +
-                    ", ".join(f"{v:.2g}" for v, _ in modes) + ")", ok))
+        claim = f"rotation changes {key.replace('mu_', 'μ_')} at μ = {lo:g} by"
+        for cell in cs:
+            a, b = (mean_over_seeds(cell.rows, key, rot, lo) for rot in (True, False))
+            if not (a[2] and b[2]):
+                res.append(not_run(claim, cell, "nothing", "the non-rotating value as the paper's: " + RULE))
+                continue
+            d, e = ratio_of_means(a, b)
+            ok, tol = agrees(a[0], a[1], b[0], 0.0 if math.isnan(b[1]) else b[1])
+            res.append(Row(claim_of(claim, cell), "nothing", percent(d - 1, e), ok,
+                           "the non-rotating value as the paper's: " + tol))
+    return res
+
+
+def mode_claim(rot, small):
+    """The paper's statement on the modes at small or large mu, and the criterion that
+    judges it (the modes' order: the paper gives no numbers)."""
+    if small:
+        paper = "sliding and rigid body dominant; rolling " + ("much lower" if rot else "absent")
+        # Dislocation equals sliding when almost every contact slides, so the two
+        # dominant modes share the top three with it.
+        crit = "sliding and rigid body among the three largest; " + (
+            "rolling the smallest" if rot else "rolling absent by construction")
+        return paper, crit
+    top = ["rigid body", "rolling", "dislocation"] if rot else ["rigid body", "dislocation"]
+    return (f"sliding negligible; {', '.join(top)} dominant",
+            f"|V_slid| < 0.1 × the largest mode; {', '.join(top)} the {len(top)} largest")
+
+
+def modes_ok(modes, rot, small):
+    names = [n for _, n in modes]
+    if small:
+        return {"sliding", "rigid body"} <= set(names[:3]) and (not rot or names[-1] == "rolling")
+    top = {"rigid body", "rolling", "dislocation"} if rot else {"rigid body", "dislocation"}
+    return dict((n, v) for v, n in modes)["sliding"] < 0.1 * modes[0][0] and set(names[:len(top)]) == top
+
+
+def mode_rows(cs, lo, hi):
+    res = []
     for mu in (lo, hi):
         for rot in (True, False):
-            v0s = sorted({r["v0"] for r in rows if r["mu"] == mu})
-            if len(v0s) < 2:
-                continue
-            fast = mean_over_seeds(rows, "mu_s", rot, mu, v0=v0s[-1])
-            slow = mean_over_seeds(rows, "mu_s", rot, mu, v0=v0s[0])
-            d = slow[0] / fast[0] - 1
-            e = abs(slow[0] / fast[0]) * math.hypot(slow[1] / slow[0], fast[1] / fast[0]) \
-                if not (math.isnan(slow[1]) or math.isnan(fast[1])) else math.nan
-            res.append((f"halving v0 ({v0s[-1]:g} → {v0s[0]:g}) at μ = {mu:g}, {label(rot)}", "< 5 %",
-                        f"{100 * d:+.1f} ± {100 * e:.1f} %", abs(d) < 0.05))
-    for rot in (True, False):
-        q = [x for x in quakes if x["rotation"] == rot]
-        large = [x for x in q if x["relative_size"] >= 0.5]
-        if large:
-            compacting = sum(1 for x in large if x["compaction"] > 0) / len(large)
-            res.append((f"quakes at μ = 0.5, {label(rot)}: drops of μ* with compaction",
-                        "abrupt drop with sudden compaction",
-                        f"{len(q)} drops ≥ 0.05 μ_s; of the {len(large)} ≥ 0.5 μ_s, {100 * compacting:.0f} % "
-                        "compact the layer", compacting > 0.75))
+            paper, crit = mode_claim(rot, mu == lo)
+            claim = f"modes at μ = {mu:g}, {label(rot)}"
+            for cell in cs:
+                if not main_runs(cell.rows, rot, mu):
+                    res.append(not_run(claim, cell, paper, crit))
+                    continue
+                v0 = main_v0(cell.rows, mu)
+                modes = sorted(((mean_over_seeds(cell.rows, k, rot, mu)[0] / v0, n) for k, n, _ in MODES
+                                if rot or k != "mean_abs_rolling"), reverse=True)
+                res.append(Row(claim_of(claim, cell), paper, " > ".join(n for _, n in modes) + " (|V|/v0: "
+                               + ", ".join(f"{v:.2g}" for v, _ in modes) + ")", modes_ok(modes, rot, mu == lo), crit))
     return res
+
+
+def halving_rows(cs, lo, hi):
+    """The paper's quasi-static criterion: halving v0 changes mu_s by less than 5 %."""
+    res = []
+    crit = "|Δμ_s| < 5 % (the paper's criterion)"
+    for mu in (lo, hi):
+        for rot in (True, False):
+            for cell in cs:
+                v0s = sorted({r["v0"] for r in cell.rows if r["mu"] == mu and r["rotation"] == rot})
+                if len(v0s) < 2:
+                    res.append(not_run(f"halving v0 at μ = {mu:g}, {label(rot)}", cell, "< 5 %", crit))
+                    continue
+                fast, slow = (mean_over_seeds(cell.rows, "mu_s", rot, mu, v0=v) for v in (v0s[-1], v0s[0]))
+                d, e = ratio_of_means(slow, fast)
+                res.append(Row(claim_of(f"halving v0 ({v0s[-1]:g} → {v0s[0]:g}) at μ = {mu:g}, {label(rot)}", cell),
+                               "< 5 %", percent(d - 1, e), abs(d - 1) < 0.05, crit))
+    return res
+
+
+def quake_rows(cs):
+    res = []
+    paper = "abrupt drop with sudden compaction"
+    crit = "more than 75 % of the drops ≥ 0.5 μ_s compact the layer"
+    for rot in (True, False):
+        claim = f"quakes at μ = 0.5, {label(rot)}: drops of μ* with compaction"
+        for cell in cs:
+            q = [x for x in cell.quakes if x["rotation"] == rot]
+            if not q:
+                res.append(not_run(claim, cell, paper, crit))
+                continue
+            large = [x for x in q if x["relative_size"] >= 0.5]
+            if not large:
+                res.append(Row(claim_of(claim, cell), paper, f"{len(q)} drops ≥ 0.05 μ_s, none ≥ 0.5 μ_s", False, crit))
+                continue
+            compacting = sum(1 for x in large if x["compaction"] > 0) / len(large)
+            res.append(Row(claim_of(claim, cell), paper,
+                           f"{len(q)} drops ≥ 0.05 μ_s; of the {len(large)} ≥ 0.5 μ_s, {100 * compacting:.0f} % "
+                           "compact the layer", compacting > 0.75, crit))
+    return res
+
+
+def comparison(rows, quakes, size_rows=(), size_quakes=()):
+    """Row(claim, paper, gouge, ok, tolerance) for every number and statement of the
+    paper's, each for the study's 400 disks and for `size_rows`, runs on the paper's
+    1600-disk cell ("not run" where a cell has no runs for it). `ok` is None where
+    nothing is judged; `tolerance` says what decided."""
+    lo, hi = min(mus(rows)), max(mus(rows))
+    cs = cells(rows, quakes, size_rows, size_quakes)
+    return (limit_rows(cs, lo, hi) + cell_size_rows(cs) + quarter_rows(cs, hi) + window_rows(cs)
+            + throughout_rows(cs) + rock_friction_rows(cs, mus(rows)) + peak_rows(cs) + side_rows(cs, lo, hi)
+            + rotation_ratio_rows(cs, hi) + heat_share_rows(cs, hi) + viscous_rows(cs)
+            + rotation_effect_rows(cs, lo) + mode_rows(cs, lo, hi) + halving_rows(cs, lo, hi) + quake_rows(cs))
 
 
 def quarter_means(rows, rotation, mu):
@@ -508,9 +871,9 @@ def quarter_means(rows, rotation, mu):
     packings (mean, standard error per quarter): a trend would say the runs are not yet
     in their critical state. Empty without the runs' files."""
     per_run = []
-    for r in rows:
+    for r in main_runs(rows, rotation, mu):
         path = os.path.join(r["dir"], "run.h5")
-        if not (r["ok"] and r["main"] and r["rotation"] == rotation and r["mu"] == mu and os.path.exists(path)):
+        if not os.path.exists(path):
             continue
         _, series = quake_catalogue.from_run(read_run(path))
         edges = np.linspace(series["shear_strain"][0], series["shear_strain"][-1], 5)
@@ -522,9 +885,10 @@ def quarter_means(rows, rotation, mu):
     return list(zip(a.mean(axis=0), a.std(axis=0, ddof=1) / math.sqrt(len(a))))
 
 
+@functools.lru_cache(maxsize=None)
 def energy_shares(run_dir):
     """Friction heat and viscous dissipation per unit of plate work over the critical state
-    (nan without the run's file)."""
+    (nan without the run's file). Cached: several rows read the same runs."""
     if not os.path.exists(os.path.join(run_dir, "run.h5")):
         return math.nan, math.nan
     f = read_run(os.path.join(run_dir, "run.h5"))
@@ -540,12 +904,29 @@ def markdown(res, rows, wall):
     lines = [f"Runs: {len(rows)} ({n_ok} finished"
              + (f"; {len(stopped)} stopped: " + ", ".join(f"{r['run']} (μ = {r['mu']:g}, {label(r['rotation'])}: "
                                                            f"{r['status'].split(':')[0]})" for r in stopped)
-                if stopped else "") + "). Errors: standard errors over the packings.", ""]
+                if stopped else "") + "). Errors: standard errors over the packings. The tolerance column gives "
+             "what judged each row: the one rule's bounds for a number, the criterion for a statement.", ""]
     if wall:
         lines += [f"Wall time on this machine: the sweeps of the study {wall[0]} s, the field runs {wall[1]} s.", ""]
-    lines += ["| what the paper states | paper | Gouge | agrees |", "|---|---|---|---|"]
-    lines += [f"| {c} | {p} | {g} | {'—' if ok is None else 'yes' if ok else '**no**'} |" for c, p, g, ok in res]
+    lines += ["| what the paper states | paper | Gouge | agrees | tolerance |", "|---|---|---|---|---|"]
+    lines += ["| " + " | ".join(cell_text(x) for x in (r.claim, r.paper, r.gouge, agreement(r.ok), r.tolerance)) + " |"
+              for r in res]
     return "\n".join(lines) + "\n"
+
+
+def cell_text(text):
+    """A table cell: its own bars (|V|, |Δ|) escaped, or they would split the row."""
+    return str(text).replace("|", "\\|")
+
+
+def agreement(ok):
+    return "—" if ok is None else "yes" if ok else "**no**"
+
+
+def comparison_table(res):
+    """The comparison as CSV rows, the markdown table's columns."""
+    return [{"claim": r.claim, "paper": r.paper, "gouge": r.gouge, "agrees": agreement(r.ok).strip("*"),
+             "tolerance": r.tolerance} for r in res]
 
 
 def write_csv(path, table):
@@ -599,7 +980,9 @@ def main():
     if quakes:
         fig_quakes(quakes, a.output)
     wall = (a.wall_time, a.fields_wall_time) if a.wall_time is not None else None
-    text = markdown(comparison(rows, quakes, size_rows), rows + size_rows, wall)
+    res = comparison(rows, quakes, size_rows, quake_table(size_rows))
+    write_csv(os.path.join(a.output, "comparison.csv"), comparison_table(res))
+    text = markdown(res, rows + size_rows, wall)
     with open(os.path.join(a.output, "reproduction.md"), "w") as f:
         f.write(text)
     if a.docs:

@@ -60,7 +60,9 @@ fi
 study_end=$(date +%s)
 
 # The field runs for Figs. "test", "dfield" and "slid_roll": mu = 0.5, both rotations,
-# 50 snapshots per unit strain (a displacement window of 0.02 strain), one packing.
+# one packing, 50 snapshots per unit strain (one every 0.02 of strain, so that the
+# displacement window of Fig. "dfield", 0.1 of strain: paper_figures.py --span, starts
+# and ends on a snapshot).
 status=0
 # Their strain and snapshots come after --set: the figures need strain 1.5.
 "$gouge" sweep examples/paper_study.prm --output "$out/fields" \
@@ -77,5 +79,14 @@ docs=()
 if [ "$quick" = 0 ] && [ "${#sets[@]}" = 0 ]; then docs=(--docs docs/reproduction.md); fi
 /usr/bin/python3 scripts/paper_figures.py --study "$out/study" --fields "$out/fields" --size "$out/size" --output "$out" \
   --wall-time "$((study_end - start))" --fields-wall-time "$((end - study_end))" "${docs[@]}"
+# The full study keeps its tables and figures in docs/reproduction/, which docs/reproduction.md
+# shows beside its table (the field figures, dfield and slid_roll, included).
+if [ "${#docs[@]}" -gt 0 ]; then
+  cp "$out/study/summary.csv" docs/reproduction/study_summary.csv
+  cp "$out/size/summary.csv" docs/reproduction/paper_cell_summary.csv
+  for f in mu_mu.csv modes_mu.csv comparison.csv test.png mu_mu.png modes_mu.png dfield.png slid_roll.png quakes.png; do
+    if [ -e "$out/$f" ]; then cp "$out/$f" "docs/reproduction/$f"; fi
+  done
+fi
 echo "reproduce_paper: study $((study_end - start)) s, field runs $((end - study_end)) s of wall time"
 echo "reproduce_paper: figures in $out/*.png, the comparison in $out/reproduction.md"

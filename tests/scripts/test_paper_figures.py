@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The paper's figure scripts on synthetic runs with known values: the quake catalogue
-finds the drops it was given, the plotted means are the stored ones, and the comparison
-finds the crossings of mu_s = mu that were built in.
+finds the drops it was given, the plotted means are the stored ones, the comparison
+finds the crossings of mu_s = mu that were built in, its one rule (agrees) decides as
+stated, and every claim is shown for both cells with the tolerance that judged it.
 
 usage: test_paper_figures.py SOURCE_DIR
 """
@@ -22,6 +23,37 @@ import gouge  # noqa: E402
 import paper_figures  # noqa: E402
 import quakes  # noqa: E402
 
+
+# The one rule: within 2σ (Gouge's error, with the paper's in quadrature) or 10 %.
+ok, tol = paper_figures.agrees(1.15, 0.1, 1.0)
+check(ok and "2σ = 0.2" in tol and "10 % = 0.1" in tol, f"inside 2σ, outside 10 %: agrees ({tol})")
+ok, tol = paper_figures.agrees(1.08, 0.01, 1.0)
+check(ok, f"inside 10 %, outside 2σ: agrees ({tol})")
+check(not paper_figures.agrees(1.3, 0.05, 1.0)[0] and not paper_figures.agrees(0.7, 0.05, 1.0)[0],
+      "outside both, above or below: does not agree")
+ok, tol = paper_figures.agrees(1.25, 0.09, 1.0, 0.12)
+check(ok and not paper_figures.agrees(1.25, 0.09, 1.0)[0] and "2σ = 0.3" in tol and "0.12" in tol,
+      f"the paper's error in quadrature: 2 hypot(0.09, 0.12) = 0.3 covers 0.25, Gouge's alone does not ({tol})")
+check(paper_figures.agrees(1.08, math.nan, 1.0)[0] and not paper_figures.agrees(1.15, math.nan, 1.0)[0]
+      and "no σ" in paper_figures.agrees(1.08, math.nan, 1.0)[1], "without an error only the 10 % is left")
+check(not paper_figures.agrees(math.nan, 0.1, 1.0)[0], "a missing value does not agree")
+check(paper_figures.at_least(5e3, 100, 1e3)[0] and paper_figures.at_least(950, 1, 1e3)[0]
+      and not paper_figures.at_least(500, 10, 1e3)[0], "a lower bound: met above it, else by the rule")
+
+
+def energy_run(path, heat, viscous):
+    """A run.h5 whose critical state turns a plate work of 1 into `heat` and `viscous`."""
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    n = 11
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = gouge.FORMATS["run"]
+        f.create_group("summary").attrs["critical_state_start_strain"] = 0.0
+        ts = f.create_group("timeseries")
+        ts["stage"] = np.full(n, int(gouge.Stage.SHEAR), dtype=np.int64)
+        ramp = np.linspace(0, 1, n)
+        for name, total in (("shear_strain", 1.0), ("mu_eff", 0.3), ("heat", heat), ("viscous_dissipation", viscous),
+                            ("drive_work", 1.0), ("load_work", 0.0)):
+            ts[name] = total * ramp
 
 
 def sawtooth():
@@ -133,6 +165,26 @@ with tempfile.TemporaryDirectory() as d:
     c = paper_figures.crossings(study_rows, True)
     check(len(c) == 1 and abs(math.log(c[0] / roots[1])) < 0.25,
           f"rotating crossing of mu_s = mu at {c} (exact {roots[1]:.3f}, linear in log mu between samples)")
+    c_err = paper_figures.crossings_with_error(study_rows, True)
+    check(len(c_err) == 1 and 0 < c_err[0][1] < 0.1 * c_err[0][0], f"the crossing has an error: {c_err}")
+    # The dashed mu_s = mu on the log-x axis: a dense grid over the whole axis, not two points.
+    fig, ax = paper_figures.plt.subplots()
+    ax.set_xscale("log")
+    paper_figures.identity_line(ax, study_rows, "x")
+    x_line = ax.lines[-1].get_xdata()
+    check(len(x_line) >= 200 and np.allclose([x_line[0], x_line[-1]], ax.get_xlim()),
+          f"the line mu_s = mu through {len(x_line)} points over the axis {ax.get_xlim()}")
+    paper_figures.plt.close(fig)
+    # v0 bands of modes_mu: a change of v0 between neighbouring mu is a band's end.
+    fake = [{"mu": mu_, "v0": v, "main": True} for mu_, v in ((0.1, 2e-3), (0.3, 1e-3), (0.5, 1e-3), (8, 5e-4))]
+    bands = paper_figures.v0_bands(fake)
+    check([b[2] for b in bands] == [2e-3, 1e-3, 5e-4] and abs(bands[1][0] - math.sqrt(0.03)) < 1e-12
+          and abs(bands[2][0] - math.sqrt(4)) < 1e-12, f"v0 bands {bands}")
+    # Friction heat / viscous dissipation 100 on average (90 to 110) at rotating mu = 0.5,
+    # the only runs with files: the smallest ratio over mu, far below the paper's 1e3.
+    ratios = [90, 95, 100, 105, 110]
+    for r, ratio in zip(paper_figures.main_runs(study_rows, True, 0.5), ratios):
+        energy_run(os.path.join(r["dir"], "run.h5"), 0.9, 0.9 / ratio)
     res = paper_figures.comparison(study_rows, [])
     window = next(x for x in res if x[0].startswith("window"))
     # Non-rotating 0.1 + 1.4 mu / (mu + 0.3) = mu above 1 at mu^2 - 1.2 mu - 0.03 = 0.
@@ -142,6 +194,76 @@ with tempfile.TemporaryDirectory() as d:
           f"non-rotating crossing at {c_non} (exact {upper:.3f})")
     check(f"{c[0]:.2g} < μ < {c_non[0]:.2g}" == window[2], f"the window's ends are the two crossings: {window[2]}")
     text = paper_figures.markdown(res, study_rows, (10, 2))
-    check("1 stopped" in text and "| what the paper states |" in text, "the table names the stopped run")
+    check("1 stopped" in text and "| what the paper states | paper | Gouge | agrees | tolerance |" in text,
+          "the table names the stopped run and has a tolerance column")
+    check(all(len(x) == 5 and isinstance(x.tolerance, str) and x.tolerance.strip() for x in res),
+          f"every one of the {len(res)} rows has a tolerance text")
+    body = [line for line in text.splitlines() if line.startswith("| ") and "what the paper states" not in line]
+    check(len(body) == len(res) and all(line.replace("\\|", "").count("|") == 6 for line in body),
+          "every table row has five cells: the bars of |V| and |Δ| are escaped")
+
+    def row(claim, cell="400 disks"):
+        found = [x for x in res if x.claim.startswith(claim) and x.claim.split("; ")[-1].startswith(cell)]
+        check(len(found) == 1, f"one row '{claim}' for {cell}: {[x.claim for x in found]}")
+        return found[0] if found else paper_figures.Row("", "", "", None, "")
+
+    def rot_mean(key, mu):
+        return paper_figures.mean_over_seeds(study_rows, key, True, mu)
+
+    # The concluding remarks' numbers at the study's mu nearest 0.6 (0.5 here) and 0.9 (1),
+    # and mu_h about 0.25 at mu = 0.5: each judged by the rule on the synthetic means.
+    for key, name, target, mu_, paper in (("mu_s", "μ_s", 0.6, 0.5, 0.30), ("mu_s", "μ_s", 0.9, 1, 0.35),
+                                          ("mu_h", "μ_h", 0.6, 0.5, 0.28), ("mu_h", "μ_h", 0.9, 1, 0.22)):
+        m, e, _ = rot_mean(key, mu_)
+        x = row(f"{name} at μ = {target:g} (the study's nearest μ = {mu_:g}), rotating")
+        check(x.gouge == paper_figures.fmt(m, e) and x.ok == paper_figures.agrees(m, e, paper)[0]
+              and x.tolerance == paper_figures.agrees(m, e, paper)[1], f"{x.claim}: {x.gouge}, {x.ok}, {x.tolerance}")
+    m, e, _ = rot_mean("mu_h", 0.5)
+    x = row("μ_h at μ = 0.5, rotating")
+    check(x.gouge == paper_figures.fmt(m, e) and x.ok == paper_figures.agrees(m, e, 0.25)[0], f"{x.claim}: {x.gouge}")
+    for claim in ("μ_h > μ at small μ, rotating", "μ_h > μ at small μ, non-rotating",
+                  "μ_h < μ at large μ, rotating", "μ_h < μ at large μ, non-rotating"):
+        x = row(claim)
+        check(x.ok is True and x.tolerance.startswith("mean μ_h"), f"{x.claim}: {x.gouge} ({x.tolerance})")
+    x = row("friction heat / viscous dissipation in the critical state, rotating")
+    want = paper_figures.fmt(float(np.mean(ratios)), float(np.std(ratios, ddof=1) / math.sqrt(5)))
+    check(x.gouge.startswith(f"{want} at μ = 0.5") and x.ok is False and x.tolerance.startswith("≥ 1000"),
+          f"the three orders of magnitude as a number: {x.gouge} ({x.tolerance})")
+    x = row("friction heat / viscous dissipation in the critical state, non-rotating")
+    check(x.gouge == "no run.h5 files" and x.ok is None, f"without the runs' files: {x.gouge}")
+    # Without runs on the paper's cell each claim still has its row there, "not run".
+    paper_cell = [x for x in res if x.claim.endswith("1600 disks (the paper's cell)")]
+    check(paper_cell and all(x.gouge == "not run" and x.ok is None for x in paper_cell),
+          f"no paper's cell: its {len(paper_cell)} rows say 'not run'")
+    for cell in ("400 disks", "1600 disks"):
+        row("μ_s as μ → ∞, rotating", cell)
+        row("μ_s as μ → ∞, non-rotating", cell)
+
+    # The paper's cell with non-rotating runs at mu = 1, 2, 8: its non-rotating rows have
+    # numbers, its rotating ones say "not run".
+    size = os.path.join(d, "size")
+    os.makedirs(size)
+    big = [dict(r, run=f"run_{k:04d}") for k, r in enumerate(
+        r for r in rows if r["Material/Rotation"] == "false" and r["Material/Friction coefficient"] in (1, 2, 8)
+        and r["status"] == "finished")]
+    with open(os.path.join(size, "summary.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(big)
+    size_rows = paper_figures.read_study(size)
+    res = paper_figures.comparison(study_rows, [], size_rows)
+    check(all(x.tolerance.strip() for x in res), "every row has a tolerance text, with the paper's cell")
+    m, e, _ = paper_figures.mean_over_seeds(size_rows, "mu_s", False, 8)
+    x = row("μ_s as μ → ∞, non-rotating", "1600 disks")
+    check(x.gouge == paper_figures.fmt(m, e) and x.ok == paper_figures.agrees(m, e, 1.43)[0],
+          f"the paper's cell at μ → ∞, non-rotating: {x.gouge}")
+    x = row("μ_s as μ → ∞, rotating", "1600 disks")
+    check(x.gouge == "not run", f"the paper's cell has no rotating runs: {x.gouge}")
+    x = row("upper end of the window (non-rotating μ_s = μ)", "1600 disks")
+    check(x.gouge != "not run" and "2σ" in x.tolerance, f"the paper's cell's crossing, judged by the rule: {x.gouge}")
+    x = row("μ_h < μ at large μ, non-rotating", "1600 disks")
+    check(x.ok is True, f"the paper's cell, μ_h < μ at μ = 8: {x.gouge}")
+    check(len([x for x in res if "1600 disks (the paper's cell) against 400 disks" in x.claim]) == 3,
+          "the two cells side by side at each μ of the paper's cell")
 
 finish()
