@@ -31,7 +31,7 @@ std::string& fe_executable() {
 
 struct CalibrateOptions {
   fs::path output, scene_check_output;
-  bool output_given = false, print_parameters = false, scene_check_output_given = false;
+  bool output_given = false, print_parameters = false, scene_check_output_given = false, verbose = true;
   CalibrationSettings settings;
 };
 
@@ -173,7 +173,7 @@ CommandLine command_line(CalibrateOptions& o) {
            throw io::InputError("flag", "--shear-modulus", v, "one of probe, secant, free");
          s.shear_modulus = v;
        }},
-      {"--quiet", "", "no progress lines or table", [&s](const std::string&) { s.verbose = false; }},
+      {"--quiet", "", "no progress lines or table", [&o](const std::string&) { o.verbose = false; }},
   };
   add_print_parameters(c, o.print_parameters);
   return c;
@@ -258,20 +258,21 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
   }
   const CalibrationData data = calibration_data(run, fields);
   if (!o.output_given) o.output = run_file.parent_path() / "calibration";
+  if (o.verbose) o.settings.progress = [](const std::string& line) { std::cout << "calibrate: " << line << std::endl; };
   CalibrationResult result = calibrate(data, o.settings);
   fs::create_directories(o.output);
   // The scene is handed over only if it runs through the calibration's window.
   if (!o.scene_check_output_given) o.scene_check_output = o.output / "scene_check";
   const SceneCheck check = check_scene(data, o.settings, result,
                                        [&](const std::string& text) { return run_fe(text, o.scene_check_output); });
-  if (o.settings.verbose)
+  if (o.verbose)
     for (const std::string& a : check.attempts) std::cout << "calibrate: scene check: " << a << "\n";
   if (!check.passed) result.failures.push_back(check.reason);
   write_calibration_file(o.output / "calibration.h5", {run_file.string(), command_text, fields}, data, o.settings,
                          result, check);
   const std::string scene = calibrated_scene(data, o.settings, result, check.load);
   io::write_text_atomically(o.output / "calibrated.prm", scene);
-  if (o.settings.verbose) {
+  if (o.verbose) {
     print_calibration_table(std::cout, result);
     std::cout << "calibrate: wrote " << (o.output / "calibration.h5").string() << " and "
               << (o.output / "calibrated.prm").string() << "\n"

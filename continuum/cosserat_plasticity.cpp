@@ -30,10 +30,10 @@ Hardening linear_with_floor(double initial, double modulus, double floor, double
 const GeneralisedVector unit_normal_vector = {{1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0}};
 
 // The dilatancy over a step of plastic multiplier dl from the state `old`: beta, and the
-// plastic volume change g = beta dl with its derivative g' = dg/d(dl) (header: backward
-// Euler in e). The constant law: beta, beta dl, beta.
+// derivative g' = dg/d(dl) of the plastic volume change g = beta dl (header: backward
+// Euler in e). The constant law: beta and beta.
 struct Dilatancy {
-  double beta, g, dg;
+  double beta, dg;
   double state_parameter;  // psi_s at the end of the step (0 for the constant law)
   double void_ratio;       // e at the end of the step
 };
@@ -43,13 +43,13 @@ Dilatancy dilatancy(const DruckerPragerCosserat& pl, const PlasticState& old, do
   const double swell = 1.0 + old.void_ratio;
   if (!cs.enabled) {
     const double b = pl.dilatancy_coefficient;
-    return {b, b * dl, b, 0.0, old.void_ratio + swell * b * dl};
+    return {b, b, 0.0, old.void_ratio + swell * b * dl};
   }
   const double b0 = -cs.dilatancy_rate * (old.void_ratio - cs.critical_void_ratio);
   const double d = 1.0 + cs.dilatancy_rate * swell * dl;
   const double beta = b0 / d;
   const double e = old.void_ratio + swell * beta * dl;
-  return {beta, beta * dl, b0 / (d * d), e - cs.critical_void_ratio, e};
+  return {beta, b0 / (d * d), e - cs.critical_void_ratio, e};
 }
 
 // mu(gp) (1 - k_mu psi_s) over the step, and its derivative in dl.
@@ -183,7 +183,7 @@ ReturnMappingResult return_mapping(const CosseratElasticity& el, const DruckerPr
     e.dl = r * e.tau;
     e.ddl = e.tau + r * e.dtau;
     e.dil = dilatancy(pl, old, e.dl);
-    e.p = p_trial + K * e.dil.g;
+    e.p = p_trial + K * e.dil.beta * e.dl;  // K beta dl, rounded as the constant law always was
     e.dp = K * e.dil.dg * e.ddl;
     e.mu = state_friction(pl, linear_with_floor(mu0, pl.friction_hardening, mur, gp_old + e.dl), e.dil, old);
     e.c = linear_with_floor(c0, pl.cohesion_hardening, cr, gp_old + e.dl);

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -916,7 +915,7 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   CalibrationData data = measured;
   data.model_error.clear();
   auto say = [&](const std::string& line) {
-    if (settings.verbose) std::cout << "calibrate: " << line << std::endl;
+    if (settings.progress) settings.progress(line);
   };
   MaterialParameters start;
   start.shear_modulus = secant_shear_modulus(data);

@@ -7,6 +7,7 @@
 // plain data out: the command (apps/calibrate_command.cpp) reads the files.
 #include <array>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,7 +92,9 @@ struct CalibrationSettings {
   // G: "probe" (held at the elastic probe's small-strain value; fitted where the run has no
   // probe), "secant" (held at the secant of the loading curve), or "free" (fitted).
   std::string shear_modulus = "probe";
-  bool verbose = true;
+  // Each progress line of the fit as it happens (its stages, starts, refits); empty: none.
+  // The library reports, the caller decides where it goes (gouge calibrate prints it).
+  std::function<void(const std::string& line)> progress;
 };
 
 struct Measured {

@@ -36,7 +36,6 @@ CalibrationData cell() {
 CalibrationSettings fit_settings(const double poisson_ratio) {
   CalibrationSettings s;
   s.profile_points = 0;
-  s.verbose = false;
   s.hold = {{Parameter::poisson_ratio, poisson_ratio}};
   // The truths' plates do not rotate; which condition the data prefer is not what the
   // round trips test, and choosing it doubles the fit.
