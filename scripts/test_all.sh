@@ -13,7 +13,8 @@ if [ ! -f build-asan/CMakeCache.txt ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGOUGE_SANITIZE=ON \
     -DGOUGE_WITH_CONTINUUM=OFF -DGOUGE_WITH_BENCHMARKS=OFF
 fi
-cmake --build build-asan -j"$(nproc)"
+# Only what runs there (the fast tests, the Threads tests and gouge): target gouge_fast_tests.
+cmake --build build-asan -j"$(nproc)" --target gouge_fast_tests
 # The fast tests, and the threads tests: their per-chunk flags and shared arrays are
 # where an out-of-range index or a race on a buffer would hide.
 (cd build-asan && export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 &&

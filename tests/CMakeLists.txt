@@ -4,9 +4,15 @@ include(GoogleTest)
 # One GoogleTest executable; each test case becomes a CTest test with the labels.
 # WHOLE registers the executable as one CTest test instead: for suites whose cases
 # share one expensive run (a fixture that runs a scene once).
+# gouge_fast_tests builds what `ctest -L fast` and the Threads tests run, and no more:
+# scripts/test_all.sh builds it in the sanitizer tree, where the other suites never run.
+add_custom_target(gouge_fast_tests)
 function(gouge_add_test)
   cmake_parse_arguments(T "WHOLE" "NAME" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
+  if("fast" IN_LIST T_LABELS)
+    add_dependencies(gouge_fast_tests ${T_NAME})
+  endif()
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main gouge_warnings)
   if(T_WHOLE)
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})
@@ -18,6 +24,9 @@ function(gouge_add_test)
   endif()
 endfunction()
 
+if(TARGET gouge)
+  add_dependencies(gouge_fast_tests gouge)  # the fast shell tests run it
+endif()
 if(GOUGE_WITH_DEM)
   add_subdirectory(dem)
   add_subdirectory(homogenization)

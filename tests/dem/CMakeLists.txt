@@ -6,4 +6,5 @@ if(engine_fast_sources)
 endif()
 if(engine_physics_sources)
   gouge_add_test(NAME dem_physics_tests LABELS physics SOURCES ${engine_physics_sources} LIBS gouge_dem)
+  add_dependencies(gouge_fast_tests dem_physics_tests)  # its Threads tests run with the sanitizers
 endif()
