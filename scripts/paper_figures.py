@@ -4,7 +4,8 @@ scripts/reproduce_paper.sh (a `gouge sweep` of examples/paper_study.prm and two 
 runs at mu = 0.5).
 
 Writes into OUT: test.png, mu_mu.png, modes_mu.png, dfield.png, slid_roll.png,
-quakes.png; the data behind them, mu_mu.csv, modes_mu.csv, quakes.csv; and
+quakes.png, quake_event.png; the data behind them, mu_mu.csv, modes_mu.csv, quakes.csv,
+quake_event.csv; and
 reproduction.md, the table of the paper's numbers against Gouge's (also comparison.csv),
 each row judged by one rule, agrees(), or by the criterion its tolerance column states.
 With --docs FILE the table also replaces the part of FILE between its table markers.
@@ -422,6 +423,88 @@ def fig_quakes(table, out):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "quakes.png"), dpi=130)
     plt.close(fig)
+
+
+QUAKE_COLUMNS = ("sample", "time", "t_over_t_c", "shear_strain", "mu_eff", "void_ratio", "power_over_p0_L_v0",
+                 "heat_over_h0", "in_quake") + tuple(m[0] + "_over_v0" for m in MODES)
+
+
+def quake_window(start, end, n):
+    """The samples drawn around a quake of samples start..end (of n): three durations (at
+    least 20 samples) before it, for the stick before the shock, and six (at least 40)
+    after it, for the aftershock."""
+    length = max(end - start, 1)
+    return max(start - max(3 * length, 20), 0), min(end + max(6 * length, 40), n - 1)
+
+
+def fig_quake(run, out, mu=None):
+    """Fig. quake: the largest quake of a run's critical state (scripts/quakes.py's
+    catalogue) at every time-series sample, against (t - t_start)/t_c: (a) mu*, (b) void
+    ratio e, (c) the friction heat rate P/(L p0 v0) = d(h/h0)/d(t/t_c), (d) the four modes'
+    mean |V| over v0 (log axis; a mode that is zero throughout, rolling without rotation, is
+    left out of it). Writes quake_event.png and quake_event.csv (QUAKE_COLUMNS) into `out`;
+    returns the quake (its dict, with `time`, the model time of its start) or None when
+    the run has no quake."""
+    f = read_run(run)
+    quakes, series = quake_catalogue.from_run(f)
+    if not quakes:
+        print(f"paper_figures.py: {run}: no quake in the critical state, no quake_event.png")
+        return None
+    q = max(quakes, key=lambda x: x["size"])
+    attrs = f["timeseries"].attrs
+    t_c, h0, v0 = attrs["t_c"], attrs["h0"], attrs["shear_velocity"]
+    d = {k: f.series(k) for k in ("time", "shear_strain", "mu_eff", "void_ratio", "power", "heat")
+         + tuple(m[0] for m in MODES)}
+    # The catalogue's indices are of its critical-state series: the same samples, found
+    # in the shear stage's rows by their time.
+    start, end = (int(np.searchsorted(d["time"], series["time"][q[k]])) for k in ("start", "end"))
+    lo, hi = quake_window(start, end, len(d["time"]))
+    w = slice(lo, hi + 1)
+    t0 = d["time"][start]
+    t = (d["time"][w] - t0) / t_c
+    t_end = (d["time"][end] - t0) / t_c
+    rate = d["power"][w] / (h0 / t_c)  # h0 / t_c = L p0 v0
+    rotating = bool(attrs.get("rotation", 1))
+    fig, axes = plt.subplots(4, 1, figsize=(7, 9.5), sharex=True)
+    axes[0].plot(t, d["mu_eff"][w], ".-", ms=2.5, lw=0.8)
+    axes[0].set_ylabel(r"(a) $\mu^* = F_t/F_n$")
+    axes[1].plot(t, d["void_ratio"][w], ".-", ms=2.5, lw=0.8)
+    axes[1].set_ylabel("(b) void ratio e")
+    axes[2].plot(t, rate, ".-", ms=2.5, lw=0.8)
+    axes[2].set_ylabel("(c) heat rate\n" + r"$P/(L p_0 v_0)$")
+    table = {"sample": np.arange(lo, hi + 1), "time": d["time"][w], "t_over_t_c": t,
+             "shear_strain": d["shear_strain"][w], "mu_eff": d["mu_eff"][w], "void_ratio": d["void_ratio"][w],
+             "power_over_p0_L_v0": rate, "heat_over_h0": (d["heat"][w] - d["heat"][start]) / h0,
+             "in_quake": ((np.arange(lo, hi + 1) >= start) & (np.arange(lo, hi + 1) <= end)).astype(int)}
+    for k, (key, name, marker) in enumerate(MODES):
+        v = d[key][w] / v0
+        table[key + "_over_v0"] = v
+        if np.any(v > 0):
+            axes[3].semilogy(t, np.where(v > 0, v, np.nan), marker=marker, ms=3, lw=0.7, color=f"C{k}",
+                             label=name, markevery=max(len(t) // 60, 1))
+        else:
+            axes[3].plot([], [], " ", label=f"{name}: 0 throughout" + ("" if rotating else " (no rotation)"))
+    axes[3].legend(fontsize=7, ncol=2)
+    axes[3].set_ylabel(r"(d) $\langle |V| \rangle / v_0$")
+    axes[3].set_xlabel(r"$(t - t_{start})/t_c$, $t_c = L/v_0$ (every sample)")
+    axes[3].ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
+    for ax in axes:
+        ax.axvspan(0, t_end, color="C3", alpha=0.12, lw=0)
+        ax.axvline(0, color="C3", lw=0.8, ls="--")
+        ax.axvline(t_end, color="C3", lw=0.8, ls=":")
+    axes[0].plot([], [], color="C3", ls="--", lw=0.8, label="start")
+    axes[0].plot([], [], color="C3", ls=":", lw=0.8, label="end")
+    axes[0].legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"{label(rotating)} disks" + (f", μ = {mu:g}" if mu is not None else "")
+                 + f": the largest of {len(quakes)} quakes, at strain {q['start_strain']:.3f}: "
+                 rf"$\Delta\mu^*$ = {q['size']:.3g} ({100 * q['relative_size']:.0f} % of $\mu_s$), "
+                 f"Δe = {q['compaction']:.2g}, {end - start} samples", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "quake_event.png"), dpi=130)
+    plt.close(fig)
+    rows = [dict(zip(QUAKE_COLUMNS, vals)) for vals in zip(*(table[c] for c in QUAKE_COLUMNS))]
+    write_csv(os.path.join(out, "quake_event.csv"), rows)
+    return dict(q, time=float(t0), samples=end - start)
 
 
 # ----------------------------------------------------------------------- comparison
@@ -979,6 +1062,11 @@ def main():
     write_csv(os.path.join(a.output, "quakes.csv"), quakes)
     if quakes:
         fig_quakes(quakes, a.output)
+    # Fig. quake: the largest quake of the first non-rotating mu = 0.5 packing at its main v0.
+    non_rotating = sorted((r for r in rows if r["ok"] and r["main"] and r["mu"] == 0.5 and not r["rotation"]
+                           and os.path.exists(os.path.join(r["dir"], "run.h5"))), key=lambda r: r["seed"])
+    if non_rotating:
+        fig_quake(os.path.join(non_rotating[0]["dir"], "run.h5"), a.output, mu=0.5)
     wall = (a.wall_time, a.fields_wall_time) if a.wall_time is not None else None
     res = comparison(rows, quakes, size_rows, quake_table(size_rows))
     write_csv(os.path.join(a.output, "comparison.csv"), comparison_table(res))
@@ -988,7 +1076,7 @@ def main():
     if a.docs:
         replace_between_markers(a.docs, text)
     print(text)
-    for name in ("test", "mu_mu", "modes_mu", "dfield", "slid_roll", "quakes"):
+    for name in ("test", "mu_mu", "modes_mu", "dfield", "slid_roll", "quakes", "quake_event"):
         path = os.path.join(a.output, name + ".png")
         if os.path.exists(path):
             print(path)

@@ -80,11 +80,13 @@ if [ "$quick" = 0 ] && [ "${#sets[@]}" = 0 ]; then docs=(--docs docs/reproductio
 /usr/bin/python3 scripts/paper_figures.py --study "$out/study" --fields "$out/fields" --size "$out/size" --output "$out" \
   --wall-time "$((study_end - start))" --fields-wall-time "$((end - study_end))" "${docs[@]}"
 # The full study keeps its tables and figures in docs/reproduction/, which docs/reproduction.md
-# shows beside its table (the field figures, dfield and slid_roll, included).
+# shows beside its table (the field figures, dfield and slid_roll, included, and Fig. quake's
+# quake_event.png with the series it draws).
 if [ "${#docs[@]}" -gt 0 ]; then
   cp "$out/study/summary.csv" docs/reproduction/study_summary.csv
   cp "$out/size/summary.csv" docs/reproduction/paper_cell_summary.csv
-  for f in mu_mu.csv modes_mu.csv comparison.csv test.png mu_mu.png modes_mu.png dfield.png slid_roll.png quakes.png; do
+  for f in mu_mu.csv modes_mu.csv comparison.csv test.png mu_mu.png modes_mu.png dfield.png slid_roll.png quakes.png \
+           quake_event.png quake_event.csv; do
     if [ -e "$out/$f" ]; then cp "$out/$f" "docs/reproduction/$f"; fi
   done
 fi

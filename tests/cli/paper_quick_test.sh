@@ -12,7 +12,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 bash "$source/scripts/reproduce_paper.sh" --quick --no-setup --gouge "$gouge" --output "$dir/paper" \
   --set 'Cell/Number of disks=150' --set 'Cell/Cell length=24' --set 'Protocol/Compression time=300' \
   --set 'Protocol/Relaxation maximum time=1500' --set 'Protocol/Shear strain=1' > "$dir/log" 2>&1 || fail "reproduce_paper.sh: $(tail -20 "$dir/log")"
-for f in test mu_mu modes_mu dfield slid_roll quakes; do
+for f in test mu_mu modes_mu dfield slid_roll quakes quake_event; do
   [ -s "$dir/paper/$f.png" ] || fail "no $f.png: $(tail -20 "$dir/log")"
 done
 [ -s "$dir/paper/reproduction.md" ] || fail "no reproduction.md"

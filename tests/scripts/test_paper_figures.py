@@ -116,6 +116,57 @@ with tempfile.TemporaryDirectory() as d:
     check(from_run == cat and np.array_equal(series["mu_eff"], mu),
           f"from_run: the shear stage's catalogue, {len(from_run)} quakes as of the series")
 
+# Fig. quake on a run.h5 of a non-rotating shear stage: mu* rises slowly with small
+# drops (4 % of mu_s, below the threshold), and one drop of 0.3 over 4 samples at a
+# planted sample, while e compacts by 0.02 and the heat rate jumps. The critical state
+# starts at strain 0.1, after preparation rows: the event's samples are found through the
+# catalogue's indices of the critical-state series.
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "run.h5")
+    n, planted, prep, dt, t_c = 400, 275, 5, 2.0, 1000.0
+    k = np.arange(n)
+    mu_q = 0.49 + 0.0004 * (k % 50)  # drops of 0.0196 every 50 samples: below 5 % of mu_s
+    e_q = 0.2 + 1e-5 * k
+    drop = (k > planted) & (k <= planted + 4)
+    mu_q[k > planted] -= 0.3 * np.minimum(k[k > planted] - planted, 4) / 4
+    e_q[k > planted] -= 0.02 * np.minimum(k[k > planted] - planted, 4) / 4
+    power = np.where(drop, 5.0, 1.0) * 0.5 * 1e-3 * 20  # L p0 v0 = 20 * 1e-3 * 0.5: rate 5 in the drop
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = gouge.FORMATS["run"]
+        summary = f.create_group("summary")
+        summary.attrs["mu_s"] = 0.5
+        summary.attrs["critical_state_start_strain"] = 0.1
+        ts = f.create_group("timeseries")
+        for name, value in (("t_c", t_c), ("h0", 20 * 1e-3 * 0.5 * t_c), ("shear_velocity", 0.5), ("rotation", 0)):
+            ts.attrs[name] = value
+        ts["stage"] = np.array([gouge.Stage.RELAXATION] * prep + [gouge.Stage.SHEAR] * n, dtype=np.int64)
+        shear = {"time": 100.0 + dt * k, "shear_strain": np.linspace(0, 1, n), "mu_eff": mu_q, "void_ratio": e_q,
+                 "power": power, "heat": np.cumsum(power) * dt, "acoustic_emission": np.ones(n),
+                 "mean_abs_rolling": np.zeros(n), "mean_abs_dislocation": np.full(n, 0.1),
+                 "mean_abs_sliding": np.where(drop, 0.05, 0.01), "mean_abs_rigid_body": np.full(n, 0.2)}
+        for name, values in shear.items():
+            ts[name] = np.concatenate([np.full(prep, values[0]), values])
+    q = paper_figures.fig_quake(path, d, mu=0.5)
+    check(q is not None and abs(q["time"] - (100.0 + dt * planted)) <= dt and abs(q["size"] - 0.3) < 0.02
+          and abs(q["compaction"] - 0.02) < 1e-3,
+          f"fig_quake: the planted drop at t = {100.0 + dt * planted:g} found within one sample: {q}")
+    check(os.path.getsize(os.path.join(d, "quake_event.png")) > 0, "quake_event.png written")
+    with open(os.path.join(d, "quake_event.csv")) as f:
+        reader = csv.DictReader(f)
+        event = list(reader)
+    check(tuple(reader.fieldnames) == paper_figures.QUAKE_COLUMNS, f"quake_event.csv columns {reader.fieldnames}")
+    inside = [int(r["sample"]) for r in event if r["in_quake"] == "1"]
+    samples = [int(r["sample"]) for r in event]
+    check(samples == list(range(samples[0], samples[-1] + 1)) and samples[0] < planted < planted + 4 < samples[-1],
+          f"every sample of the window, {samples[0]}..{samples[-1]}, around the planted drop")
+    check(inside and abs(inside[0] - planted) <= 1 and abs(inside[-1] - (planted + 4)) <= 1,
+          f"the quake's samples {inside[:1]}..{inside[-1:]} are the planted ones {planted}..{planted + 4}")
+    row0 = next(r for r in event if int(r["sample"]) == inside[0])
+    mid = next(r for r in event if int(r["sample"]) == planted + 2)
+    check(abs(float(row0["t_over_t_c"])) < 1e-12 and abs(float(mid["power_over_p0_L_v0"]) - 5) < 1e-9
+          and abs(float(mid["mean_abs_sliding_over_v0"]) - 0.1) < 1e-12 and float(mid["mean_abs_rolling_over_v0"]) == 0,
+          "time from the start in t_c; the heat rate over L p0 v0 and the modes over v0 as stored")
+
 # A synthetic study: mu_s(mu) = 0.1 + 0.3 * mu / (mu + 0.5) for rotating disks (below
 # mu between the crossings 0.1 + 0.3 mu / (mu + 0.5) = mu), five packings offset by
 # known amounts, so the mean and its error are known exactly.
