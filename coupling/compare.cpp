@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "band_width.hpp"
+#include "dem/protocol.hpp"
 #include "homogenization/kernel.hpp"
 #include "homogenization/profile_noise.hpp"
 #include "io/hdf5_file.hpp"
@@ -166,7 +167,7 @@ DemRunSeries read_dem_series(const fs::path& path) {
     }
     const auto& [stage, strain, mu, top, bottom] = columns;
     for (std::size_t i = 0; i < samples; ++i) {
-      if (stage[i] != 2) continue;
+      if (stage[i] != static_cast<double>(dem::Stage::shear)) continue;
       r.shear_strain.push_back(strain[i]);
       r.mu_eff.push_back(mu[i]);
       r.plate_top_y.push_back(top[i]);

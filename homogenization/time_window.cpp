@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dem/protocol.hpp"
 #include "io/input_error.hpp"
 
 namespace gouge::homogenization {
@@ -25,7 +26,7 @@ std::string TimeWindow::describe() const {
 
 std::vector<std::size_t> select_snapshots(const std::vector<dem::Snapshot>& snapshots, const TimeWindow& window,
                                           double critical_state_start_strain) {
-  constexpr int shear_stage = 2;
+  constexpr int shear_stage = static_cast<int>(dem::Stage::shear);
   const long n = static_cast<long>(snapshots.size());
   std::vector<std::size_t> out;
   switch (window.kind) {
