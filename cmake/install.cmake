@@ -71,6 +71,9 @@ if(TARGET gouge)
   install(TARGETS gouge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/gouge)
+# The Python reader (pure Python): PYTHONPATH=<prefix>/share/gouge/python.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/gouge DESTINATION ${CMAKE_INSTALL_DATADIR}/gouge/python
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 
 # What the installed components were built with, for GougeConfig.cmake to find again.
 set(GOUGE_CONFIG_WITH_VTK ${GOUGE_WITH_VTK})

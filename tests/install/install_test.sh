@@ -43,6 +43,10 @@ echo "== 3. every component of the full build"
 rm -rf "$work/full-prefix" "$work/all"
 cmake --install "$full_build" --prefix "$work/full-prefix" > "$work/full.install.log"
 "$work/full-prefix/bin/gouge" --version | grep -q "^gouge [0-9]"
+# The installed Python reader opens the downstream example's run.
+PYTHONPATH="$work/full-prefix/share/gouge/python" /usr/bin/python3 -c \
+  'import sys, gouge; r = gouge.read_run(sys.argv[1]); assert r.attrs["gouge_version"]' \
+  "$work/downstream-output/run.h5"
 mkdir -p "$work/all-src"
 cat > "$work/all-src/CMakeLists.txt" <<'CMAKE'
 cmake_minimum_required(VERSION 3.25)
