@@ -34,8 +34,7 @@ const GeneralisedVector unit_normal_vector = {{1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0
 // Euler in e). The constant law: beta and beta.
 struct Dilatancy {
   double beta, dg;
-  double state_parameter;  // psi_s at the end of the step (0 for the constant law)
-  double void_ratio;       // e at the end of the step
+  double void_ratio;  // e at the end of the step
 };
 
 Dilatancy dilatancy(const DruckerPragerCosserat& pl, const PlasticState& old, double dl) {
@@ -43,13 +42,13 @@ Dilatancy dilatancy(const DruckerPragerCosserat& pl, const PlasticState& old, do
   const double swell = 1.0 + old.void_ratio;
   if (!cs.enabled) {
     const double b = pl.dilatancy_coefficient;
-    return {b, b, 0.0, old.void_ratio + swell * b * dl};
+    return {b, b, old.void_ratio + swell * b * dl};
   }
   const double b0 = -cs.dilatancy_rate * (old.void_ratio - cs.critical_void_ratio);
   const double d = 1.0 + cs.dilatancy_rate * swell * dl;
   const double beta = b0 / d;
   const double e = old.void_ratio + swell * beta * dl;
-  return {beta, b0 / (d * d), e - cs.critical_void_ratio, e};
+  return {beta, b0 / (d * d), e};
 }
 
 // mu(gp) (1 - k_mu psi_s) over the step, and its derivative in dl.
@@ -57,7 +56,7 @@ Hardening state_friction(const DruckerPragerCosserat& pl, const Hardening& mu, c
                          const PlasticState& old) {
   const CriticalStateDilatancy& cs = pl.critical_state;
   if (!cs.enabled || cs.strength_rate == 0.0) return mu;
-  const double factor = 1.0 - cs.strength_rate * dil.state_parameter;
+  const double factor = 1.0 - cs.strength_rate * (dil.void_ratio - cs.critical_void_ratio);
   const double dfactor = -cs.strength_rate * (1.0 + old.void_ratio) * dil.dg;
   return {mu.value * factor, mu.slope * factor + mu.value * dfactor};
 }

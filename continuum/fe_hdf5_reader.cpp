@@ -146,7 +146,7 @@ FeFileContent read_checked(const std::string& path) {
       "steps x levels: /load_steps/step, " + std::to_string(n) + ", x /profiles/y, " + std::to_string(levels);
   for (const auto& info : profile_table) {
     const std::string set = "profiles/" + std::string(info.name);
-    if (info.id == Profile::void_ratio && !file.exists(set)) continue;  // a file before the state's void ratio
+    if (info.optional && !file.exists(set)) continue;
     const std::vector<double> values = finite(file, path, set, expected, why);
     for (std::size_t k = 0; k < n; ++k)
       c.profiles[k][info.id].assign(values.begin() + static_cast<std::ptrdiff_t>(k * levels),

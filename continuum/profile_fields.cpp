@@ -12,7 +12,9 @@ std::optional<Profile> profile_by_name(const std::string_view name) {
 std::string profile_table_markdown() {
   std::ostringstream os;
   os << "| name | unit | field |\n|---|---|---|\n";
-  for (const auto& p : profile_table) os << "| `" << p.name << "` | " << p.unit << " | " << p.meaning << " |\n";
+  for (const auto& p : profile_table)
+    os << "| `" << p.name << "` | " << p.unit << " | " << p.meaning << (p.optional ? " (optional on reading)" : "")
+       << " |\n";
   return os.str();
 }
 }  // namespace gouge::continuum

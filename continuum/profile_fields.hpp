@@ -42,6 +42,8 @@ struct ProfileInfo {
   std::string_view name;     // dataset in fe.h5 `profiles/`
   std::string_view unit;     // in the units of the parameter file
   std::string_view meaning;  // one line, Markdown
+  // Files written before the profile was added lack it: readers leave it empty.
+  bool optional = false;
 };
 
 // Rates are increments divided by the step's pseudo-time Δt = Δ(top displacement) / v0.
@@ -64,8 +66,8 @@ inline constexpr ProfileInfo profile_table[] = {
     ProfileInfo{Profile::plastic_strain, "plastic_strain", "1", "accumulated plastic multiplier γp"},
     ProfileInfo{Profile::void_ratio, "void_ratio", "1",
                 "the state's void ratio e: 'Initial void ratio' moved by the plastic volume change, de = (1 + e) "
-                "tr(dE^p) (solid fraction 1/(1 + e)); 0 in an elastic layer, which has no state. Optional on "
-                "reading (files before it lack it)"},
+                "tr(dE^p) (solid fraction 1/(1 + e)); 0 in an elastic layer, which has no state",
+                true},
     ProfileInfo{Profile::velocity_x, "velocity_x", "length/time", "Δu_x / Δt"},
     ProfileInfo{Profile::velocity_y, "velocity_y", "length/time", "Δu_y / Δt"},
     ProfileInfo{Profile::spin, "spin", "1/time", "Δω / Δt (the grains' angular velocity in the DEM)"},
