@@ -1,5 +1,6 @@
 // Return map and consistent tangent of the Cosserat Drucker-Prager law.
 #include "continuum/cosserat_plasticity.hpp"
+#include "tangent_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -118,22 +119,7 @@ void check_tangent_against_finite_differences(const DruckerPragerCosserat& p, un
     if (dot(skew, skew) > 1e-4 * dot(dev, dev) && dot(couple, couple) > 1e-4 * dot(dev, dev))
       ++with_skew_and_couple;  // both above 1 % of the symmetric deviator
     ++checked;
-    const double h = 1e-7;
-    double scale = 0.0, max_err = 0.0;
-    for (unsigned int j = 0; j < n_generalised; ++j) {
-      auto Ep = s.strain, Em = s.strain;
-      Ep[j] += h;
-      Em[j] -= h;
-      const auto Sp = return_mapping(elastic, p, Ep, s.old).stress;
-      const auto Sm = return_mapping(elastic, p, Em, s.old).stress;
-      for (unsigned int i = 0; i < n_generalised; ++i) {
-        const double fd = (Sp[i] - Sm[i]) / (2 * h);
-        max_err = std::max(max_err, std::abs(fd - r.tangent[i][j]));
-        scale = std::max(scale, std::abs(r.tangent[i][j]));
-      }
-    }
-    // Central differences: O(h^2) truncation + O(eps/h) round-off, about 1e-8 here.
-    EXPECT_LT(max_err, 1e-6 * scale) << "trial " << trial;
+    EXPECT_LT(test_support::tangent_error(elastic, p, s.strain, s.old), 1e-6) << "trial " << trial;
   }
   EXPECT_GE(checked, 30u);
   EXPECT_GE(with_skew_and_couple, 25u);

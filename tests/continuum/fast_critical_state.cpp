@@ -6,6 +6,7 @@
 #include "continuum/cosserat_column.hpp"
 #include "continuum/cosserat_plasticity.hpp"
 #include "io/input_error.hpp"
+#include "tangent_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -95,19 +96,8 @@ TEST(CriticalState, ConsistentTangentEqualsFiniteDifferences) {
       const ReturnMappingResult r = return_mapping(elastic, p, s.strain, s.old);
       if (!r.plastic || r.apex) continue;
       ++checked;
-      const double h = 1e-7;
-      double scale = 0, err = 0;
-      for (unsigned int j = 0; j < n_generalised; ++j) {
-        GeneralisedVector ep = s.strain, em = s.strain;
-        ep[j] += h;
-        em[j] -= h;
-        const auto sp = return_mapping(elastic, p, ep, s.old).stress, sm = return_mapping(elastic, p, em, s.old).stress;
-        for (unsigned int i = 0; i < n_generalised; ++i) {
-          err = std::max(err, std::abs((sp[i] - sm[i]) / (2 * h) - r.tangent[i][j]));
-          scale = std::max(scale, std::abs(r.tangent[i][j]));
-        }
-      }
-      EXPECT_LT(err, 1e-6 * scale) << "k_mu " << strength_rate << ", trial " << trial;
+      EXPECT_LT(test_support::tangent_error(elastic, p, s.strain, s.old), 1e-6)
+          << "k_mu " << strength_rate << ", trial " << trial;
     }
     EXPECT_GE(checked, 30u);
   }
