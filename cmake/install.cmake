@@ -75,8 +75,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/gouge DESTINATION ${CMAKE_INSTALL_DATADIR}/gouge/python
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 
-# What the installed components were built with, for GougeConfig.cmake to find again.
-set(GOUGE_CONFIG_WITH_VTK ${GOUGE_WITH_VTK})
+# GougeConfig.cmake.in reads GOUGE_WITH_VTK: what the installed components were built with.
 configure_package_config_file(cmake/GougeConfig.cmake.in ${PROJECT_BINARY_DIR}/GougeConfig.cmake
                               INSTALL_DESTINATION ${GOUGE_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/GougeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
