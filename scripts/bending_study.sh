@@ -25,24 +25,16 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-if [ "$setup" = 1 ]; then
-  bash scripts/setup.sh
-  bash scripts/build.sh
-fi
+source scripts/study_lib.sh
+study_setup "$setup"
 mkdir -p "$out"
 start=$(date +%s)
 half=$(/usr/bin/python3 -c "print($strain / 2)")
 for mur in $rolling; do
   run="$out/mu_r_$mur"
-  status=$(/usr/bin/python3 scripts/attribute.py "$run/run.h5" /summary@status 2>/dev/null || true)
-  if [ "$status" != finished ]; then
-    resume=()
-    [ -f "$run/checkpoint.h5" ] && resume=(--resume)
-    echo "bending_study: DEM run mu_r = $mur (log $run.log)"
-    "$gouge" dem examples/shear_cell_quick.prm --output "$run" "${resume[@]}" \
-      --set "Cell/Number of disks=$disks" --set "Cell/Cell length=$length" --set "Protocol/Shear strain=$strain" \
-      --set 'Protocol/Elastic probe=true' --set 'Output/VTK=false' --set "Material/Rolling friction=$mur" > "$run.log"
-  fi
+  dem_run "$run" examples/shear_cell_quick.prm --set "Cell/Number of disks=$disks" --set "Cell/Cell length=$length" \
+    --set "Protocol/Shear strain=$strain" --set 'Protocol/Elastic probe=true' --set 'Output/VTK=false' \
+    --set "Material/Rolling friction=$mur"
   [ -f "$run/cg/fields.h5" ] || "$gouge" cg "$run/run.h5" --strain-window "$half:1e9" --no-vtk --output "$run/cg" --quiet
   if [ ! -f "$run/calibration/calibration.h5" ]; then
     echo "bending_study: calibration mu_r = $mur (log $run/calibration.log)"

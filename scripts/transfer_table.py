@@ -62,7 +62,10 @@ def shear_start(run_path):
     return float(gap), float(strain)
 
 
-def scene(cal_dir, target):
+def scene(cal_dir, target, strain_margin=1.0):
+    """calibrated.prm for the cell of the run `target`: its gap, its strain times
+    `strain_margin` (above 1 where gouge compare must find the FE run past the DEM's last
+    snapshot: the FE's strain is over the layer under p0, a shade above the DEM's gap)."""
     text = open(os.path.join(cal_dir, "calibrated.prm")).read()
     calibration = read(gouge.read_calibration, os.path.join(cal_dir, "calibration.h5"))
     calibrated_gap = float(calibration["data"].attrs["initial_gap"])
@@ -71,7 +74,7 @@ def scene(cal_dir, target):
     gap, strain = shear_start(target)
     height = height0 * gap / calibrated_gap
     text = set_value(text, "Height", f"{height:.10g}")
-    text = set_value(text, "Final top displacement", f"{strain * gap:.10g}")
+    text = set_value(text, "Final top displacement", f"{strain_margin * strain * gap:.10g}")
     text = set_value(text, "Cells y", max(cells0, math.ceil(cells0 * height / height0)))
     text = text.replace("# Run: gouge fe calibrated.prm", f"# For the cell of {target} (gap {gap:.6g} at the shear's start).\n# Run: gouge fe")
     sys.stdout.write(text)
@@ -216,6 +219,8 @@ def main():
     s = sub.add_parser("scene")
     s.add_argument("calibration")
     s.add_argument("target")
+    s.add_argument("--strain-margin", type=float, default=1.0,
+                   help="the FE run's strain as a multiple of the target's [1]")
     w = sub.add_parser("peak-window")
     w.add_argument("run")
     t = sub.add_parser("table")
@@ -224,7 +229,7 @@ def main():
     t.add_argument("--dem-wall-time", type=int)
     a = ap.parse_args()
     if a.what == "scene":
-        scene(a.calibration, a.target)
+        scene(a.calibration, a.target, a.strain_margin)
     elif a.what == "peak-window":
         peak_window(a.run)
     else:

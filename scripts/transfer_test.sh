@@ -30,27 +30,17 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-if [ "$setup" = 1 ]; then
-  bash scripts/setup.sh
-  bash scripts/build.sh
-fi
+source scripts/study_lib.sh
+study_setup "$setup"
 scene=examples/shear_cell_quick.prm
 mkdir -p "$out"
 start=$(date +%s)
-finished() {
-  [ -f "$1/run.h5" ] && [ "$(/usr/bin/python3 scripts/attribute.py "$1/run.h5" /summary@status 2>/dev/null)" = finished ]
-}
-# dem NAME --set ... : one DEM run (resumed from its checkpoint when it was cut short).
+# dem NAME --set ... : one DEM run of the cell (study_lib.sh, dem_run).
 dem() {
   local name=$1
   shift
-  if finished "$out/$name"; then return; fi
-  local resume=()
-  if [ -f "$out/$name/checkpoint.h5" ]; then resume=(--resume); fi
-  echo "transfer_test: DEM run $name (log $out/$name.log)"
-  "$gouge" dem "$scene" --output "$out/$name" "${resume[@]}" \
-    --set "Cell/Cell length=$length" --set "Protocol/Shear strain=$strain" --set 'Protocol/Elastic probe=true' \
-    --set 'Output/VTK=false' "$@" > "$out/$name.log"
+  dem_run "$out/$name" "$scene" --set "Cell/Cell length=$length" --set "Protocol/Shear strain=$strain" \
+    --set 'Protocol/Elastic probe=true' --set 'Output/VTK=false' "$@"
 }
 dem quick --set "Cell/Number of disks=$disks"
 dem tall --set "Cell/Number of disks=$((2 * disks))" --set 'Protocol/Relaxation maximum time=200000'

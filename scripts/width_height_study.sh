@@ -24,29 +24,19 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-if [ "$setup" = 1 ]; then
-  bash scripts/setup.sh
-  bash scripts/build.sh
-fi
+source scripts/study_lib.sh
+study_setup "$setup"
 mkdir -p "$out"
 start=$(date +%s)
 half=$(/usr/bin/python3 -c "print($strain / 2)")
-finished() {
-  [ "$(/usr/bin/python3 scripts/attribute.py "$1/run.h5" /summary@status 2>/dev/null || true)" = finished ]
-}
 for disks in $disks_list; do
   for seed in $seeds; do
     run="$out/n${disks}_s${seed}"
-    if ! finished "$run"; then
-      resume=()
-      [ -f "$run/checkpoint.h5" ] && resume=(--resume)
-      echo "width_height_study: DEM run $disks disks, seed $seed (log $run.log)"
-      "$gouge" dem examples/shear_cell_quick.prm --output "$run" "${resume[@]}" \
-        --set "Cell/Number of disks=$disks" --set "Cell/Cell length=$length" --set "Cell/Seed=$seed" \
-        --set "Protocol/Shear strain=$strain" --set 'Protocol/Elastic probe=true' \
-        --set 'Protocol/Preparation friction=0' --set 'Protocol/Relaxation maximum time=200000' \
-        --set 'Output/Snapshots per unit strain=40' --set 'Output/VTK=false' > "$run.log"
-    fi
+    dem_run "$run" examples/shear_cell_quick.prm --set "Cell/Number of disks=$disks" \
+      --set "Cell/Cell length=$length" --set "Cell/Seed=$seed" --set "Protocol/Shear strain=$strain" \
+      --set 'Protocol/Elastic probe=true' --set 'Protocol/Preparation friction=0' \
+      --set 'Protocol/Relaxation maximum time=200000' --set 'Output/Snapshots per unit strain=40' \
+      --set 'Output/VTK=false'
     [ -f "$run/cg/fields.h5" ] || "$gouge" cg "$run/run.h5" --strain-window "$half:1e9" --no-vtk --output "$run/cg" --quiet
   done
 done
@@ -62,11 +52,9 @@ for disks in $disks_list; do
   for seed in $seeds; do
     run="$out/n${disks}_s${seed}"
     if [ ! -f "$run/fe/fe.h5" ]; then
-      /usr/bin/python3 scripts/transfer_table.py scene "$reference/calibration" "$run/run.h5" > "$run/predicted.prm"
-      # 2 % beyond the DEM's last snapshot: gouge compare needs the FE run to cover the window.
-      /usr/bin/python3 -c 'import re, sys; p = sys.argv[1]; t = open(p).read()
-t = re.sub(r"(set Final top displacement *= *)(\S+)", lambda m: m.group(1) + repr(float(m.group(2)) * 1.02), t)
-open(p, "w").write(t)' "$run/predicted.prm"
+      # 2 % past the DEM's last snapshot: gouge compare needs the FE run to cover the window.
+      /usr/bin/python3 scripts/transfer_table.py scene "$reference/calibration" "$run/run.h5" --strain-margin 1.02 \
+        > "$run/predicted.prm"
       "$gouge" fe "$run/predicted.prm" --output "$run/fe" > "$run/fe.log" || true
     fi
     cross=(--cross-cell)
