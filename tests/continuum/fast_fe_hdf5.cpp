@@ -83,6 +83,37 @@ TEST(FeFile, ReadGivesBackWhatWasWritten) {
   EXPECT_EQ(spin[2], written.profiles[2][Profile::spin]);
 }
 
+// A file written before an optional profile (ProfileInfo::optional) existed is read with
+// that profile empty and the others intact; a required one missing is refused by name.
+TEST(FeFile, AnOptionalProfileMayBeMissingARequiredOneMayNot) {
+  const auto written = example();
+  const std::string path = temporary("gouge_fe_old.h5");
+  for (const auto& info : profile_table) {
+    write_fe_file(path, written);
+    {
+      const gouge::io::Hdf5Object file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, path);
+      ASSERT_GE(H5Ldelete(file.id(), ("profiles/" + std::string(info.name)).c_str(), H5P_DEFAULT), 0);
+    }
+    if (!info.optional) {
+      try {
+        read_fe_file(path);
+        ADD_FAILURE() << info.name << ": a file without it was read";
+      } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(info.name)), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    const auto read = read_fe_file(path);
+    ASSERT_EQ(read.profiles.size(), written.profiles.size());
+    for (std::size_t k = 0; k < read.profiles.size(); ++k)
+      for (const auto& other : profile_table)
+        if (other.id == info.id)
+          EXPECT_TRUE(read.profiles[k][other.id].empty()) << other.name;
+        else
+          EXPECT_EQ(read.profiles[k][other.id], written.profiles[k][other.id]) << other.name << " step " << k;
+  }
+}
+
 TEST(FeFile, ARunWithoutConvergedStepsHasNoProfiles) {
   auto c = example();
   c.steps.clear();
