@@ -39,10 +39,12 @@ if(GOUGE_WITH_DEM AND GOUGE_WITH_DEALII)
   add_library(gouge_cli_dem dem_command.cpp in_run_recorder.cpp)
   target_link_libraries(gouge_cli_dem PUBLIC gouge_dem_io gouge_dem_prm gouge_error_model gouge_homogenization
     PRIVATE gouge_command_line gouge_warnings)
+  add_library(gouge_cli_lammps lammps_command.cpp)
+  target_link_libraries(gouge_cli_lammps PUBLIC gouge_dem_io gouge_dem_prm PRIVATE gouge_command_line gouge_warnings)
   add_library(gouge_cli_sweep sweep_command.cpp)
   target_link_libraries(gouge_cli_sweep PUBLIC gouge_dem_io gouge_dem_prm
     PRIVATE gouge_command_line gouge_dealii MPI::MPI_C gouge_warnings)
-  list(APPEND gouge_commands gouge_cli_dem gouge_cli_sweep gouge_cli_advise)
+  list(APPEND gouge_commands gouge_cli_dem gouge_cli_sweep gouge_cli_advise gouge_cli_lammps)
 endif()
 if(GOUGE_WITH_CONTINUUM)
   # deal_ii_setup_target takes the plain target_link_libraries signature.

@@ -9,6 +9,7 @@
 #include "command_line.hpp"
 #include "dem_command.hpp"
 #include "io/version.hpp"
+#include "lammps_command.hpp"
 #include "sweep_command.hpp"
 #ifdef GOUGE_WITH_COUPLING
 #include "calibrate_command.hpp"
@@ -30,6 +31,8 @@ constexpr Command commands[] = {
     {"sweep", "run a parameter study of DEM runs on all cores", gouge::apps::sweep_main},
     {"advise", "the cheapest DEM settings for a tolerance, from measured errors", gouge::apps::advise_main},
     {"cg", "coarse-grain a DEM run into continuum fields", gouge::apps::cg_main},
+    {"export-lammps", "write a scene's shear stage as a LAMMPS deck", gouge::apps::export_lammps_main},
+    {"import-lammps", "turn a LAMMPS run of an exported deck into a run.h5", gouge::apps::import_lammps_main},
 #ifdef GOUGE_WITH_COUPLING
     {"calibrate", "identify the FE model's parameters from a DEM run", gouge::apps::calibrate_main},
 #endif
@@ -45,7 +48,7 @@ void print_usage(std::FILE* out) {
   std::fprintf(out, "gouge %s\nusage: gouge <command> [arguments]\n       gouge --version\ncommands:\n",
                gouge::version);
   for (const Command& c : commands)
-    std::fprintf(out, "  %-9.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
+    std::fprintf(out, "  %-13.*s %-50.*s (gouge %.*s --help)\n", static_cast<int>(c.name.size()), c.name.data(),
                  static_cast<int>(c.summary.size()), c.summary.data(), static_cast<int>(c.name.size()), c.name.data());
   std::fputs("exit codes: 0 done, 1 failed, 2 bad input, 3 unstable, unreliable or stopped (last good state kept)\n",
              out);

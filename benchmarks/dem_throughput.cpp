@@ -144,17 +144,7 @@ int time_and_report(Advance advance, SetThreads set_threads, const ShearCell& ce
 ShearCell tiled_cell(const Protocol& prepared, const SceneParameters& base, int tile, bool tall, int threads,
                      double settle_time) {
   const int along = tall ? 1 : tile, across = tall ? tile * tile : tile;
-  SceneParameters scene = base;
-  scene.cell.disk_count *= tile * tile;
-  scene.cell.length *= along;
-  ShearCell cell(scene, tile_cell(prepared.cell().state(), base, along, across));
-  cell.set_threads(threads);
-  const double dt = scene.integration.time_step;
-  cell.set_body_viscosity(scene.protocol.preparation_viscosity);
-  cell.advance(static_cast<long>(settle_time / dt));
-  cell.set_body_viscosity(scene.material.body_viscosity);
-  cell.set_drive_velocity(scene.loading.shear_velocity);
-  return cell;
+  return settled_tiled_cell(prepared.cell().state(), base, along, across, settle_time, threads);
 }
 
 // `count` steps of the engine alone, statistics recorded at the end of every 1000.

@@ -26,7 +26,7 @@ if(GOUGE_NATIVE)
 endif()
 
 # Output at the edges: HDF5 run files and checkpoints, VTK snapshots.
-add_library(gouge_dem_io io/run_file.cpp)
+add_library(gouge_dem_io io/run_file.cpp io/lammps_deck.cpp io/lammps_import.cpp)
 target_link_libraries(gouge_dem_io PUBLIC gouge_dem gouge_hdf5 PRIVATE gouge_warnings)
 if(GOUGE_WITH_VTK)
   target_sources(gouge_dem_io PRIVATE io/vtk_snapshot.cpp)

@@ -116,6 +116,25 @@ CellState tile_cell(const CellState& base, const SceneParameters& base_scene, in
   return state;
 }
 
+SceneParameters tiled_scene(const SceneParameters& base, int along, int across) {
+  SceneParameters scene = base;
+  scene.cell.disk_count *= along * across;
+  scene.cell.length *= along;
+  return scene;
+}
+
+ShearCell settled_tiled_cell(const CellState& prepared, const SceneParameters& base, int along, int across,
+                             double settle_time, int threads) {
+  const SceneParameters scene = tiled_scene(base, along, across);
+  ShearCell cell(scene, tile_cell(prepared, base, along, across));
+  cell.set_threads(threads);
+  cell.set_body_viscosity(scene.protocol.preparation_viscosity);
+  cell.advance(static_cast<std::int64_t>(settle_time / scene.integration.time_step));
+  cell.set_body_viscosity(scene.material.body_viscosity);
+  cell.set_drive_velocity(scene.loading.shear_velocity);
+  return cell;
+}
+
 CellState make_loose_packing(const SceneParameters& scene) {
   const auto& c = scene.cell;
   const double R0 = scene.material.contact.mean_radius;

@@ -20,4 +20,15 @@ CellState make_loose_packing(const SceneParameters& scene);
 // a count below 1.
 CellState tile_cell(const CellState& base, const SceneParameters& base_scene, int along, int across);
 
+// The scene of that cell: `base` with along × across times the disks and along times the length.
+SceneParameters tiled_scene(const SceneParameters& base, int along, int across);
+
+// The large cells of the scaling studies (gouge_bench_dem --tile, gouge export-lammps
+// --tile): `prepared`, a cell of `base` at the start of its shear, tiled, settled under
+// p0 with the preparation viscosity for `settle_time` (which closes the gaps between the
+// copies), then set to shear at v0 with the material's viscosity. A cell of
+// tiled_scene(base, along, across), stepped on `threads` threads.
+ShearCell settled_tiled_cell(const CellState& prepared, const SceneParameters& base, int along, int across,
+                             double settle_time, int threads = 1);
+
 }  // namespace gouge::dem

@@ -10,6 +10,19 @@ std::vector<double> unwrapped_x(const Particles& p, double length) {
   return x;
 }
 
+void append_kinematics(Snapshot& s, const ContactKinematics& k) {
+  s.objective_i.push_back(k.objective_i);
+  s.objective_j.push_back(k.objective_j);
+  s.rigid_body.push_back(k.rigid_body);
+  s.branch_rotation.push_back(k.branch_rotation);
+  s.cosserat_i.push_back(k.cosserat_i);
+  s.cosserat_j.push_back(k.cosserat_j);
+  s.rolling.push_back(k.rolling);
+  s.dislocation.push_back(k.dislocation);
+  s.sliding_velocity.push_back(k.sliding);
+  s.antithetic.push_back(k.antithetic ? 1 : 0);
+}
+
 Snapshot take_snapshot(const ShearCell& cell, bool kinematics, int stage, double shear_strain,
                        const std::vector<double>& reference_x, const std::vector<double>& reference_y) {
   const Particles& p = cell.state().particles;
@@ -35,8 +48,8 @@ Snapshot take_snapshot(const ShearCell& cell, bool kinematics, int stage, double
   }
   s.kind.reserve(p.size());
   for (DiskKind k : p.kind) s.kind.push_back(static_cast<std::uint8_t>(k));
-  const bool moments = with_contact_law(cell.scene().material,
-                                       []<class Law>(std::type_identity<Law>) { return Law::has_moment; });
+  const bool moments =
+      with_contact_law(cell.scene().material, []<class Law>(std::type_identity<Law>) { return Law::has_moment; });
   for (const ContactRecord& c : cell.contacts()) {
     if (moments) s.contact_moment.push_back(c.moment);
     s.contact_i.push_back(c.i);
@@ -45,19 +58,7 @@ Snapshot take_snapshot(const ShearCell& cell, bool kinematics, int stage, double
     s.tangential_force.push_back(c.tangential_force);
     s.tangential_displacement.push_back(c.tangential_displacement);
     s.sliding.push_back(c.sliding ? 1 : 0);
-    if (kinematics) {
-      const ContactKinematics& k = c.kinematics;
-      s.objective_i.push_back(k.objective_i);
-      s.objective_j.push_back(k.objective_j);
-      s.rigid_body.push_back(k.rigid_body);
-      s.branch_rotation.push_back(k.branch_rotation);
-      s.cosserat_i.push_back(k.cosserat_i);
-      s.cosserat_j.push_back(k.cosserat_j);
-      s.rolling.push_back(k.rolling);
-      s.dislocation.push_back(k.dislocation);
-      s.sliding_velocity.push_back(k.sliding);
-      s.antithetic.push_back(k.antithetic ? 1 : 0);
-    }
+    if (kinematics) append_kinematics(s, c.kinematics);
   }
   if (kinematics) s.cosserat_rotation = cell.mean_cosserat_rotation();
   return s;

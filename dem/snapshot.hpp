@@ -32,6 +32,9 @@ struct Snapshot {
   std::vector<double> cosserat_rotation;
 };
 
+// Appends one contact's kinematics to the snapshot's per-contact columns.
+void append_kinematics(Snapshot& s, const ContactKinematics& k);
+
 // Unwrapped positions x + image L, the reference for displacements.
 std::vector<double> unwrapped_x(const Particles& p, double length);
 

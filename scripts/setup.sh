@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(cmake make g++ pkg-config
           libdeal.ii-dev libeigen3-dev liblapack-dev libvtk9-dev libhdf5-openmpi-dev
           libgtest-dev libgmock-dev libbenchmark-dev libceres-dev
-          python3-matplotlib python3-h5py python3-numpy)
+          python3-matplotlib python3-h5py python3-numpy
+          lammps)  # the other engine of gouge export-lammps / import-lammps (docs/lammps.md)
 
 missing=()
 for p in "${packages[@]}"; do

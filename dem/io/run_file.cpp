@@ -406,17 +406,37 @@ RunSummary summarize(const dem::Protocol& run, std::string status) {
 
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
                     const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots, const std::string& run_id) {
+  const auto& p = run.cell().state().particles;
+  const RunContents contents{run.scene(),
+                             run.series(),
+                             p.free_count,
+                             p.size() - p.free_count,
+                             run.state().probe.measured ? &run.state().probe : nullptr,
+                             run.scene().output.contact_kinematics,
+                             {},
+                             {}};
+  write_run_file(path, parameters_text, contents, summary, snapshots, run_id);
+}
+
+void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const RunContents& run,
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots, const std::string& run_id) {
   write_hdf5_atomically(
       path, "gouge-dem-run 1",
       [&](const Hdf5Object& file) {
         file.set_attribute(run_id_attribute, run_id);
         file.set_attribute("parameters", parameters_text);
+        if (!run.engine.empty()) file.set_attribute("engine", run.engine);
 
-        const auto& sc = run.scene();
+        const auto& sc = run.scene;
         const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
         const double t_c = L / v0;
         const Hdf5Object ts = file.create_group("timeseries");
-        write_series(ts, run.series(), sc.output.contact_kinematics, sc.material.rolling.friction > 0);
+        write_series(ts, run.series, run.series_kinematics, sc.material.rolling.friction > 0);
+        if (!run.unmeasured.empty()) {
+          std::string list;
+          for (const std::string& c : run.unmeasured) list += (list.empty() ? "" : " ") + c;
+          ts.set_attribute("not_measured", list);
+        }
         ts.set_attribute("t_c", t_c);
         ts.set_attribute("h0", L * p0 * v0 * t_c);
         ts.set_attribute("a0", L / (t_c * t_c));
@@ -440,7 +460,7 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
         sum.set_attribute("critical_state_start_strain", cs.start_strain);
         sum.set_attribute("critical_state_samples", static_cast<std::int64_t>(cs.samples));
         sum.set_attribute("mean_force_normal", cs.mean_force_normal);
-        if (sc.output.contact_kinematics) {
+        if (run.series_kinematics) {
           const std::pair<const char*, const dem::MeanWithError*> kin[] = {
               {"mean_abs_rolling", &cs.mean_abs_rolling},
               {"mean_abs_dislocation", &cs.mean_abs_dislocation},
@@ -455,18 +475,18 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
         sum.set_attribute("status", summary.status);
         sum.set_attribute("relaxed", static_cast<std::int64_t>(summary.relaxed));
         sum.set_attribute("steps", summary.steps);
-        sum.set_attribute("disks", static_cast<std::int64_t>(run.cell().state().particles.free_count));
-        sum.set_attribute("plate_disks", static_cast<std::int64_t>(run.cell().state().particles.size() -
-                                                                   run.cell().state().particles.free_count));
+        sum.set_attribute("disks", static_cast<std::int64_t>(run.free_disks));
+        sum.set_attribute("plate_disks", static_cast<std::int64_t>(run.plate_disks));
 
         // Only when the probe has run (absent without it, so such a run writes the file it always wrote).
-        if (run.state().probe.measured) write_probe(file.create_group("probe"), run.state().probe);
+        if (run.probe) write_probe(file.create_group("probe"), *run.probe);
 
         const Hdf5Object snaps = file.create_group("snapshots");
         for (std::size_t k = 0; k < snapshots.size(); ++k)
           write_snapshot(snaps.create_group(snapshot_name(k)), snapshots[k]);
       },
-      Finite::required);
+      // An imported run's unmeasured columns are NaN by design; everything else is checked by its importer.
+      run.unmeasured.empty() ? Finite::required : Finite::not_required);
 }
 
 std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,

@@ -34,8 +34,23 @@ void write_snapshot(const Hdf5Object& group, const dem::Snapshot& s);
 
 // `run_id`: the run's identity (io/run_identity.hpp), a root attribute of both files.
 void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const dem::Protocol& run,
-                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots,
-                    const std::string& run_id);
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots, const std::string& run_id);
+
+// What a run file holds besides its summary and snapshots, for a run of another engine
+// too (gouge import-lammps, dem/io/lammps_import.hpp).
+struct RunContents {
+  const dem::SceneParameters& scene;
+  const dem::TimeSeries& series;
+  std::size_t free_disks = 0, plate_disks = 0;
+  const dem::ProbeResult* probe = nullptr;  // written when measured
+  bool series_kinematics = false;           // the series has the kinematics columns
+  // A run of another engine: its name (root attribute `engine`; empty: gouge dem) and
+  // the series columns it did not measure (NaN, listed in /timeseries@not_measured).
+  std::string engine;
+  std::vector<std::string> unmeasured;
+};
+void write_run_file(const std::filesystem::path& path, const std::string& parameters_text, const RunContents& run,
+                    const RunSummary& summary, const std::vector<dem::Snapshot>& snapshots, const std::string& run_id);
 
 // What read_snapshots reads of each snapshot: everything, or the disks' positions,
 // radii, velocities, spins and kinds alone (no displacements, no contacts).

@@ -1,6 +1,6 @@
 # Tests of the output layer and the gouge command line, driven in-process.
 gouge_add_test(NAME cli_fast_tests LABELS fast
-  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp fast_reliability.cpp fast_corrupt_checkpoint.cpp
+  SOURCES fast_io.cpp fast_bad_input.cpp fast_command_line.cpp fast_reliability.cpp fast_corrupt_checkpoint.cpp fast_lammps.cpp
   cli_helpers.cpp
   LIBS gouge_cli_dem gouge_cli_cg gouge_command_line)
 gouge_add_test(NAME cli_advise_tests LABELS fast SOURCES fast_advise.cpp LIBS gouge_cli_advise)
@@ -58,3 +58,8 @@ if(TARGET gouge_continuum)
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_python_reader.py $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_reader PROPERTIES LABELS regression)
 endif()
+
+# The LAMMPS bridge (docs/lammps.md): both engines on one 400-disk scene, rotating and
+# non-rotating; skipped (77) where lmp is not installed.
+add_test(NAME lammps_bridge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
+set_tests_properties(lammps_bridge PROPERTIES LABELS regression SKIP_RETURN_CODE 77)

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The LAMMPS bridge end to end (docs/lammps.md): scripts/lammps_compare.sh on a 400-disk
+# cell, rotating and non-rotating, then
+# - the engines give mu_s within 2 sigma of each other;
+# - the CG profiles velocity_x, stress_yx and spin agree within their errors (RMS z over
+#   the layer's bins at most 2), and the layer's mean solid fraction within 1 % (its
+#   profile carries the layering of each trajectory: docs/lammps.md);
+# - export -> import keeps every disk: count, kind, radius and position of the imported
+#   run's first snapshot are the data file's;
+# - a truncated, inconsistent or missing dump or series is refused by name (exit 2).
+# usage: lammps_test.sh GOUGE SOURCE_DIR   (skipped, exit 77, without lmp)
+set -euo pipefail
+gouge=$1 source=$2
+command -v lmp > /dev/null || { echo "SKIP: no lmp (apt-get install lammps; scripts/setup.sh does)"; exit 77; }
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+bash "$source/scripts/lammps_compare.sh" --no-setup --gouge "$gouge" --output "$dir/c" --disks 400 --length 40 \
+  --strain 2 --velocity 2e-3 --ranks 1 > "$dir/log" 2>&1 || fail "lammps_compare.sh: $(tail -20 "$dir/log")"
+cat "$dir/c/engines.md"
+/usr/bin/python3 - "$dir/c/engines.csv" <<'PY' || fail "$(cat "$dir/c/engines.md")"
+import csv, sys
+bad = []
+for r in csv.DictReader(open(sys.argv[1])):
+    if r["engine"] != "lammps":
+        continue
+    case = f"rotation {r['rotation']}"
+    if abs(float(r["z"])) > 2:
+        bad.append(f"{case}: mu_s {r['mu_s']} differs from Gouge's by {float(r['z']):+.2f} sigma")
+    if not abs(float(r["solid_fraction_mean_difference"])) <= 0.01:
+        bad.append(f"{case}: the mean solid fraction differs by {r['solid_fraction_mean_difference']}")
+    for f in ("velocity_x", "stress_yx", "spin"):
+        v = r[f"rms_z_{f}"]
+        if v and not float(v) <= 2:
+            bad.append(f"{case}: profile {f} RMS z = {v}")
+    if r["disks_kept"] != "1" or not float(r["max_position_difference"]) <= 1e-12 or \
+            not float(r["max_radius_difference"]) <= 1e-15:
+        bad.append(f"{case}: the round trip changed the disks: {r}")
+if bad:
+    sys.exit("\n".join(bad))
+PY
+
+# Bad input: each damage in a copy of the rotating deck, refused by name with exit 2.
+deck=$dir/c/rotation_true/lammps_np1
+refused() {  # refused NAME EXPECTED_TEXT: import of $dir/bad fails with exit 2 and the text
+  local out rc=0
+  out=$("$gouge" import-lammps "$dir/bad" --output "$dir/bad_run_$1" 2>&1) || rc=$?
+  [ "$rc" = 2 ] || fail "$1: exit $rc, expected 2: $out"
+  grep -qF -- "$2" <<< "$out" || fail "$1: the message does not say '$2': $out"
+  [ ! -e "$dir/bad_run_$1/run.h5" ] || fail "$1: a run.h5 was written"
+}
+fresh() { rm -rf "$dir/bad"; cp -r "$deck" "$dir/bad"; }
+last=$(ls "$deck"/particles.*.dump | sed 's/.*particles\.\([0-9]*\)\.dump/\1/' | sort -n | tail -1)
+fresh; head -n -3 "$dir/bad/particles.$last.dump" > "$dir/t" && mv "$dir/t" "$dir/bad/particles.$last.dump"
+refused truncated "particles.$last.dump: "
+fresh; rm "$dir/bad/contacts.$last.dump"
+refused missing "contacts.$last.dump: absent"
+fresh; sed -i '4s/.*/9999/' "$dir/bad/particles.0.dump"
+refused count "9999"
+fresh; head -n -2 "$dir/bad/series_state.txt" > "$dir/t" && mv "$dir/t" "$dir/bad/series_state.txt"
+refused series "no row for step"
+fresh; sed -i 's/^free_count = .*/free_count = 12/' "$dir/bad/gouge_export.txt"
+refused inconsistent "atoms, expected"
+fresh; sed -i '10s/^1 1 /1 3 /' "$dir/bad/particles.0.dump"
+refused kind "has type 3"
+echo "lammps bridge: engines agree, round trip kept every disk, 6 damaged folders refused"
