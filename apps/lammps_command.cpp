@@ -38,6 +38,7 @@ struct ExportOptions {
   fs::path output = "lammps";
   int tile = 1;             // --tile K: K x K copies of the prepared cell
   double settle_time = 20;  // --settle-time: how long the tiled cell settles
+  std::int64_t steps = 0;   // --steps N: a fixed run for timing
 };
 
 int export_lammps(const fs::path& scene_file, const std::vector<std::string>& overrides, const ExportOptions& o) {
@@ -67,7 +68,7 @@ int export_lammps(const fs::path& scene_file, const std::vector<std::string>& ov
   io::LammpsDeck deck;
   std::string scene_text = parsed.used_text;
   if (o.tile == 1) {
-    deck = io::lammps_deck(parsed.scene, run.cell().state(), run.pending_snapshots.back().normal_force);
+    deck = io::lammps_deck(parsed.scene, run.cell().state(), run.pending_snapshots.back().normal_force, o.steps);
   } else {
     // A large cell for scaling studies, built as gouge_bench_dem --tile builds it.
     std::printf("gouge export-lammps: tiling %d x %d and settling for %g\n", o.tile, o.tile, o.settle_time);
@@ -76,7 +77,7 @@ int export_lammps(const fs::path& scene_file, const std::vector<std::string>& ov
     cell.step(dem::Recording::contacts);
     std::vector<double> forces;
     for (const dem::ContactRecord& c : cell.contacts()) forces.push_back(c.normal_force);
-    deck = io::lammps_deck(cell.scene(), cell.state(), forces);
+    deck = io::lammps_deck(cell.scene(), cell.state(), forces, o.steps);
     std::vector<std::string> sets = overrides;
     sets.push_back("Cell/Number of disks=" + std::to_string(cell.scene().cell.disk_count));
     sets.push_back("Cell/Cell length=" + io::message_number(cell.scene().cell.length));
@@ -138,7 +139,7 @@ int export_lammps_main(int argc, char** argv) {
   bool print_parameters = false;
   CommandLine c;
   c.name = "export-lammps";
-  c.synopsis = {"SCENE.prm [--output DIR] [--set 'Section/Entry=value']... [--tile K [--settle-time T]]"};
+  c.synopsis = {"SCENE.prm [--output DIR] [--set 'Section/Entry=value']... [--tile K [--settle-time T]] [--steps N]"};
   c.description =
       "Prepares the packing of SCENE.prm with Gouge's engine (compression, relaxation) and\n"
       "writes its shear stage as a LAMMPS deck: DIR/data.gouge (the packing), DIR/in.gouge\n"
@@ -151,6 +152,10 @@ int export_lammps_main(int argc, char** argv) {
                 "the prepared cell repeated K x K times (1 to 1000) and settled under p0, as\n"
                 "gouge_bench_dem --tile builds it: the large cells of docs/scaling.md",
                 [&](const std::string& v) { o.tile = static_cast<int>(parse_integer("--tile", v, 1, 1000)); }},
+               {"--steps", "N",
+                "run N steps (rounded to a multiple of 100; 100 samples, 3 dumps) instead of\n"
+                "the scene's shear strain: a fixed amount of work, for timing",
+                [&](const std::string& v) { o.steps = parse_integer("--steps", v, 100, 1000000000000); }},
                {"--settle-time", "T", "how long the tiled cell settles (default 20)",
                 [&](const std::string& v) { o.settle_time = parse_number("--settle-time", v, 0, 1e6); }}};
   add_set(c, overrides);

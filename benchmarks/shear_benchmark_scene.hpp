@@ -20,7 +20,9 @@ inline SceneParameters shear_benchmark_scene(double friction, double shear_veloc
   // A frictionless packing compacts under the large viscosity for ~35 000 time units
   // before it comes to rest; a frictional one is at rest far sooner.
   scene.protocol.relaxation_max_time = 1e5;
-  scene.protocol.shear_strain = 1e9;  // never finishes
+  // Never finishes, and within the 1e15 steps a stage may take (scene.hpp) for the
+  // tallest tiled cells (gap 1e4 R0 at v0 = 5e-4 and dt = 0.05: 4e13 steps).
+  scene.protocol.shear_strain = 1e5;
   scene.output.samples_per_strain = 1000;
   return scene;
 }

@@ -69,7 +69,7 @@ std::string header(const dem::SceneParameters& s, const LammpsExport& e, double 
 }  // namespace
 
 LammpsDeck lammps_deck(const dem::SceneParameters& scene, const dem::CellState& state,
-                       const std::vector<double>& contact_forces) {
+                       const std::vector<double>& contact_forces, std::int64_t steps) {
   const auto& mat = scene.material;
   const auto& c = mat.contact;
   if (mat.rolling.friction > 0)
@@ -123,6 +123,12 @@ LammpsDeck lammps_deck(const dem::SceneParameters& scene, const dem::CellState& 
   e.shear_strain = scene.protocol.shear_strain;
   const auto wanted = static_cast<std::int64_t>(std::ceil(e.shear_strain / strain_per_step));
   e.steps = (wanted + e.snapshot_interval - 1) / e.snapshot_interval * e.snapshot_interval;
+  if (steps > 0) {
+    e.sample_interval = std::max<std::int64_t>(1, steps / 100);
+    e.snapshot_interval = 50 * e.sample_interval;
+    e.steps = 100 * e.sample_interval;
+    e.shear_strain = static_cast<double>(e.steps) * strain_per_step;
+  }
 
   double r_max = 0, y_lo = 1e300, y_hi = -1e300;
   for (std::size_t k = 0; k < p.size(); ++k) {

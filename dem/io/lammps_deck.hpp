@@ -60,8 +60,10 @@ struct LammpsDeck {
 // Stage::shear); `contact_forces` are f_n of the contacts then (for the
 // mean overlap of the damping map). Throws InputError naming the parameter for what the
 // deck cannot express (rolling resistance).
+// `steps` > 0 runs that many steps instead (rounded to 100 samples, dumps at the start,
+// the middle and the end): a fixed amount of work for timing.
 LammpsDeck lammps_deck(const dem::SceneParameters& scene, const dem::CellState& state,
-                       const std::vector<double>& contact_forces);
+                       const std::vector<double>& contact_forces, std::int64_t steps = 0);
 
 std::string lammps_metadata_text(const LammpsExport& e);
 // Parses gouge_export.txt; throws InputError naming the file, the key and the value.

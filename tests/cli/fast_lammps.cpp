@@ -76,6 +76,17 @@ TEST(LammpsDeck, MapsTheContactLawThePlatesAndTheBodyViscosity) {
             scene.protocol.shear_strain);
 }
 
+TEST(LammpsDeck, AFixedStepCountHasAHundredSamplesAndThreeDumps) {
+  const dem::SceneParameters scene = small_scene();
+  const LammpsDeck deck = lammps_deck(scene, dem::make_loose_packing(scene), {}, 1234);
+  EXPECT_EQ(deck.info.sample_interval, 12);
+  EXPECT_EQ(deck.info.snapshot_interval, 600);
+  EXPECT_EQ(deck.info.steps, 1200);
+  EXPECT_EQ(line_starting(deck.input, "run "), "run 1200");
+  EXPECT_DOUBLE_EQ(deck.info.shear_strain,
+                   1200 * 2 * scene.loading.shear_velocity * scene.integration.time_step / deck.info.initial_gap);
+}
+
 TEST(LammpsDeck, NonRotatingDisksIntegrateTranslationOnly) {
   dem::SceneParameters scene = small_scene();
   scene.material.rotation = false;
