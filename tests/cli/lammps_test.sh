@@ -7,6 +7,7 @@
 #   profile carries the layering of each trajectory: docs/lammps.md);
 # - export -> import keeps every disk: count, kind, radius and position of the imported
 #   run's first snapshot are the data file's;
+# - gouge calibrate and compare run on the imported run;
 # - a truncated, inconsistent or missing dump or series is refused by name (exit 2).
 # usage: lammps_test.sh GOUGE SOURCE_DIR   (skipped, exit 77, without lmp)
 set -euo pipefail
@@ -40,6 +41,19 @@ if bad:
     sys.exit("\n".join(bad))
 PY
 
+# calibrate and compare read the imported run unchanged (the fit cut short for time:
+# exit 0, or 3 for a fit that did not converge, with its last iterate written).
+imported=$dir/c/rotation_true/imported_np1
+rc=0
+"$gouge" calibrate "$imported/run.h5" "$imported/cg/fields.h5" --profile-points 0 --max-iterations 30 --cells 8 \
+  --most-cells 8 --steps 20 --plate-rotation fixed --output "$dir/cal" > "$dir/cal.log" 2>&1 || rc=$?
+[ "$rc" = 0 ] || { [ "$rc" = 3 ] && grep -q "did not converge" "$dir/cal.log"; } ||
+  fail "calibrate on the imported run: exit $rc: $(tail -5 "$dir/cal.log")"
+[ -f "$dir/cal/calibration.h5" ] && [ -f "$dir/cal/scene_check/fe.h5" ] || fail "calibrate wrote no calibration: $(tail -5 "$dir/cal.log")"
+"$gouge" compare "$dir/cal/scene_check/fe.h5" "$imported/cg/fields.h5" --run "$imported/run.h5" --output "$dir/cmp" \
+  > "$dir/cmp.log" 2>&1 || fail "compare on the imported run: $(tail -5 "$dir/cmp.log")"
+[ -f "$dir/cmp/compare.h5" ] || fail "compare wrote no compare.h5"
+
 # Bad input: each damage in a copy of the rotating deck, refused by name with exit 2.
 deck=$dir/c/rotation_true/lammps_np1
 refused() {  # refused NAME EXPECTED_TEXT: import of $dir/bad fails with exit 2 and the text
@@ -63,4 +77,4 @@ fresh; sed -i 's/^free_count = .*/free_count = 12/' "$dir/bad/gouge_export.txt"
 refused inconsistent "atoms, expected"
 fresh; sed -i '10s/^1 1 /1 3 /' "$dir/bad/particles.0.dump"
 refused kind "has type 3"
-echo "lammps bridge: engines agree, round trip kept every disk, 6 damaged folders refused"
+echo "lammps bridge: engines agree, round trip kept every disk, calibrate and compare read the import, 6 damaged folders refused"
