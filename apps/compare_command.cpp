@@ -94,8 +94,8 @@ int run_compare(const fs::path& fe_file, CompareCommandOptions& o, const std::st
   if (!o.run_given && !fs::is_regular_file(run_file))
     throw io::InputError("file", "RUN.h5", run_file.string(),
                          "the fields' run (FIELDS.h5's 'source' attribute) is absent: give it with --run RUN.h5");
-  const coupling::DemRunSeries run =
-      read_input("RUN.h5", run_file.string(), [](const std::string& p) { return coupling::read_dem_series(p); });
+  const io::RunRecord run =
+      read_input("RUN.h5", run_file.string(), [](const std::string& p) { return io::read_run_record(p); });
   // The fields are always of their run; the FE scene is of the same run unless a
   // prediction of another cell is meant (a scene of no run carries no id).
   io::require_same_run({"FIELDS.h5", fields_file.string(), fields.run_id}, {"RUN.h5", run_file.string(), run.run_id},

@@ -20,6 +20,7 @@
 #include "io/run_identity.hpp"
 #include "io/version.hpp"
 #include "observation.hpp"
+#include "stats/correlated_series.hpp"
 
 namespace gouge::coupling {
 namespace {
@@ -120,68 +121,6 @@ void binned_series(const std::vector<double>& strain, const std::vector<double>&
 
 }  // namespace
 
-DemRunSeries read_dem_series(const fs::path& path) {
-  const std::string name = path.string();
-  if (!fs::exists(path)) throw io::InputError("no such run file: " + name);
-  DemRunSeries r;
-  r.path = fs::absolute(path).string();
-  try {
-    const io::Hdf5Object file = io::open_file_read(path);
-    if (!file.has_attribute("format"))
-      throw io::InputError(name + " is not a Gouge run file (no root attribute format = 'gouge-dem-run 1')");
-    if (const std::string format = file.attribute_string("format"); format != "gouge-dem-run 1")
-      throw io::InputError(name + ": format is '" + format + "', expected 'gouge-dem-run 1' (a run file of gouge dem)");
-    if (!file.exists("timeseries")) throw io::InputError(name + " has no /timeseries");
-    r.run_id = io::run_id_of(file);
-    const io::Hdf5Object ts = file.open_group("timeseries");
-    for (const char* a : {"shear_velocity", "pressure", "cell_length"}) {
-      if (!ts.has_attribute(a))
-        throw io::InputError(name + ": /timeseries has no attribute '" + a + "' (written by an older gouge dem)");
-      if (const double v = ts.attribute_double(a); !std::isfinite(v) || !(v > 0))
-        throw io::InputError(name + ": /timeseries@" + a + " = " + number(v) + ": expected a finite number > 0");
-    }
-    r.shear_velocity = ts.attribute_double("shear_velocity");
-    r.pressure = ts.attribute_double("pressure");
-    r.cell_length = ts.attribute_double("cell_length");
-    // One value per sample in every column (the length of /timeseries/stage), each
-    // finite; checked before the columns are read.
-    std::size_t samples = 0;
-    std::array<std::vector<double>, 5> columns;
-    constexpr std::array<const char*, 5> names = {"stage", "shear_strain", "mu_eff", "plate_top_y", "plate_bottom_y"};
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      const std::string d = names[c];
-      if (!ts.exists(d)) throw io::InputError(name + ": /timeseries has no dataset '" + d + "'");
-      const std::vector<std::size_t> e = ts.extents(d);
-      if (c == 0 && e.size() == 1) samples = e[0];
-      if (e != std::vector<std::size_t>{samples}) {
-        std::string text;
-        for (std::size_t k = 0; k < e.size(); ++k) text += (k > 0 ? " x " : "") + std::to_string(e[k]);
-        throw io::InputError(name + ": /timeseries/" + d + " has extents " + (e.empty() ? "of a scalar" : text) +
-                             ", expected " + std::to_string(samples) + " (one value per sample, as /timeseries/stage)");
-      }
-      columns[c] = ts.read<double>(d);
-      for (std::size_t i = 0; i < samples; ++i)
-        if (!std::isfinite(columns[c][i]))
-          throw io::InputError(name + ": /timeseries/" + d + "[" + std::to_string(i) + "] = " + number(columns[c][i]) +
-                               ": expected a finite number");
-    }
-    const auto& [stage, strain, mu, top, bottom] = columns;
-    for (std::size_t i = 0; i < samples; ++i) {
-      if (stage[i] != static_cast<double>(dem::Stage::shear)) continue;
-      r.shear_strain.push_back(strain[i]);
-      r.mu_eff.push_back(mu[i]);
-      r.plate_top_y.push_back(top[i]);
-      r.plate_bottom_y.push_back(bottom[i]);
-    }
-  } catch (const io::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw io::InputError(name + ": cannot be read as a run file: " + e.what());
-  }
-  if (r.shear_strain.size() < 2) throw io::InputError(name + " has no shear stage (no /timeseries rows of stage 2)");
-  return r;
-}
-
 Discrepancy discrepancy(const std::vector<double>& fe, const std::vector<double>& dem, const std::vector<double>& sigma,
                         const std::vector<char>& use) {
   Discrepancy d;
@@ -275,18 +214,11 @@ std::vector<std::vector<double>> block_bootstrap(
     std::size_t n, std::size_t block, std::size_t replicates, std::uint64_t seed,
     const std::function<std::vector<double>(const std::vector<std::size_t>&)>& statistic) {
   if (n == 0) throw std::invalid_argument("block_bootstrap: no items");
-  block = std::clamp<std::size_t>(block, 1, n);
-  std::mt19937_64 generator(seed);
-  std::uniform_int_distribution<std::size_t> start(0, n - block);
+  stats::MovingBlockBootstrap bootstrap(n, block, seed);
   std::vector<std::vector<double>> out;
   out.reserve(replicates);
-  std::vector<std::size_t> chosen;
   for (std::size_t r = 0; r < replicates; ++r) {
-    chosen.clear();
-    while (chosen.size() < n) {
-      const std::size_t s = start(generator);
-      for (std::size_t i = 0; i < block && chosen.size() < n; ++i) chosen.push_back(s + i);
-    }
+    const std::vector<std::size_t>& chosen = bootstrap.next();
     out.push_back(statistic(chosen));
   }
   return out;
@@ -299,7 +231,7 @@ std::array<double, 2> interval_68(std::vector<double> samples) {
   return {quantile(samples, 0.15865525393145707), quantile(samples, 0.8413447460685429)};
 }
 
-CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries& run,
+CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord& run,
                       const continuum::FeFileContent& fe, const CompareOptions& options) {
   const std::string& fields_name = options.fields_path;
   const std::string& fe_name = options.fe_path;

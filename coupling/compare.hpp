@@ -23,19 +23,10 @@
 #include <vector>
 
 #include "continuum/fe_hdf5.hpp"
+#include "dem/io/run_file.hpp"
 #include "homogenization/fields_hdf5.hpp"
 
 namespace gouge::coupling {
-
-// The DEM run's shear stage (run.h5 /timeseries, stage 2) and what it says of the cell.
-struct DemRunSeries {
-  std::string path;
-  std::string run_id;  // the run's identity (io/run_identity.hpp); empty in files before it
-  std::vector<double> shear_strain, mu_eff, plate_top_y, plate_bottom_y;
-  double shear_velocity = 0, pressure = 0, cell_length = 0;  // v0, p0, L
-};
-// Throws io::InputError naming the file (absent, not a run file, no shear stage).
-DemRunSeries read_dem_series(const std::filesystem::path& path);
 
 // A value with its 68 % interval (lo, hi NaN when it has none, e.g. the noise-free FE).
 struct Estimate {
@@ -136,7 +127,7 @@ struct CompareResult {
 // Throws io::InputError naming the file for inputs that cannot be compared: another
 // cell, a missing per-snapshot or error profile, an unfinished FE run, an FE strain
 // range short of the window.
-CompareResult compare(const homogenization::FieldsFile& dem, const DemRunSeries& run,
+CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord& run,
                       const continuum::FeFileContent& fe, const CompareOptions& options);
 
 // Moving-block bootstrap over n items in time order: each replicate concatenates ⌈n/b⌉

@@ -5,9 +5,11 @@
 #include <sstream>
 
 #include "coupling/compare.hpp"
+#include "dem/io/run_file.hpp"
 #include "homogenization/profile_noise.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "stats/correlated_series.hpp"
 
 namespace gouge::coupling {
 
@@ -36,46 +38,31 @@ double DemRun::mid_plane(double a, double b) const {
 double DemRun::mean_gap(double a, double b) const { return mean_over(strain, gap, a, b); }
 
 DemRun load_dem_run(const std::filesystem::path& path) {
-  // The time series through the comparison's reader (one reader of run.h5's series).
-  const DemRunSeries series = read_dem_series(path);
-  const std::string name = path.string();
+  const io::RunRecord record = io::read_run_record(path);
+  if (!record.has_summary)
+    throw io::InputError("file", "RUN.h5", path.string(), "a complete run file of `gouge dem` (it has no /summary)");
   DemRun run;
   run.path = path;
-  run.run_id = series.run_id;
-  run.cell_length = series.cell_length;
-  run.pressure = series.pressure;
-  run.shear_velocity = series.shear_velocity;
-  run.strain = series.shear_strain;
-  run.mu = series.mu_eff;
-  run.bottom_y = series.plate_bottom_y;
-  for (std::size_t i = 0; i < series.plate_top_y.size(); ++i)
-    run.gap.push_back(series.plate_top_y[i] - series.plate_bottom_y[i]);
-  try {
-    const io::Hdf5Object file = io::open_file_read(path);
-    const io::Hdf5Object ts = file.open_group("timeseries");
-    if (ts.has_attribute("mean_radius")) run.mean_radius = ts.attribute_double("mean_radius");
-    if (ts.has_attribute("rotation")) run.rotation = ts.attribute_int("rotation") != 0;
-    const io::Hdf5Object summary = file.open_group("summary");
-    run.status = summary.attribute_string("status");
-    run.mu_s = summary.attribute_double("mu_s");
-    run.mu_s_err = summary.attribute_double("mu_s_err");
-    run.critical_state_start_strain = summary.attribute_double("critical_state_start_strain");
-    if (file.exists("probe")) {
-      const io::Hdf5Object p = file.open_group("probe");
-      ElasticProbe e;
-      e.shear_modulus = p.attribute_double("shear_modulus");
-      e.shear_modulus_err = p.attribute_double("shear_modulus_err");
-      e.constrained_modulus = p.attribute_double("constrained_modulus");
-      e.constrained_modulus_err = p.attribute_double("constrained_modulus_err");
-      e.poisson_ratio = p.attribute_double("poisson_ratio");
-      e.poisson_ratio_err = p.attribute_double("poisson_ratio_err");
-      run.probe = e;
-    }
-  } catch (const std::exception& e) {
-    throw io::InputError("file", "RUN.h5", name, std::string("a complete run file of `gouge dem` (") + e.what() + ")");
-  }
+  run.run_id = record.run_id;
+  run.status = record.status;
+  run.cell_length = record.cell_length;
+  run.pressure = record.pressure;
+  run.shear_velocity = record.shear_velocity;
+  run.mean_radius = record.mean_radius;
+  run.rotation = record.rotation;
+  run.strain = record.shear_strain;
+  run.mu = record.mu_eff;
+  run.bottom_y = record.plate_bottom_y;
+  for (std::size_t i = 0; i < record.plate_top_y.size(); ++i)
+    run.gap.push_back(record.plate_top_y[i] - record.plate_bottom_y[i]);
+  run.mu_s = record.mu_s;
+  run.mu_s_err = record.mu_s_err;
+  run.critical_state_start_strain = record.critical_state_start_strain;
+  if (const auto& p = record.probe)
+    run.probe = ElasticProbe{p->shear_modulus,           p->shear_modulus_err, p->constrained_modulus,
+                             p->constrained_modulus_err, p->poisson_ratio,     p->poisson_ratio_err};
   if (run.strain.size() < 20)
-    throw io::InputError("file", "RUN.h5", name, "a run with a shear stage of at least 20 samples");
+    throw io::InputError("file", "RUN.h5", path.string(), "a run with a shear stage of at least 20 samples");
   return run;
 }
 
@@ -88,7 +75,7 @@ StationaryNoise stationary_noise(const std::vector<double>& stationary) {
   double s2 = 0;
   for (const double v : stationary) s2 += (v - m) * (v - m);
   noise.sigma = std::sqrt(s2 / static_cast<double>(stationary.size() - 1));
-  const double tau = homogenization::integrated_correlation_time(stationary);
+  const double tau = stats::integrated_correlation_time(stationary);
   noise.tau = std::isfinite(tau) ? std::max(1.0, tau) : 1.0;
   return noise;
 }

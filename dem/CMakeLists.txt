@@ -12,7 +12,7 @@ add_library(gouge_dem
   snapshot.cpp
   thread_schedule.cpp)
 target_include_directories(gouge_dem PUBLIC ${GOUGE_INCLUDE_DIRS})
-target_link_libraries(gouge_dem PRIVATE gouge_warnings)
+target_link_libraries(gouge_dem PUBLIC gouge_stats PRIVATE gouge_warnings)
 # Threads and vectorised loops through OpenMP (docs/performance.md). Vectorised square
 # roots need errno left alone; nothing here reads errno.
 find_package(OpenMP REQUIRED COMPONENTS CXX)

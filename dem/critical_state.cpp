@@ -8,37 +8,6 @@
 #include <utility>
 
 namespace gouge::dem {
-namespace {
-
-double mean(const std::vector<double>& x, std::size_t begin = 0) {
-  double s = 0;
-  for (std::size_t i = begin; i < x.size(); ++i) s += x[i];
-  return s / static_cast<double>(x.size() - begin);
-}
-
-}  // namespace
-
-MeanWithError block_average(const std::vector<double>& x, std::size_t min_blocks) {
-  MeanWithError r;
-  if (x.empty()) return r;
-  r.mean = mean(x);
-  std::vector<double> level = x;
-  while (level.size() >= std::max<std::size_t>(min_blocks, 2)) {
-    const double m = mean(level);
-    double var = 0;
-    for (double v : level) var += (v - m) * (v - m);
-    var /= static_cast<double>(level.size() - 1);
-    const double error = std::sqrt(var / static_cast<double>(level.size()));
-    if (error >= r.error) {
-      r.error = error;
-      r.blocks = level.size();
-    }
-    std::vector<double> next(level.size() / 2);
-    for (std::size_t i = 0; i < next.size(); ++i) next[i] = 0.5 * (level[2 * i] + level[2 * i + 1]);
-    level = std::move(next);
-  }
-  return r;
-}
 
 std::size_t mser_truncation(const std::vector<double>& x) {
   const std::size_t batch = 5;
@@ -77,7 +46,7 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   CriticalState cs;
   std::size_t first = 0;
   // The shear rows follow the preparation's (0, 1) and the elastic probe's (4).
-  while (first < series.size() && series[first].stage != 2) ++first;
+  while (first < series.size() && series[first].stage != stage_value(Stage::shear)) ++first;
   if (series.size() - first < 20) return cs;
 
   std::vector<double> mu;
@@ -88,7 +57,7 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
   cs.start_strain = series[cs.first_sample].shear_strain;
 
   std::vector<double> window(mu.begin() + static_cast<std::ptrdiff_t>(d), mu.end());
-  cs.mu_s = block_average(window);
+  cs.mu_s = stats::block_average(window);
   double fn = 0;
   for (std::size_t i = cs.first_sample; i < series.size(); ++i) fn += series[i].force_normal;
   cs.mean_force_normal = fn / static_cast<double>(cs.samples);
@@ -98,12 +67,12 @@ CriticalState critical_state(const TimeSeries& series, double shear_velocity) {
     std::vector<double> q;
     for (std::size_t i = cs.first_sample; i < series.size(); ++i)
       q.push_back(series[i].power / (cs.mean_force_normal * 2 * shear_velocity));
-    cs.mu_h = block_average(q);
+    cs.mu_h = stats::block_average(q);
   }
   auto window_of = [&](double Sample::*member) {
     std::vector<double> w;
     for (std::size_t i = cs.first_sample; i < series.size(); ++i) w.push_back(series[i].*member);
-    return block_average(w);
+    return stats::block_average(w);
   };
   cs.mean_abs_rolling = window_of(&Sample::mean_abs_rolling);
   cs.mean_abs_dislocation = window_of(&Sample::mean_abs_dislocation);

@@ -6,21 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "stats/correlated_series.hpp"
 #include "time_series.hpp"
 
 namespace gouge::dem {
 
-struct MeanWithError {
-  double mean = 0;
-  double error = 0;        // standard error of the mean, corrected for correlation
-  std::size_t blocks = 0;  // number of blocks at the level the error was taken from
-};
-
-// Standard error of the mean by block averaging (Flyvbjerg & Petersen, J. Chem. Phys.
-// 91, 461 (1989)): blocks of 1, 2, 4, ... samples; the error estimate grows with the
-// block size until the blocks are uncorrelated. Returns the largest estimate among
-// the levels that still have at least `min_blocks` blocks (conservative plateau).
-MeanWithError block_average(const std::vector<double>& x, std::size_t min_blocks = 16);
+// The errors of correlated series are the project's one statistics module.
+using stats::MeanWithError;
 
 // First index of the stationary part of x by MSER-5 (White, Simulation 69, 323
 // (1997)): the truncation d (a multiple of 5 samples, in the first half) that
@@ -48,7 +40,7 @@ struct CriticalState {
   EnergyTerms terms;  // the audit's terms over the shear stage
 };
 
-// Over the shear-stage rows of `series` (stage == 2, after any others). Returns samples == 0 when the
+// Over the shear-stage rows of `series` (Stage::shear, after any others). Returns samples == 0 when the
 // shear stage has fewer than 20 samples.
 CriticalState critical_state(const TimeSeries& series, double shear_velocity);
 

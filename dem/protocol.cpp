@@ -187,8 +187,8 @@ void Protocol::end_probe_phase(std::int64_t phase) {
       coordination += series_[k].coordination;
     }
     ProbeHold& hold = state_.probe_holds[static_cast<std::size_t>(phase / 2)];
-    hold.stress = block_average(stress);
-    hold.gap = block_average(gap);
+    hold.stress = stats::block_average(stress);
+    hold.gap = stats::block_average(gap);
     hold.void_ratio = void_ratio / static_cast<double>(count);
     hold.coordination = coordination / static_cast<double>(count);
   }
@@ -237,7 +237,7 @@ void Protocol::start_shear(const Sample& s) {
   // The shear stage's first row: the same instant with the plates now driven,
   // the reference of the energy audit.
   Sample start = s;
-  start.stage = 2;
+  start.stage = stage_value(Stage::shear);
   start.shear_strain = 0;
   start.kinetic_energy = cell_.kinetic_energy();
   series_.push_back(start);

@@ -19,9 +19,6 @@ namespace gouge::dem {
 
 // The integers are those of run.h5's time series and of checkpoints: they never change.
 // The elastic probe runs between relaxation and shear but came later, hence 4.
-enum class Stage : int { compression = 0, relaxation = 1, shear = 2, finished = 3, probe = 4 };
-
-const char* stage_name(Stage s);
 
 // The elastic probe (docs/physics.md, "Elastic probe"): nine phases of equal length,
 // ramps (smooth, half-cosine in time) and holds, each probe_samples_per_phase samples:

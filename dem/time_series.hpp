@@ -8,6 +8,14 @@
 
 namespace gouge::dem {
 
+// The stages of a run, as the series' `stage` column and the snapshots hold them.
+enum class Stage : int { compression = 0, relaxation = 1, shear = 2, finished = 3, probe = 4 };
+
+const char* stage_name(Stage s);
+
+// A row's stage as the `stage` column holds it.
+constexpr double stage_value(Stage s) { return static_cast<double>(static_cast<int>(s)); }
+
 struct Sample {
   double time = 0;              // model time since the start of the run
   double stage = 0;             // 0 compression, 1 relaxation, 2 shear, 4 elastic probe

@@ -3,34 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <string>
 
 namespace gouge::homogenization {
-
-double integrated_correlation_time(const std::vector<double>& series) {
-  const std::size_t n = series.size();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (n < 3) return nan;
-  double mean = 0;
-  for (double v : series) mean += v;
-  mean /= static_cast<double>(n);
-  double c0 = 0;
-  for (double v : series) c0 += (v - mean) * (v - mean);
-  if (!(c0 > 0)) return nan;
-  // Sokal's window: sum the autocorrelation up to the smallest lag M with M >= 5 τ(M),
-  // beyond which the estimate of ρ is mostly noise.
-  constexpr double window_factor = 5;
-  double tau = 1;
-  for (std::size_t lag = 1; lag <= n / 2; ++lag) {
-    double c = 0;
-    for (std::size_t k = 0; k + lag < n; ++k) c += (series[k] - mean) * (series[k + lag] - mean);
-    tau += 2 * c / c0;
-    if (static_cast<double>(lag) >= window_factor * tau) break;
-  }
-  return tau;
-}
 
 namespace {
 
@@ -71,7 +47,7 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
         defined = std::isfinite(series[k]);
       }
       if (!defined) continue;
-      const double tau = integrated_correlation_time(series);
+      const double tau = stats::integrated_correlation_time(series);
       if (std::isfinite(tau)) taus.push_back(tau);
     }
     out.correlation_time[f] = median(taus);
@@ -106,17 +82,13 @@ ProfileNoise profile_noise(const std::vector<FieldSums>& sums, std::size_t repli
   lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
   FieldSums replicate(bins);
   for (const std::size_t length : lengths) {
-    std::mt19937_64 random(seed);
-    std::uniform_int_distribution<std::size_t> start(0, n - length);
+    stats::MovingBlockBootstrap bootstrap(n, length, seed);
     std::vector<std::vector<double>> sum(field_count, std::vector<double>(bins, 0.0)), square = sum;
     std::vector<std::vector<std::size_t>> count(field_count, std::vector<std::size_t>(bins, 0));
     for (std::size_t r = 0; r < replicates; ++r) {
       std::fill(replicate.value.begin(), replicate.value.end(), 0.0);
       replicate.sliding_velocity_known = true;  // add() keeps it only if every snapshot knows it
-      for (std::size_t taken = 0; taken < n;) {
-        const std::size_t first = start(random);
-        for (std::size_t k = first; k < first + length && taken < n; ++k, ++taken) replicate.add(sums[k], weight);
-      }
+      for (const std::size_t k : bootstrap.next()) replicate.add(sums[k], weight);
       const Fields values = derive_fields(replicate, true, fields);
       for (std::size_t f = 0; f < field_count; ++f) {
         if (!fields[f] || out.block_length[f] != length) continue;
@@ -173,7 +145,7 @@ ProfileNoise batch_means_noise(const std::vector<FieldSums>& sums, const FieldSe
       double square = 0;
       for (const double v : series) square += (v - mean) * (v - mean);
       out.standard_error[f][b] = std::sqrt(square / (static_cast<double>(n) * static_cast<double>(n - 1)));
-      const double tau = integrated_correlation_time(series);
+      const double tau = stats::integrated_correlation_time(series);
       if (std::isfinite(tau)) taus.push_back(tau);
     }
     out.correlation_time[f] = median(taus);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "field_sums.hpp"
+#include "stats/correlated_series.hpp"
 #include "fields.hpp"
 
 namespace gouge::homogenization {
@@ -38,11 +39,6 @@ struct ProfileNoise {
     return b > 0 ? snapshots / b : 0;
   }
 };
-
-// The integrated autocorrelation time of one series, in steps, with Sokal's automatic
-// window (the smallest M with M >= 5 τ(M)); 1 for an uncorrelated series. NaN for fewer
-// than 3 values or a constant series.
-double integrated_correlation_time(const std::vector<double>& series);
 
 // `snapshot_sums[k]`: the profile sums of the window's k-th snapshot (time order). With
 // `block_length` 0 each field's block is ⌈2 τ⌉ of its own correlation time τ (1 where τ

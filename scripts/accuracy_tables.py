@@ -305,7 +305,7 @@ def strain_length_models(model, md, runs):
                     break
                 x = mu[sel]
                 means.append(x.mean())
-                estimates.append(block_error(x))
+                estimates.append(gouge.block_average(x)[1])
                 k0 += 1
         if len(means) < 3:
             continue
@@ -326,21 +326,10 @@ def strain_length_models(model, md, runs):
         # Correlation strain of μ*: (error² × n / variance) × sample spacing.
         strain, mu = series[0]
         spacing = float(np.median(np.diff(strain)))
-        tau = (block_error(mu) ** 2 * len(mu) / np.var(mu)) * spacing / 2
+        tau = (gouge.block_average(mu)[1] ** 2 * len(mu) / np.var(mu)) * spacing / 2
         model.append(("mu_s", 0.5, "true", "correlation_strain", tau, math.nan))
         md.append(f"Correlation strain of μ* (integrated, from the block-average error of the longest run): "
                   f"{tau:.3g}.\n")
-
-
-def block_error(x, min_blocks=16):
-    """Flyvbjerg-Petersen block average, the largest estimate with at least 16 blocks (as the DEM's)."""
-    x = np.asarray(x, dtype=float)
-    best = 0.0
-    while len(x) >= min_blocks:
-        best = max(best, float(np.std(x, ddof=1) / math.sqrt(len(x))))
-        n = len(x) // 2
-        x = 0.5 * (x[0:2 * n:2] + x[1:2 * n:2])
-    return best
 
 
 def stat_models(model, md):

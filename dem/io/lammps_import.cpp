@@ -299,7 +299,7 @@ ImportedRun import_lammps(const fs::path& dir, const dem::SceneParameters& scene
     const double bottom_fx = k == 0 ? 0.0 : forces.at(step)[2];
     dem::Sample s;
     s.time = e.start_time + static_cast<double>(step) * e.time_step;
-    s.stage = static_cast<double>(dem::Stage::shear);
+    s.stage = dem::stage_value(dem::Stage::shear);
     s.plate_bottom_y = e.bottom_wall_y;
     s.plate_top_y = st[0] + e.top_wall_offset;
     const double gap = s.plate_top_y - s.plate_bottom_y;

@@ -489,6 +489,91 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
       run.unmeasured.empty() ? Finite::required : Finite::not_required);
 }
 
+RunRecord read_run_record(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw InputError("no such run file: " + name);
+  RunRecord r;
+  r.path = std::filesystem::absolute(path).string();
+  try {
+    const Hdf5Object file = open_file_read(path);
+    if (!file.has_attribute("format"))
+      throw InputError(name + " is not a Gouge run file (no root attribute format = 'gouge-dem-run 1')");
+    if (const std::string format = file.attribute_string("format"); format != "gouge-dem-run 1")
+      throw InputError(name + ": format is '" + format + "', expected 'gouge-dem-run 1' (a run file of gouge dem)");
+    if (!file.exists("timeseries")) throw InputError(name + " has no /timeseries");
+    r.run_id = run_id_of(file);
+    const Hdf5Object ts = file.open_group("timeseries");
+    for (const char* a : {"shear_velocity", "pressure", "cell_length"}) {
+      if (!ts.has_attribute(a))
+        throw InputError(name + ": /timeseries has no attribute '" + a + "' (written by an older gouge dem)");
+      if (const double v = ts.attribute_double(a); !std::isfinite(v) || !(v > 0))
+        throw InputError(name + ": /timeseries@" + a + " = " + message_number(v) + ": expected a finite number > 0");
+    }
+    r.shear_velocity = ts.attribute_double("shear_velocity");
+    r.pressure = ts.attribute_double("pressure");
+    r.cell_length = ts.attribute_double("cell_length");
+    // One value per sample in every column (the length of /timeseries/stage), each
+    // finite; checked before the columns are read.
+    std::size_t samples = 0;
+    std::array<std::vector<double>, 5> columns;
+    constexpr std::array<const char*, 5> names = {"stage", "shear_strain", "mu_eff", "plate_top_y", "plate_bottom_y"};
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::string d = names[c];
+      if (!ts.exists(d)) throw InputError(name + ": /timeseries has no dataset '" + d + "'");
+      const std::vector<std::size_t> e = ts.extents(d);
+      if (c == 0 && e.size() == 1) samples = e[0];
+      if (e != std::vector<std::size_t>{samples}) {
+        std::string text;
+        for (std::size_t k = 0; k < e.size(); ++k) text += (k > 0 ? " x " : "") + std::to_string(e[k]);
+        throw InputError(name + ": /timeseries/" + d + " has extents " + (e.empty() ? "of a scalar" : text) +
+                         ", expected " + std::to_string(samples) + " (one value per sample, as /timeseries/stage)");
+      }
+      columns[c] = ts.read<double>(d);
+      for (std::size_t i = 0; i < samples; ++i)
+        if (!std::isfinite(columns[c][i]))
+          throw InputError(name + ": /timeseries/" + d + "[" + std::to_string(i) +
+                           "] = " + message_number(columns[c][i]) + ": expected a finite number");
+    }
+    const auto& [stage, strain, mu, top, bottom] = columns;
+    for (std::size_t i = 0; i < samples; ++i) {
+      if (stage[i] != dem::stage_value(dem::Stage::shear)) continue;
+      r.shear_strain.push_back(strain[i]);
+      r.mu_eff.push_back(mu[i]);
+      r.plate_top_y.push_back(top[i]);
+      r.plate_bottom_y.push_back(bottom[i]);
+    }
+    // The cell's material and the summary (files before the material attributes: R0 = 1, rotating).
+    if (ts.has_attribute("mean_radius")) r.mean_radius = ts.attribute_double("mean_radius");
+    if (ts.has_attribute("rotation")) r.rotation = ts.attribute_int("rotation") != 0;
+    if (file.exists("summary")) {
+      const Hdf5Object summary = file.open_group("summary");
+      r.has_summary = true;
+      r.status = summary.attribute_string("status");
+      r.mu_s = summary.attribute_double("mu_s");
+      r.mu_s_err = summary.attribute_double("mu_s_err");
+      r.critical_state_start_strain = summary.attribute_double("critical_state_start_strain");
+    }
+    // The moduli the calibration holds (the first six attributes) are required; the probe's
+    // other figures are read where present (a file may predate some of them).
+    if (file.exists("probe")) {
+      const Hdf5Object g = file.open_group("probe");
+      dem::ProbeResult p;
+      p.measured = true;
+      for (std::size_t k = 0; k < std::size(probe_attributes); ++k) {
+        const auto& [attribute, member] = probe_attributes[k];
+        if (k < 6 || g.has_attribute(attribute)) p.*member = g.attribute_double(attribute);
+      }
+      r.probe = p;
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(name + ": cannot be read as a run file: " + e.what());
+  }
+  if (r.shear_strain.size() < 2) throw InputError(name + " has no shear stage (no /timeseries rows of stage 2)");
+  return r;
+}
+
 std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,
                                           SnapshotParts parts) {
   const std::string name = run_file.string();

@@ -3,6 +3,7 @@
 // docs/data-format.md. Both are written atomically.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,27 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
 enum class SnapshotParts { all, disks };
 std::vector<dem::Snapshot> read_snapshots(const std::filesystem::path& run_file, std::int64_t up_to_step,
                                           SnapshotParts parts = SnapshotParts::all);
+
+// What the later stages read of a run (gouge compare and calibrate, coupling/): the
+// shear stage's rows of the series they use, the cell's constants, the summary and the
+// probe. The one reader of run.h5 beyond the snapshots; it trusts nothing: the format,
+// every column's extent (that of /timeseries/stage) and every value, each failure an
+// InputError naming the file, the dataset and what was expected (docs/data-format.md).
+struct RunRecord {
+  std::string path;    // absolute
+  std::string run_id;  // the run's identity (io/run_identity.hpp); empty in files before it
+  std::string status;  // /summary@status
+  double shear_velocity = 0, pressure = 0, cell_length = 0;  // v0, p0, L
+  double mean_radius = 1;                                    // R0 (1 in files before the attribute)
+  bool rotation = true;
+  // The shear stage (dem::Stage::shear), one entry per sample.
+  std::vector<double> shear_strain, mu_eff, plate_top_y, plate_bottom_y;
+  // /summary (gouge dem writes it always; the comparison reads a run without it)
+  bool has_summary = false;
+  double mu_s = 0, mu_s_err = 0, critical_state_start_strain = 0;
+  std::optional<dem::ProbeResult> probe;  // /probe, when the elastic probe ran
+};
+RunRecord read_run_record(const std::filesystem::path& path);
 dem::TimeSeries read_time_series(const std::filesystem::path& run_file);
 
 // The full state of a run, enough to continue it bit for bit. `extra` writes into the same

@@ -44,7 +44,7 @@ struct Synthetic {
   double v0 = 5e-4, p0_dem = 0.002, wall = 0.5, uy = -0.1;  // DEM
   double s = 1.5;                                           // band's s
   homogenization::FieldsFile dem;
-  DemRunSeries run;
+  io::RunRecord run;
   continuum::FeFileContent fe;
 
   double gamma_dot(double y) const {
@@ -536,7 +536,7 @@ TEST(CompareCommand, AFieldsFileOfAnotherFormatIsRefused) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
-// run.h5's time series as gouge compare reads it (read_dem_series): the format, one
+// run.h5's time series as gouge compare reads it (io::read_run_record): the format, one
 // value per sample in every column, finite numbers, positive scales.
 TEST(CompareCommand, ACorruptRunSeriesIsRefusedNamingTheDataset) {
   const fs::path dir = fresh("corrupt_run");
@@ -562,7 +562,7 @@ TEST(CompareCommand, ACorruptRunSeriesIsRefusedNamingTheDataset) {
     ts.write("plate_top_y", top);
     ts.write("plate_bottom_y", bottom);
   }
-  EXPECT_EQ(read_dem_series(good).shear_strain.size(), 15u);
+  EXPECT_EQ(io::read_run_record(good).shear_strain.size(), 15u);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Corruption> cases = {
       {"format is 'gouge-dem-checkpoint 1', expected 'gouge-dem-run 1'",
@@ -596,8 +596,8 @@ TEST(CompareCommand, ACorruptRunSeriesIsRefusedNamingTheDataset) {
     fs::copy_file(good, file);
     c.corrupt(open_for_writing(file));
     try {
-      read_dem_series(file);
-      ADD_FAILURE() << "read_dem_series accepted it";
+      io::read_run_record(file);
+      ADD_FAILURE() << "read_run_record accepted it";
     } catch (const io::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();

@@ -1,6 +1,7 @@
-// Statistics of the critical state (dem/critical_state.cpp) against closed forms:
-// block averaging on AR(1) and white noise, MSER truncation of an exponential
-// transient. Fixed seeds: the tests are deterministic.
+// Statistics of the critical state (dem/critical_state.cpp, over stats/correlated_series.hpp)
+// against closed forms: block averaging on AR(1) and white noise, MSER truncation of an
+// exponential transient; the moving-block bootstrap's replicates. Fixed seeds: the tests
+// are deterministic.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "dem/critical_state.hpp"
 #include "dem/protocol.hpp"
+#include "stats/correlated_series.hpp"
 
 namespace {
 
@@ -43,7 +45,7 @@ void check_block_average(double phi) {
   double sum_ratio = 0;
   for (int s = 1; s <= series; ++s) {
     const std::vector<double> x = ar1(phi, n, 1000 + static_cast<std::uint64_t>(s));
-    const MeanWithError r = block_average(x);
+    const MeanWithError r = gouge::stats::block_average(x);
     double mean = 0;
     for (double v : x) mean += v;
     mean /= static_cast<double>(n);
@@ -62,15 +64,15 @@ TEST(BlockAverage, Ar1ErrorMatchesTheExactCorrelatedError) {
   // Without blocking the naive σ/√n would be 4.4× too small for φ = 0.9: check that the
   // test would see it.
   const std::vector<double> x = ar1(0.9, std::size_t{1} << 16, 1);
-  const MeanWithError naive = block_average(x, x.size());  // only the level of single samples
+  const MeanWithError naive = gouge::stats::block_average(x, x.size());  // only the level of single samples
   EXPECT_LT(naive.error / exact_error(0.9, x.size()), 0.3);
 }
 
 TEST(BlockAverage, WhiteNoiseErrorIsSigmaOverRootN) { check_block_average(0.0); }
 
 TEST(BlockAverage, ShortAndEmptySeries) {
-  EXPECT_EQ(block_average({}).error, 0.0);
-  const MeanWithError r = block_average({1.0, 3.0});
+  EXPECT_EQ(gouge::stats::block_average({}).error, 0.0);
+  const MeanWithError r = gouge::stats::block_average({1.0, 3.0});
   EXPECT_EQ(r.mean, 2.0);
 }
 
@@ -185,6 +187,37 @@ TEST(EnergyAudit, ClosedAuditPassesAndOpenOneNamesItsSide) {
   // Work that vanishes: the other side.
   const CriticalState lost = critical_state(audited_series(1.0, 0.9, 0.0), 1e-3);
   EXPECT_NE(energy_audit_failure(lost, 1.0, 4.0).find("went missing"), std::string::npos);
+}
+
+// Each replicate: n indices in blocks of b consecutive ones, each block starting in
+// [0, n - b] (the last cut), every start about equally often; one seed, one sequence.
+TEST(MovingBlockBootstrap, ReplicatesAreCutBlocksOfUniformStarts) {
+  const std::size_t n = 10, b = 3, replicates = 4000;
+  gouge::stats::MovingBlockBootstrap bootstrap(n, b, 7), again(n, b, 7), other(n, b, 8);
+  std::vector<double> starts(n - b + 1, 0.0);
+  bool differs = false;
+  for (std::size_t r = 0; r < replicates; ++r) {
+    const std::vector<std::size_t> chosen = bootstrap.next();
+    ASSERT_EQ(chosen.size(), n);
+    EXPECT_EQ(again.next(), chosen);
+    differs = differs || other.next() != chosen;
+    for (std::size_t k = 0; k < n; k += b) {
+      ASSERT_LE(chosen[k], n - b);
+      starts[chosen[k]] += 1;
+      for (std::size_t i = k + 1; i < std::min(n, k + b); ++i) EXPECT_EQ(chosen[i], chosen[i - 1] + 1);
+    }
+  }
+  EXPECT_TRUE(differs);
+  // 4 blocks per replicate, 16000 starts over 8 values: 2000 each, binomial sd 42.
+  for (const double count : starts) EXPECT_NEAR(count, 2000, 200);
+}
+
+TEST(MovingBlockBootstrap, TheBlockIsClampedToTheItems) {
+  gouge::stats::MovingBlockBootstrap whole(5, 50, 1), single(5, 0, 1);
+  EXPECT_EQ(whole.block(), 5u);
+  EXPECT_EQ(whole.next(), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(single.block(), 1u);
+  EXPECT_THROW(gouge::stats::MovingBlockBootstrap(0, 1, 1), std::invalid_argument);
 }
 
 }  // namespace

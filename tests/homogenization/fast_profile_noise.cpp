@@ -39,10 +39,10 @@ TEST(ProfileNoise, CorrelationTimeOfAnAr1SeriesIsItsClosedForm) {
   for (const double rho : {0.0, 0.5, 0.8}) {
     const double expected = (1 + rho) / (1 - rho);
     // Sokal's estimate has a relative spread of about √(2(2M+1)/N) with M ≈ 5τ: 10 % here.
-    const double tau = integrated_correlation_time(ar1(20000, rho, 7));
+    const double tau = stats::integrated_correlation_time(ar1(20000, rho, 7));
     EXPECT_NEAR(tau, expected, 0.3 * expected) << "rho " << rho;
   }
-  EXPECT_TRUE(std::isnan(integrated_correlation_time({1.0, 1.0, 1.0, 1.0})));
+  EXPECT_TRUE(std::isnan(stats::integrated_correlation_time({1.0, 1.0, 1.0, 1.0})));
 }
 
 TEST(ProfileNoise, IndependentSnapshotsGiveTheStandardErrorOfTheMean) {

@@ -107,6 +107,15 @@ with tempfile.TemporaryDirectory() as tmp:
         check(run.snapshot_attrs() == [dict(f["snapshots/" + n].attrs) for n in names],
               "snapshot_attrs(): each snapshot's attributes, read with the file")
     check(run.status == "finished", f"status {run.status}")
+    # One statistics module: Python's block average of the critical state's mu* is the C++ one's.
+    summary = run["summary"].attrs
+    strain, mu_shear = run.series("shear_strain"), run.series("mu_eff")
+    window = mu_shear[strain >= summary["critical_state_start_strain"]]
+    mean, error, _ = gouge.block_average(window)
+    check(len(window) == summary["critical_state_samples"], f"the critical state's {len(window)} samples")
+    check(abs(mean - summary["mu_s"]) <= 1e-12 * abs(summary["mu_s"]) and
+          abs(error - summary["mu_s_err"]) <= 1e-12 * summary["mu_s_err"],
+          f"gouge.block_average {mean}, {error} is /summary mu_s, mu_s_err {summary['mu_s']}, {summary['mu_s_err']}")
     with h5py.File(path, "r") as f:
         check(run.probe is not None and run.probe["shear_modulus"] == f["probe"].attrs["shear_modulus"],
               "the probe's attributes")
