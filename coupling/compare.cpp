@@ -231,37 +231,71 @@ std::array<double, 2> interval_68(std::vector<double> samples) {
   return {quantile(samples, 0.15865525393145707), quantile(samples, 0.8413447460685429)};
 }
 
-CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord& run,
-                      const continuum::FeFileContent& fe, const CompareOptions& options) {
-  const std::string& fields_name = options.fields_path;
-  const std::string& fe_name = options.fe_path;
-  // --- Inputs that cannot be compared.
+namespace {
+
+// compare()'s phases, in order, over what they share: the inputs, the result each fills
+// its part of, and what one phase hands the next.
+struct Comparison {
+  const homogenization::FieldsFile& dem;
+  const io::RunRecord& run;
+  const continuum::FeFileContent& fe;
+  const CompareOptions& options;
+  CompareResult r;
+  std::vector<double> snapshot_strain;                 // of the DEM window's snapshots
+  std::vector<double> step_strain;                     // of every FE step, over the FE layer under p0
+  StrainWindowAverage window;                          // the FE steps' weights over the DEM window
+  LayerMap map;                                        // the FE layer on the DEM's mid-plane
+  std::vector<std::vector<double>> fe_velocity_steps;  // observed u_x per FE step (FE units, mid-plane frame)
+
+  const std::string& fields_name() const { return options.fields_path; }
+  const std::string& fe_name() const { return options.fe_path; }
+  double dem_cell_length() const;
+  void refuse_incomparable() const;
+  void describe_inputs();
+  void align_dem_window();
+  void align_fe_steps();
+  void choose_bins();
+  void compare_profiles();
+  void compare_band_widths();
+  void compare_short_windows();
+  void compare_boundary_layers();
+  void compare_curves();
+};
+
+// The DEM's cell length: the fields' (the run's in fields.h5 written before they held it).
+double Comparison::dem_cell_length() const { return dem.profile.length > 0 ? dem.profile.length : run.cell_length; }
+
+// Inputs that cannot be compared: InputError naming the file and what is missing.
+void Comparison::refuse_incomparable() const {
   if (!fe.completed || fe.status != "completed")
-    throw io::InputError(fe_name + ": the FE run is not finished (status '" + fe.status +
+    throw io::InputError(fe_name() + ": the FE run is not finished (status '" + fe.status +
                          "'): compare a completed run");
   if (dem.profile_snapshots.empty() || dem.profile_snapshots.size() != dem.window.size())
-    throw io::InputError(fields_name +
+    throw io::InputError(fields_name() +
                          " has no per-snapshot profiles (/snapshots/*/profile): made with --no-snapshots? "
                          "Rerun gouge cg without it");
-  if (dem.window.size() < 2) throw io::InputError(fields_name + ": a window of one snapshot has no noise estimate");
+  if (dem.window.size() < 2) throw io::InputError(fields_name() + ": a window of one snapshot has no noise estimate");
   if (!dem.has_profile_noise)
-    throw io::InputError(fields_name +
+    throw io::InputError(fields_name() +
                          " has no /profile_error (made with --bootstrap 0?): a profile without a "
                          "measured noise level is not compared");
   if (fe.steps.size() < 2 || fe.profiles.size() != fe.steps.size())
-    throw io::InputError(fe_name + ": no shear step recorded");
-  const double L_dem = dem.profile.length > 0 ? dem.profile.length : run.cell_length;
+    throw io::InputError(fe_name() + ": no shear step recorded");
+  const double L_dem = dem_cell_length();
   if (std::abs(fe.length - L_dem) > options.length_tolerance * L_dem)
-    throw io::InputError(fields_name + " and " + fe_name + " are of different cells: DEM cell length " + number(L_dem) +
-                         ", FE Geometry/Length " + number(fe.length) + " (allowed: equal within " +
+    throw io::InputError(fields_name() + " and " + fe_name() + " are of different cells: DEM cell length " +
+                         number(L_dem) + ", FE Geometry/Length " + number(fe.length) + " (allowed: equal within " +
                          number(options.length_tolerance) + " relative)");
   if (std::abs(run.cell_length - L_dem) > options.length_tolerance * L_dem)
-    throw io::InputError(run.path + ": cell length " + number(run.cell_length) + " is not that of " + fields_name +
+    throw io::InputError(run.path + ": cell length " + number(run.cell_length) + " is not that of " + fields_name() +
                          " (" + number(L_dem) + "): the run is not the fields' source");
+}
 
-  CompareResult r;
-  r.fields_path = fields_name;
-  r.fe_path = fe_name;
+// The result's record of its inputs: files, ids, kernel, cell.
+void Comparison::describe_inputs() {
+  const double L_dem = dem_cell_length();
+  r.fields_path = fields_name();
+  r.fe_path = fe_name();
   r.run_path = run.path;
   r.run_id = dem.run_id;
   r.fe_run_id = fe.run_id;
@@ -274,9 +308,11 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
   r.fe_height = fe.height;
   r.snapshots = dem.window.size();
   r.y = dem.profile_y;
+}
 
-  // --- The window: strain range of the snapshots, the walls over it.
-  std::vector<double> snapshot_strain;
+// The window: strain range of the snapshots, the walls over it, and the FE layer's gap
+// against the DEM's.
+void Comparison::align_dem_window() {
   for (const auto& s : dem.window) snapshot_strain.push_back(s.shear_strain);
   r.window_strain_lo = *std::min_element(snapshot_strain.begin(), snapshot_strain.end());
   r.window_strain_hi = *std::max_element(snapshot_strain.begin(), snapshot_strain.end());
@@ -299,40 +335,46 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
   r.fe_gap = fe.height + fe.steps.front().top_displacement_y;
   if (std::abs(r.fe_gap - r.dem_gap) > options.gap_tolerance * r.dem_gap)
     throw io::InputError(
-        fields_name + " and " + fe_name + " are of different cells: the DEM's mean gap over the window " +
+        fields_name() + " and " + fe_name() + " are of different cells: the DEM's mean gap over the window " +
         number(r.dem_gap) + ", the FE layer's height under p0 " + number(r.fe_gap) + " (Geometry/Height " +
         number(fe.height) + "; allowed: within " + number(100 * options.gap_tolerance) + " % of the gap)");
+}
 
-  // --- FE steps: strain, velocity scale, window.
-  std::vector<double> step_strain;
+// The FE steps: strain, velocity scale, their weights over the window, the layer map.
+void Comparison::align_fe_steps() {
   for (const auto& s : fe.steps) step_strain.push_back(s.top_displacement / r.fe_gap);
   const auto& last = fe.steps.back();
-  if (!(last.time > 0)) throw io::InputError(fe_name + ": the last step has no time (no shear step?)");
+  if (!(last.time > 0)) throw io::InputError(fe_name() + ": the last step has no time (no shear step?)");
   r.fe_velocity = last.top_displacement / last.time;
   r.dem_velocity = 2 * run.shear_velocity;
   r.fe_pressure = fe.normal_pressure;
   r.dem_pressure = run.pressure;
   if (beyond_last_step(step_strain, r.window_strain_hi))
-    throw io::InputError(fe_name + ": the FE run reaches shear strain " + number(step_strain.back()) +
+    throw io::InputError(fe_name() + ": the FE run reaches shear strain " + number(step_strain.back()) +
                          " (top displacement over the layer under p0), short of the DEM window's last snapshot at " +
-                         number(r.window_strain_hi) + " in " + fields_name + ": raise Loading/Final top displacement");
-  const StrainWindowAverage window = strain_window_average(step_strain, snapshot_strain);
+                         number(r.window_strain_hi) + " in " + fields_name() +
+                         ": raise Loading/Final top displacement");
+  window = strain_window_average(step_strain, snapshot_strain);
   r.fe_steps = window.steps;
   r.fe_weights = window.weights;
   r.steps_coincide = window.coincide;
   // The FE layer under p0 on the DEM's mid-plane, its levels compacted with it: as
   // `gouge calibrate` observes its column.
-  const LayerMap map = LayerMap::aligned_mid_planes(r.fe_gap, r.dem_wall_bottom, r.dem_wall_top);
+  map = LayerMap::aligned_mid_planes(r.fe_gap, r.dem_wall_bottom, r.dem_wall_top);
   r.offset = map.offset;
+}
 
-  // --- Bins: the layer between the walls, and the bulk a support and a grain inside.
+// Bins: the layer between the walls, and the bulk a support and a grain inside.
+void Comparison::choose_bins() {
   const double inset = r.support + r.grain_diameter;
   for (const double y : r.y) {
     r.layer.push_back(y >= r.dem_wall_bottom && y <= r.dem_wall_top);
     r.bulk.push_back(y >= r.dem_wall_bottom + inset && y <= r.dem_wall_top - inset);
   }
+}
 
-  // --- The operator.
+// The operator, and every compared profile of the FE observed as the DEM's.
+void Comparison::compare_profiles() {
   homogenization::Kernel kernel(homogenization::parse_kernel_type(dem.kernel), dem.width, dem.gaussian_cutoff);
   const ObservationOperator observe(kernel, map, loaded_levels(fe.profiles.front().y, fe.height, r.fe_gap), r.y);
   const double fe_rate = r.fe_velocity / r.fe_gap, dem_rate = r.dem_velocity / r.dem_gap;
@@ -389,13 +431,12 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
   };
   std::vector<Field> compared;
   for (const Quantity& q : quantities) compared.push_back(q.dem);
-  homogenization::require_fields(dem, compared, fields_name, "gouge compare");
-  std::vector<std::vector<double>> fe_velocity_steps;  // observed, per step (u_x in FE units, mid-plane frame)
+  homogenization::require_fields(dem, compared, fields_name(), "gouge compare");
   for (const Quantity& q : quantities) {
     for (std::size_t k = 0; k < fe.profiles.size(); ++k)
       for (const auto& v : fe.profiles[k].values)
         if (v.size() != fe.profiles[k].y.size())
-          throw io::InputError(fe_name + ": step " + std::to_string(k) + " has a profile of the wrong size");
+          throw io::InputError(fe_name() + ": step " + std::to_string(k) + " has a profile of the wrong size");
     std::vector<std::vector<double>> per_step(fe.profiles.size());
     for (std::size_t k = 0; k < fe.profiles.size(); ++k)
       if (window.weights[k] != 0 || (q.dem == Field::velocity_x && k > 0))
@@ -403,19 +444,21 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
       else
         per_step[k].assign(r.y.size(), 0);
     if (q.dem == Field::velocity_x) fe_velocity_steps = per_step;
-    ProfileComparison c;
-    c.name = q.name;
-    c.meaning = q.meaning;
-    c.dem_scale = q.dem_scale;
-    c.fe_scale = q.fe_scale;
-    c.fe = scaled(weighted_average(per_step, window.weights), 1 / q.fe_scale);
-    c.dem = scaled(dem_field(dem.profile_mean, q.dem), 1 / q.dem_scale);
-    c.dem_error = scaled(dem_field(dem.profile_noise.standard_error, q.dem), 1 / q.dem_scale);
-    c.discrepancy = discrepancy(c.fe, c.dem, c.dem_error, r.bulk);
-    r.profiles.push_back(std::move(c));
+    ProfileComparison pc;
+    pc.name = q.name;
+    pc.meaning = q.meaning;
+    pc.dem_scale = q.dem_scale;
+    pc.fe_scale = q.fe_scale;
+    pc.fe = scaled(weighted_average(per_step, window.weights), 1 / q.fe_scale);
+    pc.dem = scaled(dem_field(dem.profile_mean, q.dem), 1 / q.dem_scale);
+    pc.dem_error = scaled(dem_field(dem.profile_noise.standard_error, q.dem), 1 / q.dem_scale);
+    pc.discrepancy = discrepancy(pc.fe, pc.dem, pc.dem_error, r.bulk);
+    r.profiles.push_back(std::move(pc));
   }
+}
 
-  // --- Band widths: the time average, DEM with a block-bootstrap interval.
+// Band widths: the time average, DEM with a block-bootstrap interval.
+void Comparison::compare_band_widths() {
   const auto& u_dem = dem_field(dem.profile_mean, Field::velocity_x);
   const auto& u_err = dem_field(dem.profile_noise.standard_error, Field::velocity_x);
   const BandWidths dem_bands = widths(r.y, u_dem, &u_err, r.layer);
@@ -440,8 +483,11 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
     r.bands.dem[d] = Estimate{dem_w[d], ci[0], ci[1]};
     r.bands.fe[d] = fe_w[d];
   }
+}
 
-  // --- Short windows: every snapshot and every FE step of the window.
+// Short windows: every snapshot and every FE step of the window.
+void Comparison::compare_short_windows() {
+  const auto& snaps = dem.profile_snapshots;
   std::size_t dem_localised = 0, fe_localised = 0;
   for (const auto& s : snaps) {
     const BandWidths b = widths(r.y, dem_field(s, Field::velocity_x), nullptr, r.layer);
@@ -464,11 +510,14 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
   r.instantaneous.dem_localised_fraction = static_cast<double>(dem_localised) / static_cast<double>(snaps.size());
   r.instantaneous.fe_localised_fraction =
       r.fe_steps.empty() ? nan : static_cast<double>(fe_localised) / static_cast<double>(r.fe_steps.size());
+}
 
-  // --- Rotation boundary layers: W(d) = C + A exp(−d/λ) from one mean radius (the
-  // centres of the plate's disks) to a quarter of the gap or 10 grain diameters, whichever
-  // is nearer, d the distance from each wall: a band at the mid-plane, which has its own
-  // W, stays out of the fit.
+// Rotation boundary layers: W(d) = C + A exp(−d/λ) from one mean radius (the
+// centres of the plate's disks) to a quarter of the gap or 10 grain diameters, whichever
+// is nearer, d the distance from each wall: a band at the mid-plane, which has its own
+// W, stays out of the fit.
+void Comparison::compare_boundary_layers() {
+  const auto& snaps = dem.profile_snapshots;
   const ProfileComparison& W = r.profiles[3];
   const double block_w =
       std::max<std::size_t>(1, dem.profile_noise.block_length[static_cast<std::size_t>(Field::cosserat_rotation)]);
@@ -498,27 +547,46 @@ CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord
     out.fe_offset = f.offset;
     out.fe_bounded = f.bounded;
   }
+}
 
-  // --- μ*(γ), h(γ) on the FE's strain points.
-  StrainCurves& c = r.curves;
+// μ*(γ), h(γ) on the FE's strain points.
+void Comparison::compare_curves() {
+  StrainCurves& curves = r.curves;
   for (std::size_t k = 1; k < fe.steps.size(); ++k) {
-    c.fe_strain.push_back(step_strain[k]);
-    c.fe_mu.push_back(fe.steps[k].force_x / (fe.normal_pressure * fe.length));
-    c.fe_h.push_back(fe.height + fe.steps[k].top_displacement_y);
+    curves.fe_strain.push_back(step_strain[k]);
+    curves.fe_mu.push_back(fe.steps[k].force_x / (fe.normal_pressure * fe.length));
+    curves.fe_h.push_back(fe.height + fe.steps[k].top_displacement_y);
   }
   std::vector<double> h_series;
   for (std::size_t i = 0; i < run.shear_strain.size(); ++i)
     h_series.push_back(run.plate_top_y[i] - run.plate_bottom_y[i]);
-  binned_series(run.shear_strain, run.mu_eff, c.fe_strain, r.window_strain_lo, r.window_strain_hi, c.dem_mu,
-                c.dem_mu_error, c.dem_mu_tau);
-  binned_series(run.shear_strain, h_series, c.fe_strain, r.window_strain_lo, r.window_strain_hi, c.dem_h, c.dem_h_error,
-                c.dem_h_tau);
-  c.mu = discrepancy(c.fe_mu, c.dem_mu, c.dem_mu_error, {});
-  c.h = discrepancy(c.fe_h, c.dem_h, c.dem_h_error, {});
+  binned_series(run.shear_strain, run.mu_eff, curves.fe_strain, r.window_strain_lo, r.window_strain_hi, curves.dem_mu,
+                curves.dem_mu_error, curves.dem_mu_tau);
+  binned_series(run.shear_strain, h_series, curves.fe_strain, r.window_strain_lo, r.window_strain_hi, curves.dem_h,
+                curves.dem_h_error, curves.dem_h_tau);
+  curves.mu = discrepancy(curves.fe_mu, curves.dem_mu, curves.dem_mu_error, {});
+  curves.h = discrepancy(curves.fe_h, curves.dem_h, curves.dem_h_error, {});
   r.dem_series_strain = run.shear_strain;
   r.dem_series_mu = run.mu_eff;
   r.dem_series_h = h_series;
-  return r;
+}
+
+}  // namespace
+
+CompareResult compare(const homogenization::FieldsFile& dem, const io::RunRecord& run,
+                      const continuum::FeFileContent& fe, const CompareOptions& options) {
+  Comparison c{dem, run, fe, options, {}, {}, {}, {}, {}, {}};
+  c.refuse_incomparable();
+  c.describe_inputs();
+  c.align_dem_window();
+  c.align_fe_steps();
+  c.choose_bins();
+  c.compare_profiles();
+  c.compare_band_widths();
+  c.compare_short_windows();
+  c.compare_boundary_layers();
+  c.compare_curves();
+  return c.r;
 }
 
 // --- Output.
