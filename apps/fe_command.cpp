@@ -82,10 +82,12 @@ int run(const ShearLayerParameters& params, const std::string& used, bool root) 
     if (root)
       std::cout << "gouge fe: " << layer.n_dofs() << " DoFs on " << layer.n_ranks() << " rank(s), " << params.load_steps
                 << " load steps to top displacement " << params.final_top_displacement << "\n";
-    // The run prints each load step, its summary and the per-phase times itself.
+    // The run reports each load step, its summary and the per-phase times; rank 0 prints them.
     // It stops (exit 3) when a load step fails after its cuts or when fe.h5
     // would hold a NaN or Inf (io::NonFiniteOutputError, the last good fe.h5 kept).
-    s = layer.run({.write_output = true, .verbose = true, .parameter_text = used});
+    s = layer.run({.write_output = true,
+                   .progress = [](const std::string& line) { std::cout << line << std::endl; },
+                   .parameter_text = used});
   }  // the layer (and its timers) gone before a stop is reported
   if (root) std::cout << "gouge fe: output in " << params.output_directory << "\n";
   if (!s.completed) throw StoppedError(s.message);

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,10 @@ struct RunSummary {
 struct RunOptions {
   // fe.h5, VTU/PVD into parameters.output_directory.
   bool write_output = false;
-  // Rank 0 prints every converged load step and every cut as it happens, the
-  // summary, and the per-phase wall times at the end.
-  bool verbose = false;
+  // Called on rank 0 with one line for every converged load step and every cut as it
+  // happens, the summary, and one line per phase of the wall time at the end; empty:
+  // quiet. The library itself prints nothing (the command line prints these lines).
+  std::function<void(const std::string&)> progress;
   // Stored in fe.h5 as the parameters used (the text of the parameter file).
   std::string parameter_text;
 };
@@ -64,7 +66,7 @@ class ShearLayer {
   // Pressure step then the shear load steps with cutting (docs/continuum.md,
   // section 5).
   RunSummary run(const RunOptions& options);
-  // Quiet run: run({write_output, false, parameter_text}).
+  // Quiet run: run({write_output, {}, parameter_text}).
   RunSummary run(bool write_output, const std::string& parameter_text = "");
 
   // One load step from the last converged state to the top displacement

@@ -5,7 +5,6 @@
 #include "continuum/shear_layer_impl.hpp"
 #include "io/hdf5_file.hpp"
 
-#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
@@ -16,7 +15,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <iostream>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -48,7 +47,7 @@ void add_increments(Profiles& current, const Profiles* previous, const double dt
 }  // namespace
 
 RunSummary ShearLayer::run(const bool write_output, const std::string& parameter_text) {
-  return run(RunOptions{write_output, false, parameter_text});
+  return run(RunOptions{write_output, {}, parameter_text});
 }
 
 RunSummary ShearLayer::run(const RunOptions& options) {
@@ -57,8 +56,10 @@ RunSummary ShearLayer::run(const RunOptions& options) {
   const bool write_output = options.write_output;
   Timer timer(m.comm, /*sync_lap_times=*/true);
   RunSummary summary;
-  // Rank 0 only, and only when verbose.
-  ConditionalOStream log(std::cout, options.verbose && m.rank == 0);
+  // Rank 0 only, and only when asked.
+  const auto say = [&](const std::ostringstream& line) {
+    if (options.progress && m.rank == 0) options.progress(line.str());
+  };
   m.records.clear();
   m.profile_records.clear();
   m.pvd_entries.clear();
@@ -139,8 +140,10 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     const auto& inc = prof[Profile::plastic_strain_increment];
     const bool plastic = *std::max_element(inc.begin(), inc.end()) > 0.0;
     if (step > 0) r.band_width = half_maximum_width(prof.y, plastic ? inc : prof[Profile::shear_strain_rate]).width;
-    log << "  step " << r.step << "  u_top " << r.top_displacement << "  F_x " << r.force_x << "  F_y " << r.force_y
-        << "  Newton " << r.newton_iterations << "  cuts " << r.cuts << "  band " << r.band_width << std::endl;
+    std::ostringstream line;
+    line << "  step " << r.step << "  u_top " << r.top_displacement << "  F_x " << r.force_x << "  F_y " << r.force_y
+         << "  Newton " << r.newton_iterations << "  cuts " << r.cuts << "  band " << r.band_width;
+    say(line);
     m.records.push_back(r);
     m.profile_records.push_back(std::move(prof));
     if (write_output && p.vtu_interval > 0 && step % p.vtu_interval == 0) m.write_vtu(step, r.time);
@@ -159,14 +162,21 @@ RunSummary ShearLayer::run(const RunOptions& options) {
     pressure_ok = m.solve_step(0.0, its, Response::elastic);
     summary.total_newton_iterations += its;
   }
-  // Every way out of run() reports the time and, when verbose, the phases.
+  // Every way out of run() reports the time and, when asked, the phases.
   auto finish = [&]() -> RunSummary {
     summary.wall_time = timer.wall_time();
     summary.phases = m.phase_times();
-    log << "shear layer: " << summary.message << "; " << summary.converged_shear_steps << " shear steps, "
-        << summary.total_newton_iterations << " Newton iterations, " << summary.total_cuts << " cuts, wall time "
-        << summary.wall_time << " s" << std::endl;
-    if (options.verbose) m.timer.print_summary();  // to m.pcout: rank 0
+    std::ostringstream line;
+    line << "shear layer: " << summary.message << "; " << summary.converged_shear_steps << " shear steps, "
+         << summary.total_newton_iterations << " Newton iterations, " << summary.total_cuts << " cuts, wall time "
+         << summary.wall_time << " s";
+    say(line);
+    for (const PhaseTime& t : summary.phases) {
+      std::ostringstream phase;
+      phase << "  " << std::left << std::setw(24) << t.phase << std::right << std::setw(10) << std::fixed
+            << std::setprecision(3) << t.seconds << " s  " << std::setw(6) << t.calls << " calls";
+      say(phase);
+    }
     return summary;
   };
   if (!pressure_ok || !m.solve_step(0.0, its, Response::elastoplastic)) {
@@ -225,9 +235,11 @@ RunSummary ShearLayer::run(const RunOptions& options) {
       }
       // A recovered failure is one line of ours (KINSOL's own text is kept by
       // solve_step, not printed).
-      log << "  shear step " << n + 1 << " cut to 1/" << (1u << level) << " of its nominal size: from top displacement "
-          << previous << " by " << increment << " the nonlinear solver failed (" << m.failure_reason << "; residual "
-          << m.failure_residual << ")" << std::endl;
+      std::ostringstream line;
+      line << "  shear step " << n + 1 << " cut to 1/" << (1u << level)
+           << " of its nominal size: from top displacement " << previous << " by " << increment
+           << " the nonlinear solver failed (" << m.failure_reason << "; residual " << m.failure_residual << ")";
+      say(line);
     }
   }
   summary.converged_shear_steps = n;

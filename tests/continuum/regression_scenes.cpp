@@ -23,7 +23,9 @@ TEST(Regression, ShearLayerFeSmall) {
   ShearLayerParameters p = example_parameters("shear_layer_fe_small.prm");
   ShearLayer layer(p, MPI_COMM_WORLD);
   RunOptions options;
-  options.verbose = true;  // the steps and the table of phases in the test log
+  options.progress = [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+  };  // steps and phases in the test log
   const auto s = layer.run(options);
   ASSERT_TRUE(s.completed) << s.message;
 
