@@ -17,7 +17,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 bash "$source/scripts/lammps_compare.sh" --no-setup --gouge "$gouge" --output "$dir/c" --disks 400 --length 40 \
-  --strain 2 --velocity 2e-3 --ranks 1 > "$dir/log" 2>&1 || fail "lammps_compare.sh: $(tail -20 "$dir/log")"
+  --strain 1.5 --velocity 1e-3 --ranks 1 > "$dir/log" 2>&1 || fail "lammps_compare.sh: $(tail -20 "$dir/log")"
 cat "$dir/c/engines.md"
 /usr/bin/python3 - "$dir/c/engines.csv" <<'PY' || fail "$(cat "$dir/c/engines.md")"
 import csv, sys
