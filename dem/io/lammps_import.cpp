@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_set>
 
 #include "dem/contact_kinematics.hpp"
 #include "dem/protocol.hpp"
@@ -208,6 +209,7 @@ void read_contacts(const Dump& d, const fs::path& path, const dem::SceneParamete
   const auto& law = scene.material.contact;
   const bool kinematics = scene.output.contact_kinematics;
   std::vector<double> cosserat_sum(kinematics ? n : 0, 0.0);
+  std::unordered_set<std::uint64_t> seen;  // each pair once (a pair listed twice would count twice in cg)
   std::vector<int> touching(kinematics ? n : 0, 0);
   for (std::size_t r = 0; r < d.count; ++r) {
     const double* row = &d.values[r * c];
@@ -227,6 +229,9 @@ void read_contacts(const Dump& d, const fs::path& path, const dem::SceneParamete
     const bool a_first = ia < ib;
     const std::uint32_t i = static_cast<std::uint32_t>(a_first ? ia : ib),
                         j = static_cast<std::uint32_t>(a_first ? ib : ia);
+    if (!seen.insert((static_cast<std::uint64_t>(i) << 32) | j).second)
+      throw InputError(path.string() + ": entry " + std::to_string(r + 1) + " lists atoms " + std::to_string(i + 1) +
+                       " and " + std::to_string(j + 1) + " a second time: expected each contact once");
     s.contact_i.push_back(i);
     s.contact_j.push_back(j);
     s.normal_force.push_back(f_n);

@@ -8,7 +8,8 @@
 # - export -> import keeps every disk: count, kind, radius and position of the imported
 #   run's first snapshot are the data file's;
 # - gouge calibrate and compare run on the imported run;
-# - a truncated, inconsistent or missing dump or series is refused by name (exit 2).
+# - a truncated, inconsistent, duplicated or missing dump or series is refused by name
+#   (exit 2).
 # usage: lammps_test.sh GOUGE SOURCE_DIR   (skipped, exit 77, without lmp)
 set -euo pipefail
 gouge=$1 source=$2
@@ -77,4 +78,7 @@ fresh; sed -i 's/^free_count = .*/free_count = 12/' "$dir/bad/gouge_export.txt"
 refused inconsistent "atoms, expected"
 fresh; sed -i '10s/^1 1 /1 3 /' "$dir/bad/particles.0.dump"
 refused kind "has type 3"
-echo "lammps bridge: engines agree, round trip kept every disk, calibrate and compare read the import, 6 damaged folders refused"
+fresh; awk 'NR == 4 { $0 = $0 + 1 } { print } NR == 10 { print }' "$dir/bad/contacts.0.dump" > "$dir/t" &&
+  mv "$dir/t" "$dir/bad/contacts.0.dump"
+refused duplicate "a second time"
+echo "lammps bridge: engines agree, round trip kept every disk, calibrate and compare read the import, 7 damaged folders refused"
