@@ -268,21 +268,24 @@ LammpsExport parse_lammps_metadata(const std::string& text, const std::string& f
   };
   if (const std::string f = text_of("format"); f != lammps_export_format)
     throw InputError(file + ": format is '" + f + "', expected '" + lammps_export_format + "'");
-  // A whole-text number of type T, at least `lo` (and finite).
-  const auto value = [&]<class T>(const std::string& key, T lo) {
+  // A whole-text number of type T in [lo, hi] (and finite).
+  const auto value = [&]<class T>(const std::string& key, T lo, T hi) {
     const std::string t = text_of(key);
     T v{};
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    bool ok = r.ec == std::errc() && r.ptr == t.data() + t.size() && v >= lo;
+    bool ok = r.ec == std::errc() && r.ptr == t.data() + t.size() && v >= lo && v <= hi;
     if constexpr (std::is_floating_point_v<T>) ok = ok && std::isfinite(v);
     if (!ok)
       throw InputError(file + ": " + key + " = '" + t + "': expected " +
-                       (std::is_floating_point_v<T> ? "a finite number" : "an integer") +
-                       " >= " + g(static_cast<double>(lo)));
+                       (std::is_floating_point_v<T> ? "a finite number" : "an integer") + " in [" +
+                       g(static_cast<double>(lo)) + ", " + g(static_cast<double>(hi)) + "]");
     return v;
   };
-  const auto number = [&](const std::string& key, double lo) { return value(key, lo); };
-  const auto integer = [&](const std::string& key, std::int64_t lo) { return value(key, lo); };
+  const auto number = [&](const std::string& key, double lo) { return value(key, lo, dem::largest_scale); };
+  // Counts and steps within what a scene may have (scene.hpp), so that no sum of them overflows.
+  const auto integer = [&](const std::string& key, std::int64_t lo) {
+    return value(key, lo, static_cast<std::int64_t>(dem::largest_stage_steps));
+  };
   LammpsExport e;
   e.gouge_version = text_of("gouge_version");
   e.free_count = static_cast<std::size_t>(integer("free_count", 1));

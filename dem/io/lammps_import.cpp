@@ -1,5 +1,6 @@
 #include "dem/io/lammps_import.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "dem/contact_kinematics.hpp"
 #include "dem/protocol.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 
 namespace gouge::io {
@@ -136,7 +138,8 @@ Dump read_dump(const fs::path& path, const std::string& count_item, const std::s
   if (const std::string h = expect(8, rows_item); h != header)
     throw InputError(l.file + ":9: columns '" + h + "', expected '" + header + "'");
   std::size_t rows = 0;
-  d.values.reserve(d.count * columns.size());
+  // The header's count is not trusted for the allocation: at most the rows the file has.
+  d.values.reserve(std::min(d.count, l.rows.size()) * columns.size());
   for (std::size_t r = 9; r < l.rows.size(); ++r) {
     if (l.rows[r].empty()) continue;
     if (l.rows[r].size() != columns.size())
@@ -181,12 +184,11 @@ void read_particles(const Dump& d, const fs::path& path, const LammpsExport& e, 
   for (std::size_t k = 0; k < n; ++k) {
     const double* row = &d.values[k * c];
     if (row[0] != static_cast<double>(k + 1))
-      throw InputError(path.string() + ": row " + std::to_string(k + 1) + " holds atom " +
-                       std::to_string(static_cast<long long>(row[0])) + ", expected " + std::to_string(k + 1) +
-                       " (dump_modify sort id)");
+      throw InputError(path.string() + ": row " + std::to_string(k + 1) + " holds atom " + message_number(row[0]) +
+                       ", expected " + std::to_string(k + 1) + " (dump_modify sort id)");
     const dem::DiskKind kind = kind_of_index(k, e);
     if (row[1] != static_cast<double>(static_cast<int>(kind) + 1))
-      throw InputError(path.string() + ": atom " + std::to_string(k + 1) + " has type " + std::to_string(row[1]) +
+      throw InputError(path.string() + ": atom " + std::to_string(k + 1) + " has type " + message_number(row[1]) +
                        ", expected " + std::to_string(static_cast<int>(kind) + 1) + " (its kind in the export)");
     if (!(row[9] > 0)) throw InputError(path.string() + ": atom " + std::to_string(k + 1) + " has radius <= 0");
     s.x[k] = row[2] - e.length * std::floor(row[2] / e.length);
@@ -213,12 +215,13 @@ void read_contacts(const Dump& d, const fs::path& path, const dem::SceneParamete
   std::vector<int> touching(kinematics ? n : 0, 0);
   for (std::size_t r = 0; r < d.count; ++r) {
     const double* row = &d.values[r * c];
-    const auto a = static_cast<long long>(row[0]), b = static_cast<long long>(row[1]);
-    if (a < 1 || b < 1 || a > static_cast<long long>(n) || b > static_cast<long long>(n) || a == b)
-      throw InputError(path.string() + ": entry " + std::to_string(r + 1) + " pairs atoms " + std::to_string(a) +
-                       " and " + std::to_string(b) + ": expected two atoms of 1 to " + std::to_string(n));
+    // Checked as numbers before they become indices (a cast of 1e30 is undefined).
+    const auto atom = [&](double id) { return id >= 1 && id <= static_cast<double>(n) && id == std::floor(id); };
+    if (!atom(row[0]) || !atom(row[1]) || row[0] == row[1])
+      throw InputError(path.string() + ": entry " + std::to_string(r + 1) + " pairs atoms " + message_number(row[0]) +
+                       " and " + message_number(row[1]) + ": expected two atoms of 1 to " + std::to_string(n));
     const double dist = row[2];
-    const auto ia = static_cast<std::size_t>(a - 1), ib = static_cast<std::size_t>(b - 1);
+    const auto ia = static_cast<std::size_t>(row[0]) - 1, ib = static_cast<std::size_t>(row[1]) - 1;
     if (!(dist < s.radius[ia] + s.radius[ib])) continue;  // a neighbour within the cutoff, not a contact
     // del = x_a - x_b, so n from a to b is -del / dist; the tangential force p1 p2 is on a.
     const double nx = -row[6] / dist, ny = -row[7] / dist;

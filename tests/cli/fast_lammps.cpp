@@ -65,7 +65,14 @@ TEST(LammpsDeck, MapsTheContactLawThePlatesAndTheBodyViscosity) {
   EXPECT_NEAR(per_disk * static_cast<double>(deck.info.top_count), scene.loading.pressure * scene.cell.length, 1e-15);
   // Every disk in the data file, in Gouge's order, with its type.
   EXPECT_NE(deck.data.find(std::to_string(p.size()) + " atoms\n"), std::string::npos);
-  EXPECT_EQ(line_starting(deck.data, "1 1 "), "1 1 " + line_starting(deck.data, "1 1 ").substr(4));
+  // The first disk's line: id, type, diameter, density, x, y, z, each number read back exactly.
+  std::istringstream first(line_starting(deck.data, "1 1 "));
+  double id = 0, type = 0, diameter = 0, rho = 0, x = 0, y = 0, z = 1;
+  ASSERT_TRUE(first >> id >> type >> diameter >> rho >> x >> y >> z) << deck.data.substr(0, 400);
+  EXPECT_EQ(diameter, 2 * p.radius[0]);
+  EXPECT_EQ(x, p.x[0]);
+  EXPECT_EQ(y, p.y[0]);
+  EXPECT_EQ(z, 0.0);
   EXPECT_NE(line_starting(deck.data, std::to_string(p.free_count + 1) + " 2 "), "");
   EXPECT_NE(line_starting(deck.data, std::to_string(p.size()) + " 3 "), "");
   // The run: whole snapshots, at least the scene's strain at the start's gap.
