@@ -42,6 +42,59 @@ if bad:
     sys.exit("\n".join(bad))
 PY
 
+# The exact body drag (docs/lammps.md): one free disk under the deck's two fix langevin at
+# T = 0 for gamma = 0.01, damp 4/(3 gamma) with omega and 4/gamma without, for t = 10: its
+# velocity must decay as exp(-gamma t) and its spin as exp(-2 gamma t) (torque
+# -gamma m R^2 omega on I = m R^2 / 2), each within 1e-3. fix langevin's own torque,
+# -(4/3) m R^2 omega / damp, is what makes these the right damps.
+mkdir -p "$dir/drag"
+cat > "$dir/drag/data.one" <<'DATA'
+one disk
+
+1 atoms
+1 atom types
+
+0 10 xlo xhi
+0 10 ylo yhi
+-0.5 0.5 zlo zhi
+
+Atoms # sphere
+
+1 1 1.3 1.0 5.0 5.0 0.0
+DATA
+cat > "$dir/drag/in.drag" <<'DECK'
+units lj
+dimension 2
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+read_data data.one
+set group all density/disc 1.0
+set atom 1 omega 0 0 1.0
+velocity all set 1.0 0 0
+pair_style granular
+pair_coeff * * hooke 1.0 0.0 tangential linear_history 0.1 0.0 0.5 damping mass_velocity
+timestep 0.05
+fix integrate all nve/sphere disc
+fix drag_spin all langevin 0.0 0.0 133.33333333333334 1 omega yes
+fix drag all langevin 0.0 0.0 400 2
+fix plane all enforce2d
+compute spin all property/atom omegaz
+compute spin_sum all reduce sum c_spin
+variable spin equal c_spin_sum
+variable speed equal vx[1]
+thermo_style custom step v_speed v_spin
+thermo_modify format float %.12g
+thermo 200
+run 200
+DECK
+(cd "$dir/drag" && lmp -in in.drag -log none > out) || fail "the drag deck: $(tail -5 "$dir/drag/out")"
+read -r speed spin < <(awk '$1 == 200 { print $2, $3 }' "$dir/drag/out")
+awk -v v="$speed" -v w="$spin" 'BEGIN { ev = exp(-0.1); ew = exp(-0.2)
+  exit !(v > 0 && w > 0 && (v / ev - 1) ^ 2 < 1e-6 && (w / ew - 1) ^ 2 < 1e-6) }' ||
+  fail "body drag: v(10) = $speed (expected $(awk 'BEGIN { print exp(-0.1) }')), omega(10) = $spin (expected $(awk 'BEGIN { print exp(-0.2) }'))"
+
 # calibrate and compare read the imported run unchanged (the fit cut short for time:
 # exit 0, or 3 for a fit that did not converge, with its last iterate written).
 imported=$dir/c/rotation_true/imported_np1
