@@ -1,5 +1,6 @@
 #include "lammps_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -55,7 +56,9 @@ int export_lammps(const fs::path& scene_file, const std::vector<std::string>& ov
   auto last = Clock::now();
   while (run.stage() != dem::Stage::shear) {
     if (run.finished()) throw std::runtime_error("the protocol finished before its shear stage");
-    run.advance(1);
+    // Through the next sample step, where a stage can end (Protocol::on_sample): the
+    // loop stops at the shear stage's first step as a step-by-step one would.
+    run.advance(std::max<std::int64_t>(1, run.state().next_sample_step - run.cell().state().totals.steps));
     for (const std::string& w : run.warnings) std::printf("gouge export-lammps: warning: %s\n", w.c_str());
     run.warnings.clear();
     if (std::chrono::duration<double>(Clock::now() - last).count() >= parsed.scene.output.progress_interval_seconds) {
