@@ -1,6 +1,7 @@
 # The engine: plain C++, no third-party dependency.
 add_library(gouge_dem
   critical_state.cpp
+  dissipation_budget.cpp
   explicit_stability.cpp
   force_evaluation.cpp
   linked_cells.cpp

@@ -120,7 +120,7 @@ void NeighborList::build_block(std::size_t block, const Particles& p, const Peri
     for (std::size_t q = 0; q < count; ++q) {
       const std::uint32_t j = near[q];
       while (k_old < k_old_end && partner[k_old] < j) ++k_old;
-      const bool kept = k_old < k_old_end && partner[k_old] == j;
+      const bool kept = keep_history && k_old < k_old_end && partner[k_old] == j;
       out.partner[row_begin + q] = j;
       for (std::size_t c = 0; c < h; ++c) out.history[(row_begin + q) * h + c] = kept ? history[k_old * h + c] : 0.0;
     }

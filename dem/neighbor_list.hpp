@@ -22,6 +22,9 @@ struct NeighborList {
   // Law::history_size; history[k H] is Δx_t); 0 while the pair is open.
   std::vector<double> history;
   std::size_t history_size = 1;
+  // Whether a rebuild carries over the history of the pairs still listed (always, but
+  // for the experimental Integration/Drop history on rebuild).
+  bool keep_history = true;
   std::vector<double> effective_mass;  // m_i m_j / (m_i + m_j), fixed for the pair
   // Derived from offsets and partner by index_pairs(): the row of each pair, for loops
   // over pairs, and per disk j the pairs (i, j) in which it is the partner, ascending,

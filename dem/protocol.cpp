@@ -367,6 +367,21 @@ Sample Protocol::measure() const {
   s.plate_top_y = st.walls.top_y;
   s.plate_bottom_y = st.walls.bottom_y;
   s.plate_offset_x = st.totals.plate_offset;
+  if (scene_.output.dissipation_budget) {
+    const DissipationBudget& b = st.budget;
+    s.budget_friction_free_free = b.friction_free_free;
+    s.budget_friction_bottom_plate = b.friction_bottom_plate;
+    s.budget_friction_top_plate = b.friction_top_plate;
+    s.budget_released_on_opening = b.released_on_opening;
+    s.budget_viscous_normal = b.viscous_normal;
+    s.budget_viscous_tangential = b.viscous_tangential;
+    s.budget_viscous_coupling = b.viscous_coupling;
+    s.budget_viscous_body_translation = b.viscous_body_translation;
+    s.budget_viscous_body_spin = b.viscous_body_spin;
+    s.budget_elastic_normal = b.elastic_normal;
+    s.budget_elastic_tangential = b.elastic_tangential;
+    s.budget_sampled_power = b.sampled_power;
+  }
   if (scene_.output.contact_kinematics && c.contacts > 0) {
     const double count = static_cast<double>(c.contacts);
     s.mean_abs_rolling = c.abs_rolling / count;

@@ -53,6 +53,11 @@ struct IntegrationParameters {
   // at each rebuild, so that they do not set the skin of all (docs/performance.md,
   // "A skin per disk"). Changes no trajectory either.
   bool skin_per_disk = true;
+  // Experimental (docs/reproduction.md, "Dissipation budget"): every rebuild of the
+  // Verlet list resets the tangential history of all pairs, as a code that keeps Δx_t in
+  // the list without carrying it over would. Changes the trajectory and breaks the energy
+  // audit; off by default.
+  bool drop_history_on_rebuild = false;
 };
 
 struct ProtocolParameters {
@@ -96,6 +101,7 @@ struct OutputParameters {
   double snapshots_per_strain = 10;
   bool vtk = true;
   bool contact_kinematics = true;            // rolling / dislocation / sliding decomposition
+  bool dissipation_budget = false;           // the diagnostic accumulators of dissipation_budget.hpp
   double checkpoint_interval_seconds = 300;  // wall clock
   double progress_interval_seconds = 10;
   InRunFieldParameters in_run;

@@ -46,6 +46,7 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
                            std::to_string(list.partner.size()) + " pairs of " + std::to_string(list.history_size) +
                            " each");
   list.history_size = history_size;
+  list.keep_history = !in.drop_history_on_rebuild;
   // The drift compares with the positions at the last build, so a list is always there,
   // built with the skin the drift tests against. A run that goes on keeps its adapted skin.
   const bool listed = list.offsets.size() == p.size() + 1 && list.x_at_build.size() == p.size();
@@ -57,6 +58,8 @@ ShearCell::ShearCell(const SceneParameters& scene, CellState state)
     list.built_at_step = state_.totals.steps;
   }
   if (!state_.list.indexed()) state_.list.index_pairs(state_.particles);
+  // A resumed run keeps the memory its checkpoint held.
+  if (scene_.output.dissipation_budget && std::isnan(state_.budget.previous_time)) start_budget_memory();
   for (int parity : {0, 1}) {  // the disks, hence the chunks, are fixed for a run
     opening_sums_[parity].resize(chunk_count());
     closing_sums_[parity].resize(chunk_count());
@@ -311,7 +314,9 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
   const bool last = omp_get_thread_num() == omp_get_num_threads() - 1;
   const auto& moved = moved_[pass & 1];
   const bool rebuild = std::any_of(moved.begin(), moved.end(), [](char f) { return f != 0; });
-  if (record || rebuild) {
+  // The budget reads the whole state before the pair pass: the serial path, as a recorded step.
+  const bool budget = scene_.output.dissipation_budget;
+  if (record || rebuild || budget) {
 #pragma omp single
     {
       try {
@@ -331,6 +336,7 @@ void ShearCell::after_drift(Recording recording, std::uint64_t pass, bool closin
         if (rebuild) state_.list.finish_build(state_.particles);
         prepare_pair_arrays();
         if (record) observe_contacts(recording == Recording::contacts);
+        if (budget) accumulate_budget();
       } catch (...) {
         error = std::current_exception();
       }

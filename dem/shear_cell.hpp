@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "contact_kinematics.hpp"
+#include "dissipation_budget.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "periodic_cell.hpp"
@@ -86,6 +87,7 @@ struct CellState {
   NeighborList list;
   Totals totals;
   PlateForceSums plate_sums;
+  DissipationBudget budget;   // with Output/Dissipation budget on
   double body_viscosity = 0;  // γ in force now (preparation may use another value)
 };
 
@@ -192,6 +194,16 @@ class ShearCell {
   template <class Law>
   void observe_contacts_with(bool list_contacts);
   void find_worst_overlap(std::size_t chunk);  // into pair_sums_[chunk]
+  // The dissipation budget of the coming force evaluation, from the state the pair pass
+  // will read (dissipation_budget.cpp); serial, before the pair pass.
+  void accumulate_budget();
+  template <class Law>
+  void accumulate_budget_with();
+  // The budget's springs and sampled power at a recorded step, before its pair pass.
+  template <class Law>
+  void observe_budget_with();
+  // The estimator's memory from the list's current history and time (at construction).
+  void start_budget_memory();
   [[noreturn]] void report_overlap() const;
   // The parts of a step (shear_cell.cpp): shared loops, then their serial rest.
   // With Closing the closing half kick of force evaluation `pass`, with Opening the

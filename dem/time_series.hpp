@@ -45,6 +45,20 @@ struct Sample {
   double mean_abs_rigid_body = 0;
   double homothetic_fraction = 0;
   double antithetic_fraction = 0;
+  // The dissipation budget (dissipation_budget.hpp), when switched on: work since the
+  // start of the run, and the springs and sampled power at the sample.
+  double budget_friction_free_free = 0;
+  double budget_friction_bottom_plate = 0;
+  double budget_friction_top_plate = 0;
+  double budget_released_on_opening = 0;
+  double budget_viscous_normal = 0;
+  double budget_viscous_tangential = 0;
+  double budget_viscous_coupling = 0;
+  double budget_viscous_body_translation = 0;
+  double budget_viscous_body_spin = 0;
+  double budget_elastic_normal = 0;
+  double budget_elastic_tangential = 0;
+  double budget_sampled_power = 0;
 };
 
 struct SeriesField {
@@ -53,9 +67,10 @@ struct SeriesField {
   std::string_view meaning;
   bool kinematics = false;  // only measured with Output/Contact kinematics on
   bool rolling = false;     // only with rolling resistance on (Material/Rolling friction > 0)
+  bool budget = false;      // only with Output/Dissipation budget on
 };
 
-inline constexpr std::array<SeriesField, 27> series_fields{{
+inline constexpr std::array<SeriesField, 39> series_fields{{
     {"time", &Sample::time, "model time since the start of the run"},
     {"stage", &Sample::stage, "0 compression, 1 relaxation, 2 shear"},
     {"shear_strain", &Sample::shear_strain, "integral of 2 v0 / gap dt over the shear stage"},
@@ -85,6 +100,30 @@ inline constexpr std::array<SeriesField, 27> series_fields{{
     {"mean_abs_rigid_body", &Sample::mean_abs_rigid_body, "mean over contacts of |V_rb|", true},
     {"homothetic_fraction", &Sample::homothetic_fraction, "fraction of contacts with a homothetic couple", true},
     {"antithetic_fraction", &Sample::antithetic_fraction, "fraction of contacts with an antithetic couple", true},
+    {"budget_friction_free_free", &Sample::budget_friction_free_free,
+     "Coulomb work between two free disks since the start, without the released energy", false, false, true},
+    {"budget_friction_bottom_plate", &Sample::budget_friction_bottom_plate,
+     "Coulomb work between free disks and the bottom plate's disks since the start", false, false, true},
+    {"budget_friction_top_plate", &Sample::budget_friction_top_plate,
+     "Coulomb work between free disks and the top plate's disks since the start", false, false, true},
+    {"budget_released_on_opening", &Sample::budget_released_on_opening,
+     "energy of the tangential springs of pairs that opened, since the start (in heat)", false, false, true},
+    {"budget_viscous_normal", &Sample::budget_viscous_normal, "work of the contacts' normal dashpots since the start",
+     false, false, true},
+    {"budget_viscous_tangential", &Sample::budget_viscous_tangential,
+     "work of the contacts' tangential (and rolling) dashpots since the start", false, false, true},
+    {"budget_viscous_coupling", &Sample::budget_viscous_coupling,
+     "work of the plate disks' wall-coupling dashpots since the start", false, false, true},
+    {"budget_viscous_body_translation", &Sample::budget_viscous_body_translation,
+     "work of the body viscosity on translation since the start", false, false, true},
+    {"budget_viscous_body_spin", &Sample::budget_viscous_body_spin,
+     "work of the body viscosity on spin since the start", false, false, true},
+    {"budget_elastic_normal", &Sample::budget_elastic_normal, "normal springs 1/2 kn Dx_n^2 of the contacts", false,
+     false, true},
+    {"budget_elastic_tangential", &Sample::budget_elastic_tangential,
+     "tangential springs 1/2 kt Dx_t^2 of the contacts (and rolling springs)", false, false, true},
+    {"budget_sampled_power", &Sample::budget_sampled_power,
+     "paper's P with dDx_t/dt differenced over the interval since the previous observation", false, false, true},
 }};
 
 using TimeSeries = std::vector<Sample>;

@@ -125,9 +125,53 @@ def mode_floor_cases():
                    SMALL + [f"Material/Body viscosity={viscosity}", f"Loading/Shear velocity={v0}", "Cell/Seed=1"])
 
 
+PAPER_CELL = ["Cell/Number of disks=1600", "Cell/Cell length=80", "Protocol/Shear strain=3",
+              "Stability/Maximum overlap fraction=0.5"]
+PAPER_V0 = {1600: 2.5e-4}  # the study's v0 at mu = 4 and 8 on the paper's cell (scripts/reproduce_paper.sh)
+# The top plate's disks weigh about 130 on this cell (0 below: Gouge's default, their mass).
+PLATE_MASSES = ("0", "13", "1300")
+
+
+def limits_cases():
+    """The large-mu limits on the paper's cell (1600 disks, L = 80), one factor of the
+    uncertainty budget at a time around the study's point (t_n/20, v0 = 2.5e-4, the plate
+    disks' mass, 1600 disks), three seeds each. Listed by priority: the time step, the
+    rate, the plate's mass, the size, then mu = 4 where mu = 8 moved."""
+    def case(group, mu, rotation, seed, fraction="20", v0=2.5e-4, mass="0", disks=1600):
+        dt = CONTACT_DURATION / float(fraction)
+        name = f"{group}_mu{mu}_rot{rotation[0]}_dt{fraction}_v{v0:g}_m{mass}_n{disks}_s{seed}"
+        cell = PAPER_CELL if disks == 1600 else [f"Cell/Number of disks={disks}", "Cell/Cell length=80"] + PAPER_CELL[2:]
+        return (name, {"group": group, "mu": mu, "rotation": rotation, "contact_duration_over_dt": fraction,
+                       "dt": f"{dt:.6g}", "v0": f"{v0:g}", "plate_mass": mass, "seed": seed},
+                cell + [f"Integration/Time step={dt:.6g}", f"Cell/Seed={seed}", f"Material/Friction coefficient={mu}",
+                        f"Material/Rotation={rotation}", f"Loading/Shear velocity={v0:g}", f"Loading/Plate mass={mass}"])
+    seeds = ("1", "2", "3")
+    rotations = ("false", "true")
+    for fraction in ("20", "40", "79"):
+        for rotation in rotations:
+            for seed in seeds:
+                yield case("dt", "8", rotation, seed, fraction=fraction)
+    for v0 in (1.25e-4, 6.25e-5):
+        for rotation in rotations:
+            for seed in seeds:
+                yield case("v0", "8", rotation, seed, v0=v0)
+    for mass in PLATE_MASSES[1:]:
+        for rotation in rotations:
+            for seed in seeds:
+                yield case("mass", "8", rotation, seed, mass=mass)
+    # v0 follows the gap (about 46, 92, 184 on this L), so that I is the study's.
+    for disks, v0 in ((800, 1.25e-4), (3200, 5e-4)):
+        for rotation in rotations:
+            for seed in seeds:
+                yield case("size", "8", rotation, seed, v0=v0, disks=disks)
+    for fraction in ("20", "79"):
+        for seed in seeds:
+            yield case("dt", "4", "false", seed, fraction=fraction)
+
+
 STUDIES = {"v0": v0_cases, "time_step": time_step_cases, "cell_size": cell_size_cases,
            "strain_length": strain_length_cases, "preparation": preparation_cases, "output_cost": output_cost_cases,
-           "mode_floor": mode_floor_cases}
+           "mode_floor": mode_floor_cases, "limits": limits_cases}
 FINAL = ("finished", "unreliable", "unstable")
 SUMMARY = ("mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual", "critical_state_start_strain",
            "mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")

@@ -20,9 +20,9 @@ using dem::series_fields;
 
 // The kinematics columns only when measured, the rolling dissipation only with rolling
 // resistance on (so that a scene without it writes the file it always wrote).
-void write_series(const Hdf5Object& group, const dem::TimeSeries& series, bool kinematics, bool rolling) {
+void write_series(const Hdf5Object& group, const dem::TimeSeries& series, bool kinematics, bool rolling, bool budget) {
   for (const auto& f : series_fields)
-    if ((kinematics || !f.kinematics) && (rolling || !f.rolling))
+    if ((kinematics || !f.kinematics) && (rolling || !f.rolling) && (budget || !f.budget))
       group.write(std::string(f.name), dem::column(series, f.member));
   group.set_attribute("contact_kinematics", static_cast<std::int64_t>(kinematics));
 }
@@ -31,7 +31,7 @@ dem::TimeSeries read_series(const Hdf5Object& group) {
   dem::TimeSeries series;
   bool first = true;
   for (const auto& f : series_fields) {
-    if ((f.kinematics || f.rolling) && !group.exists(std::string(f.name))) continue;
+    if ((f.kinematics || f.rolling || f.budget) && !group.exists(std::string(f.name))) continue;
     const std::vector<double> c = group.read<double>(std::string(f.name));
     if (first) series.resize(c.size());
     first = false;
@@ -431,7 +431,9 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
         const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
         const double t_c = L / v0;
         const Hdf5Object ts = file.create_group("timeseries");
-        write_series(ts, run.series, run.series_kinematics, sc.material.rolling.friction > 0);
+        // The budget is Gouge's engine's: an imported run has none.
+        write_series(ts, run.series, run.series_kinematics, sc.material.rolling.friction > 0,
+                     sc.output.dissipation_budget && run.engine.empty());
         if (!run.unmeasured.empty()) {
           std::string list;
           for (const std::string& c : run.unmeasured) list += (list.empty() ? "" : " ") + c;
@@ -663,6 +665,15 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
         t.set_attribute("sum_tangential", st.plate_sums.tangential);
         t.set_attribute("sum_normal", st.plate_sums.normal);
         t.set_attribute("sum_steps", static_cast<std::int64_t>(st.plate_sums.steps));
+        const Hdf5Object budget = file.create_group("cell/budget");
+        for (const auto& b : dem::budget_totals) budget.set_attribute(std::string(b.name), st.budget.*b.member);
+        // The sampled estimator's memory, so that a resumed run differences over the same interval.
+        if (std::isfinite(st.budget.previous_time)) {
+          budget.set_attribute("previous_time", st.budget.previous_time);
+          const std::vector<std::int64_t> keys(st.budget.previous_pairs.begin(), st.budget.previous_pairs.end());
+          budget.write("previous_pairs", keys);
+          budget.write("previous_displacement", st.budget.previous_displacement);
+        }
 
         const dem::ProtocolState& ps = run.state();
         const Hdf5Object g = file.create_group("protocol");
@@ -688,7 +699,7 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& para
           if (ps.probe.measured) write_probe(probe.create_group("result"), ps.probe);
         }
 
-        write_series(file.create_group("timeseries"), run.series(), true, true);
+        write_series(file.create_group("timeseries"), run.series(), true, true, true);
         if (extra) extra(file);
       },
       Finite::required);
@@ -805,6 +816,22 @@ void check_consistent(const Checkpoint& c, const std::string& file) {
         std::pair{"body_viscosity", st.body_viscosity}, std::pair{"sum_tangential", st.plate_sums.tangential},
         std::pair{"sum_normal", st.plate_sums.normal}})
     finite(std::string("cell/totals/") + attribute, v);
+  for (const auto& b : dem::budget_totals) finite("cell/budget/" + std::string(b.name), st.budget.*b.member);
+  const dem::DissipationBudget& memory = st.budget;
+  if (!std::isnan(memory.previous_time)) {
+    finite("cell/budget@previous_time", memory.previous_time);
+    if (memory.previous_time > st.totals.time)
+      corrupt(name("cell/budget@previous_time"), message_number(memory.previous_time),
+              "at most cell/totals@time = " + message_number(st.totals.time));
+    length_is("cell/budget/previous_displacement", memory.previous_displacement.size(), memory.previous_pairs.size(),
+              "values, one per key of cell/budget/previous_pairs");
+    each("cell/budget/previous_displacement", memory.previous_displacement, false);
+    for (std::size_t k = 0; k < memory.previous_pairs.size(); ++k)
+      if (memory.previous_pairs[k] >= static_cast<std::uint64_t>(n) * n ||
+          (k > 0 && memory.previous_pairs[k] <= memory.previous_pairs[k - 1]))
+        corrupt(name("cell/budget/previous_pairs[" + std::to_string(k) + "]"), std::to_string(memory.previous_pairs[k]),
+                "keys i n + j below n^2, strictly increasing");
+  }
   if (t.time < 0) corrupt(name("cell/totals/time"), message_number(t.time), ">= 0");
   if (st.body_viscosity < 0) corrupt(name("cell/totals/body_viscosity"), message_number(st.body_viscosity), ">= 0");
 
@@ -903,6 +930,21 @@ Checkpoint read_and_check(const std::filesystem::path& path) {
   st.totals.shear_strain = t.attribute_double("shear_strain");
   st.totals.plate_offset = t.attribute_double("plate_offset");
   st.totals.time = t.attribute_double("time");
+  // A checkpoint from before the budget has none: its totals start at 0.
+  if (file.exists("cell/budget")) {
+    const Hdf5Object budget = file.open_group("cell/budget");
+    for (const auto& b : dem::budget_totals) st.budget.*b.member = budget.attribute_double(std::string(b.name));
+    if (budget.has_attribute("previous_time")) {
+      st.budget.previous_time = budget.attribute_double("previous_time");
+      const std::vector<std::int64_t> keys = budget.read<std::int64_t>("previous_pairs");
+      st.budget.previous_displacement = budget.read<double>("previous_displacement");
+      st.budget.previous_pairs.clear();
+      for (const std::int64_t k : keys) {
+        if (k < 0) corrupt(budget.where() + "/previous_pairs", std::to_string(k), "keys i n + j >= 0");
+        st.budget.previous_pairs.push_back(static_cast<std::uint64_t>(k));
+      }
+    }
+  }
   // Bounded so that the step arithmetic (steps + intervals) cannot overflow.
   constexpr std::int64_t max_steps = std::int64_t{1} << 52;
   st.totals.steps = int_attribute(t, "steps", 0, max_steps);

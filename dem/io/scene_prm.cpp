@@ -121,6 +121,11 @@ void bind(ParameterBinder& entry, dem::SceneParameters& s) {
         "get a larger skin of their own at each rebuild, from how fast each moved, so that the list "
         "lasts as long as the other disks allow; a pair is listed when its gap is below the mean of "
         "its two disks' skins. No trajectory depends on it.");
+  entry("Drop history on rebuild", s.integration.drop_history_on_rebuild, Bool(),
+        "Experimental: reset the tangential history of every pair at each rebuild of the Verlet list, "
+        "as a code that does not carry it over would (a test of the paper's mu_h, docs/reproduction.md). "
+        "Changes the trajectory, makes it depend on the skin, and the energy audit counts the dropped "
+        "spring energy as a residual.");
   entry("Minimum Verlet skin", s.integration.minimum_skin, Double(0, dem::largest_scale),
         "Smallest delta of 'Adaptive skin'.");
   entry("Maximum Verlet skin", s.integration.maximum_skin, Double(0, dem::largest_scale),
@@ -172,6 +177,11 @@ void bind(ParameterBinder& entry, dem::SceneParameters& s) {
   entry("Contact kinematics", s.output.contact_kinematics, Bool(),
         "Decompose every contact into rolling, dislocation, sliding and rigid-body motion "
         "(paper, 'Measure of rolling'): time series, summary and snapshot fields.");
+  entry("Dissipation budget", s.output.dissipation_budget, Bool(),
+        "Diagnostic accumulators of where the work goes (docs/data-format.md, 'Dissipation budget'): "
+        "friction by contact class, the energy released when contacts open, the viscous work by term, "
+        "the normal and tangential spring energy and the paper's sampled estimator of P, as budget_* "
+        "columns of the time series. Changes no trajectory; costs one more pass over the pairs per step.");
   entry("Checkpoint interval", s.output.checkpoint_interval_seconds, Double(1, dem::largest_scale),
         "Wall-clock seconds between checkpoints (and rewrites of run.h5).");
   entry("Progress interval", s.output.progress_interval_seconds, Double(0, dem::largest_scale),

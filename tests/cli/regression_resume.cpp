@@ -18,10 +18,17 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
   return a;
 }
 
-TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
-  const auto dir = fresh_directory("resume");
+// Interrupted twice (in the preparation and in the shear, the middle part on two
+// threads), the resumed run is the uninterrupted one bit for bit; with the dissipation
+// budget on, its columns too (its totals and the sampled estimator's memory are in the
+// checkpoint).
+void expect_resume_bit_identical(const std::string& name, const std::vector<std::string>& extra,
+                                 std::filesystem::path* split_run = nullptr) {
+  const auto dir = fresh_directory(name);
+  const std::vector<std::string> small_cell = with(gouge::testing::small_cell, extra);
   const auto scene = write_scene(dir, "");
   const auto whole = dir / "whole", split = dir / "split";
+  if (split_run) *split_run = split / "run.h5";
   const auto a = run_dem(with({scene.string(), "--output", whole.string()}, small_cell));
   ASSERT_EQ(a.code, 0) << a.err;
   const io::Checkpoint end_a = io::read_checkpoint(whole / "checkpoint.h5");
@@ -56,6 +63,16 @@ TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   for (std::size_t i = 0; i < sa.size(); ++i)
     for (const auto& f : dem::series_fields) ASSERT_EQ(sa[i].*(f.member), sb[i].*(f.member)) << f.name << " row " << i;
   EXPECT_EQ(io::read_snapshots(whole / "run.h5", total).size(), io::read_snapshots(split / "run.h5", total).size());
+}
+
+TEST(Resume, ResumedRunIsBitIdenticalToTheUninterruptedOne) { expect_resume_bit_identical("resume", {}); }
+
+TEST(Resume, ResumedRunWithTheDissipationBudgetIsBitIdentical) {
+  std::filesystem::path run;
+  expect_resume_bit_identical("resume_budget", {"--set", "Output/Dissipation budget=true"}, &run);
+  const auto sa = io::read_time_series(run);
+  ASSERT_FALSE(sa.empty());
+  EXPECT_GT(sa.back().budget_friction_free_free, 0.0);  // the columns are there and measured
 }
 
 // Across the elastic probe: interrupted in its first ramp and again in its pressure

@@ -18,13 +18,7 @@ using namespace gouge::dem;
 
 using test_scenes::bare_scene;
 using test_scenes::free_state;
-
-// History Δx_t of pair (i, j), i < j, or NaN when the pair is not listed.
-double history(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
-  for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-    if (list.partner[k] == j) return list.history[k];
-  return std::nan("");
-}
+using test_scenes::history;
 
 // --- Tangential spring in the engine -------------------------------------------------
 // Disk 1 sits above disk 0 with overlap 0.1; both are so heavy (ρ = 1e15) that the

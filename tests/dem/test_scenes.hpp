@@ -1,6 +1,8 @@
 #pragma once
 // Scenes and hand-built states shared by the engine tests.
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "dem/shear_cell.hpp"
@@ -36,6 +38,13 @@ inline CellState free_state(const std::vector<std::array<double, 3>>& disks, dou
   st.walls.load = 0;
   st.body_viscosity = 0;
   return st;
+}
+
+// History Δx_t of pair (i, j), i < j, or NaN when the pair is not listed.
+inline double history(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+  for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
+    if (list.partner[k] == j) return list.history[k * list.history_size];
+  return std::nan("");
 }
 
 // A small shear cell (200 disks, L = 30) prepared fast and sheared at v0 = 1e-3.
