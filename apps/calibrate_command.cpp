@@ -45,38 +45,8 @@ Parameter parameter_of(const std::string& flag, const std::string& name) {
   return *p;
 }
 
-// The physical range of each parameter (docs/stability.md, "Files and processes"): a --hold value or a
-// --bounds end outside it is refused (exit 2) naming the flag, the value and the range.
-struct PhysicalRange {
-  double lower, upper;
-  bool lower_open, upper_open;
-  const char* why;
-};
-
-PhysicalRange physical_range(const Parameter p) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  switch (p) {
-    case Parameter::shear_modulus:
-      return {0, inf, true, true, "a modulus"};
-    case Parameter::poisson_ratio:
-      return {0, 0.5, false, true, "a granular layer's Poisson ratio; 0.5 is incompressible"};
-    case Parameter::coupling_modulus:
-      return {0, inf, true, true, "a modulus"};
-    case Parameter::internal_length:
-      return {0, inf, true, true, "a length"};
-    case Parameter::friction_angle:
-    case Parameter::residual_friction_angle:
-      return {0, 90, true, true, "an angle in degrees"};
-    case Parameter::friction_hardening:
-      return {-inf, 0, true, false, "softening from the peak to the residual friction"};
-    case Parameter::dilatancy_angle:
-      return {0, 90, false, true, "an angle in degrees"};
-  }
-  return {-inf, inf, true, true, ""};
-}
-
 double physical(const std::string& flag, const Parameter p, const std::string& text, const double v) {
-  const PhysicalRange r = physical_range(p);
+  const PhysicalRange& r = info(p).range;
   const bool above = r.lower_open ? v > r.lower : v >= r.lower;
   const bool below = r.upper_open ? v < r.upper : v <= r.upper;
   if (!(above && below)) {

@@ -24,17 +24,6 @@ namespace gouge::coupling {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-constexpr ParameterInfo parameter_table[parameter_count] = {
-    {Parameter::shear_modulus, "shear_modulus", "Material/Shear modulus", "stress"},
-    {Parameter::poisson_ratio, "poisson_ratio", "Material/Poisson ratio", "1"},
-    {Parameter::coupling_modulus, "coupling_modulus", "Material/Coupling modulus", "stress"},
-    {Parameter::internal_length, "internal_length", "Material/Internal length", "length"},
-    {Parameter::friction_angle, "friction_angle", "Plasticity/Friction angle", "degree"},
-    {Parameter::residual_friction_angle, "residual_friction_angle", "Plasticity/Residual friction angle", "degree"},
-    {Parameter::friction_hardening, "friction_hardening", "Plasticity/Friction hardening modulus", "1"},
-    {Parameter::dilatancy_angle, "dilatancy_angle", "Plasticity/Dilatancy angle", "degree"},
-};
-
 std::size_t index(const Parameter p) { return static_cast<std::size_t>(p); }
 
 std::string number(const double x) {
@@ -638,40 +627,11 @@ Bound default_bound(const Parameter p, const MaterialParameters& start, const Ca
 }
 }  // namespace
 
-const ParameterInfo& info(const Parameter p) { return parameter_table[index(p)]; }
-
 std::optional<Parameter> parameter_named(const std::string& name) {
   for (const ParameterInfo& i : parameter_table)
     if (name == i.name) return i.id;
   return std::nullopt;
 }
-
-namespace {
-double MaterialParameters::*member(const Parameter p) {
-  switch (p) {
-    case Parameter::shear_modulus:
-      return &MaterialParameters::shear_modulus;
-    case Parameter::poisson_ratio:
-      return &MaterialParameters::poisson_ratio;
-    case Parameter::coupling_modulus:
-      return &MaterialParameters::coupling_modulus;
-    case Parameter::internal_length:
-      return &MaterialParameters::internal_length;
-    case Parameter::friction_angle:
-      return &MaterialParameters::friction_angle;
-    case Parameter::residual_friction_angle:
-      return &MaterialParameters::residual_friction_angle;
-    case Parameter::friction_hardening:
-      return &MaterialParameters::friction_hardening;
-    case Parameter::dilatancy_angle:
-      return &MaterialParameters::dilatancy_angle;
-  }
-  return &MaterialParameters::shear_modulus;
-}
-}  // namespace
-
-double& value_of(MaterialParameters& m, const Parameter p) { return m.*member(p); }
-double value_of(const MaterialParameters& m, const Parameter p) { return m.*member(p); }
 
 std::vector<double> observe(const WindowProfiles& model, const std::vector<double>& field,
                             const ProfileObservation& where, const KernelNormalisation normalisation) {
@@ -980,20 +940,7 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   // User bounds that exclude what the data say directly (by more than 3σ) leave no
   // solution the data allow: refused before any fit.
   auto direct_of = [&](const Parameter p) -> const Measured* {
-    switch (p) {
-      case Parameter::shear_modulus:
-        return &result.direct.shear_modulus;
-      case Parameter::poisson_ratio:
-        return &result.direct.poisson_ratio;
-      case Parameter::friction_angle:
-        return &result.direct.friction_angle;
-      case Parameter::residual_friction_angle:
-        return &result.direct.residual_friction_angle;
-      case Parameter::dilatancy_angle:
-        return &result.direct.dilatancy_angle;
-      default:
-        return nullptr;
-    }
+    return info(p).direct ? &(result.direct.*info(p).direct) : nullptr;
   };
   for (const auto& [p, b] : settings.bounds) {
     const Measured* e = direct_of(p);

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,18 +29,6 @@ enum class Parameter : unsigned int {
   friction_hardening,
   dilatancy_angle,
 };
-inline constexpr std::size_t parameter_count = 8;
-
-struct ParameterInfo {
-  Parameter id;
-  const char* name;   // in calibration.h5 and on --hold
-  const char* entry;  // the `gouge fe` entry it sets
-  const char* unit;
-};
-const ParameterInfo& info(Parameter p);
-std::optional<Parameter> parameter_named(const std::string& name);
-double& value_of(MaterialParameters& m, Parameter p);
-double value_of(const MaterialParameters& m, Parameter p);
 
 // A coarse-grained profile window of the DEM, normalised as the forward model's
 // (forward_model.hpp), on bins that are nearly independent (spaced by at least two
@@ -111,6 +100,101 @@ struct DirectEstimates {
   // The bending check: couple stress against curvature (couple_curvature()), the DEM's.
   Measured couple_slope, couple_stress;
 };
+
+// Where a --hold value or a --bounds end must lie (docs/stability.md, "Files and
+// processes"): outside it, gouge calibrate refuses the flag naming the range and why.
+struct PhysicalRange {
+  double lower, upper;
+  bool lower_open, upper_open;
+  const char* why;
+};
+
+// A calibrated parameter: one row of parameter_table, in the order of enum Parameter
+// (checked at compile time). A new parameter is an enum value, a row here, its default
+// bounds (calibration.cpp) and, when it has one, its direct estimate.
+struct ParameterInfo {
+  Parameter id;
+  const char* name;   // in calibration.h5 and on --hold
+  const char* entry;  // the `gouge fe` entry it sets: 'Section/Entry'
+  const char* unit;
+  double MaterialParameters::*member;
+  Measured DirectEstimates::*direct;  // its direct estimate; nullptr: none
+  PhysicalRange range;
+};
+
+inline constexpr double unbounded = std::numeric_limits<double>::infinity();
+inline constexpr std::array parameter_table = {
+    ParameterInfo{Parameter::shear_modulus,
+                  "shear_modulus",
+                  "Material/Shear modulus",
+                  "stress",
+                  &MaterialParameters::shear_modulus,
+                  &DirectEstimates::shear_modulus,
+                  {0, unbounded, true, true, "a modulus"}},
+    ParameterInfo{Parameter::poisson_ratio,
+                  "poisson_ratio",
+                  "Material/Poisson ratio",
+                  "1",
+                  &MaterialParameters::poisson_ratio,
+                  &DirectEstimates::poisson_ratio,
+                  {0, 0.5, false, true, "a granular layer's Poisson ratio; 0.5 is incompressible"}},
+    ParameterInfo{Parameter::coupling_modulus,
+                  "coupling_modulus",
+                  "Material/Coupling modulus",
+                  "stress",
+                  &MaterialParameters::coupling_modulus,
+                  nullptr,
+                  {0, unbounded, true, true, "a modulus"}},
+    ParameterInfo{Parameter::internal_length,
+                  "internal_length",
+                  "Material/Internal length",
+                  "length",
+                  &MaterialParameters::internal_length,
+                  nullptr,
+                  {0, unbounded, true, true, "a length"}},
+    ParameterInfo{Parameter::friction_angle,
+                  "friction_angle",
+                  "Plasticity/Friction angle",
+                  "degree",
+                  &MaterialParameters::friction_angle,
+                  &DirectEstimates::friction_angle,
+                  {0, 90, true, true, "an angle in degrees"}},
+    ParameterInfo{Parameter::residual_friction_angle,
+                  "residual_friction_angle",
+                  "Plasticity/Residual friction angle",
+                  "degree",
+                  &MaterialParameters::residual_friction_angle,
+                  &DirectEstimates::residual_friction_angle,
+                  {0, 90, true, true, "an angle in degrees"}},
+    ParameterInfo{Parameter::friction_hardening,
+                  "friction_hardening",
+                  "Plasticity/Friction hardening modulus",
+                  "1",
+                  &MaterialParameters::friction_hardening,
+                  nullptr,
+                  {-unbounded, 0, true, false, "softening from the peak to the residual friction"}},
+    ParameterInfo{Parameter::dilatancy_angle,
+                  "dilatancy_angle",
+                  "Plasticity/Dilatancy angle",
+                  "degree",
+                  &MaterialParameters::dilatancy_angle,
+                  &DirectEstimates::dilatancy_angle,
+                  {0, 90, false, true, "an angle in degrees"}},
+};
+inline constexpr std::size_t parameter_count = parameter_table.size();
+
+constexpr bool parameter_table_in_enum_order() {
+  for (std::size_t i = 0; i < parameter_count; ++i)
+    if (static_cast<std::size_t>(parameter_table[i].id) != i) return false;
+  return true;
+}
+static_assert(parameter_table_in_enum_order(),
+              "parameter_table must list the parameters in the order of enum Parameter");
+
+constexpr const ParameterInfo& info(Parameter p) { return parameter_table[static_cast<std::size_t>(p)]; }
+std::optional<Parameter> parameter_named(const std::string& name);
+inline double& value_of(MaterialParameters& m, Parameter p) { return m.*info(p).member; }
+inline double value_of(const MaterialParameters& m, Parameter p) { return m.*info(p).member; }
 
 struct ParameterResult {
   double value = 0, error = 0;  // ± one standard deviation (NaN when held)

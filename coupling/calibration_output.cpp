@@ -202,6 +202,30 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
   });
 }
 
+namespace {
+// The subsection `section` of a gouge fe scene with every calibrated parameter whose entry
+// lies in it (parameter_table), after the fixed entries `first`, aligned on '='.
+std::string calibrated_section(const MaterialParameters& m, const std::string& section,
+                               const std::vector<std::pair<std::string, std::string>>& first) {
+  std::vector<std::pair<std::string, std::string>> lines = first;
+  for (const ParameterInfo& p : parameter_table) {
+    const std::string entry = p.entry;
+    if (entry.rfind(section + "/", 0) != 0) continue;
+    std::ostringstream value;
+    value << std::setprecision(10) << m.*p.member;
+    lines.emplace_back(entry.substr(section.size() + 1), value.str());
+  }
+  std::size_t width = 0;
+  for (const auto& l : lines) width = std::max(width, l.first.size());
+  std::ostringstream s;
+  s << "subsection " << section << "\n";
+  for (const auto& [name, value] : lines)
+    s << "  set " << std::left << std::setw(static_cast<int>(width)) << name << " = " << value << "\n";
+  s << "end\n";
+  return s.str();
+}
+}  // namespace
+
 std::string calibrated_scene(const CalibrationData& data, const CalibrationSettings& settings,
                              const CalibrationResult& result, const SceneLoad& load) {
   const MaterialParameters& m = result.material;
@@ -233,19 +257,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "  set Rotation at plates     = " << result.plate_rotation << "\n"
     << "  set Top velocity           = " << 2 * data.shear_velocity << "\n"
     << "end\n"
-    << "subsection Material\n"
-    << "  set Shear modulus    = " << m.shear_modulus << "\n"
-    << "  set Poisson ratio    = " << m.poisson_ratio << "\n"
-    << "  set Coupling modulus = " << m.coupling_modulus << "\n"
-    << "  set Internal length  = " << m.internal_length << "\n"
-    << "end\n"
-    << "subsection Plasticity\n"
-    << "  set Enabled                    = true\n"
-    << "  set Friction angle             = " << m.friction_angle << "\n"
-    << "  set Residual friction angle    = " << m.residual_friction_angle << "\n"
-    << "  set Friction hardening modulus = " << m.friction_hardening << "\n"
-    << "  set Dilatancy angle            = " << m.dilatancy_angle << "\n"
-    << "end\n"
+    << calibrated_section(m, "Material", {}) << calibrated_section(m, "Plasticity", {{"Enabled", "true"}})
     << "subsection Nonlinear solver\n"
     << "  set Relative tolerance = 1e-09\n"
     << "end\n"
