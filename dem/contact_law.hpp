@@ -82,8 +82,9 @@ class ContactLaw {
   double elastic_energy(ContactPair c, std::span<const double, history_size> history) const {
     return 0.5 * kn_ * c.overlap * c.overlap + 0.5 * kt_ * history[0] * history[0];
   }
-  // ½ kt Δx_t²: what the tangential spring of an opening pair still holds (tiny: the
-  // Coulomb bound shrinks with the overlap), counted as frictional dissipation.
+  // ½ kt Δx_t²: what the tangential spring of an opening pair still holds, counted as
+  // frictional dissipation. Up to ½ (μ kn Δx_n)² / kt for a sticking pair that opens
+  // within a step: 57 % of the heat at μ = 8 (docs/physics.md, "Energy audit").
   ReleasedEnergy released_on_opening(ContactPair, std::span<const double, history_size> history) const {
     return {0.5 * kt_ * history[0] * history[0], 0.0};
   }

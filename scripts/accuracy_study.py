@@ -169,9 +169,30 @@ def limits_cases():
             yield case("dt", "4", "false", seed, fraction=fraction)
 
 
+def budget_cases():
+    """The dissipation budget on the paper's cell, mu = 0.5 to 8, both rotations, one seed:
+    which accounting of the frictional power gives the paper's mu_h (scripts/budget_table.py,
+    docs/reproduction.md). v0 is the paper study's, doubled with the gap (I the study's);
+    each run once more with the experimental rebuild that drops the tangential history."""
+    v0_of = {"0.5": "1e-3", "0.6": "1e-3", "0.7": "1e-3", "0.9": "1e-3", "1": "1e-3", "2": "5e-4", "4": "2.5e-4",
+             "8": "2.5e-4"}
+    dt = CONTACT_DURATION / 20
+    for drop in ("false", "true"):
+        for rotation in ("true", "false"):
+            for mu, v0 in v0_of.items():
+                yield (f"mu{mu}_rot{rotation[0]}{'_drop' if drop == 'true' else ''}",
+                       {"mu": mu, "rotation": rotation, "v0": v0, "drop_history": drop, "seed": "1"},
+                       PAPER_CELL[:2] + ["Protocol/Shear strain=2", "Stability/Maximum overlap fraction=0.5",
+                                         f"Integration/Time step={dt:.6g}", f"Material/Friction coefficient={mu}",
+                                         f"Material/Rotation={rotation}", f"Loading/Shear velocity={v0}",
+                                         "Output/Dissipation budget=true",
+                                         f"Integration/Drop history on rebuild={drop}", "Cell/Seed=1"])
+
+
 STUDIES = {"v0": v0_cases, "time_step": time_step_cases, "cell_size": cell_size_cases,
            "strain_length": strain_length_cases, "preparation": preparation_cases, "output_cost": output_cost_cases,
-           "mode_floor": mode_floor_cases, "limits": limits_cases}
+           "mode_floor": mode_floor_cases, "limits": limits_cases,
+           "budget": budget_cases}
 FINAL = ("finished", "unreliable", "unstable")
 SUMMARY = ("mu_s", "mu_s_err", "mu_h", "mu_h_err", "energy_residual", "critical_state_start_strain",
            "mean_abs_rolling", "mean_abs_dislocation", "mean_abs_sliding", "mean_abs_rigid_body")

@@ -26,4 +26,10 @@ print("wrong side:", bad) if bad else None
 sys.exit(1 if bad else 0)
 PY
 grep -q "| what the paper states | paper | Gouge | agrees |" "$dir/paper/reproduction.md" || fail "no comparison table"
-echo "1 passed, 0 failed"
+# The two modes exclude each other, refused before any run.
+code=0
+bash "$source/scripts/reproduce_paper.sh" --quick --converged --no-setup --gouge "$gouge" --output "$dir/both" \
+  > "$dir/both.log" 2>&1 || code=$?
+[ "$code" = 2 ] && grep -q "exclude each other" "$dir/both.log" && [ ! -e "$dir/both" ] \
+  || fail "--quick --converged: exit $code, $(cat "$dir/both.log")"
+echo "2 passed, 0 failed"
