@@ -12,7 +12,6 @@ tables docs/accuracy/STUDY.csv are written from whatever has finished (one row p
 run); scripts/accuracy_tables.py turns them into the error models and plots.
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -21,6 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 import gouge  # noqa: E402
+from table_csv import write_csv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "examples" / "shear_cell_quick.prm"
@@ -127,7 +127,6 @@ def mode_floor_cases():
 
 PAPER_CELL = ["Cell/Number of disks=1600", "Cell/Cell length=80", "Protocol/Shear strain=3",
               "Stability/Maximum overlap fraction=0.5"]
-PAPER_V0 = {1600: 2.5e-4}  # the study's v0 at mu = 4 and 8 on the paper's cell (scripts/reproduce_paper.sh)
 # The top plate's disks weigh about 130 on this cell (0 below: Gouge's default, their mass).
 PLATE_MASSES = ("0", "13", "1300")
 
@@ -248,17 +247,8 @@ def write_table(study, cases, runs):
     rows = [r for r in (row_of(study, n, k, runs / study / n) for n, k, _ in cases) if r]
     if not rows:
         return 0
-    out = ROOT / "docs" / "accuracy" / f"{study}.csv"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    keys = list(rows[0].keys())
-    tmp = out.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        f.write(f"# made by: /usr/bin/python3 scripts/accuracy_study.py --only {study}\n")
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow(r)
-    os.replace(tmp, out)
+    write_csv(ROOT / "docs" / "accuracy" / f"{study}.csv", rows,
+              f"/usr/bin/python3 scripts/accuracy_study.py --only {study}")
     return len(rows)
 
 

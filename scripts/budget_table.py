@@ -17,7 +17,6 @@ and normalised by P0 = <F_n> 2 v0 as the C++ critical state does:
 Errors are block-average standard errors (python/gouge/stats.py).
 """
 import argparse
-import csv
 import math
 import os
 import sys
@@ -28,6 +27,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 import gouge  # noqa: E402
 from gouge.stats import block_average  # noqa: E402
+from table_csv import write_csv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 MU = ("0.5", "0.6", "0.7", "0.9", "1", "2", "4", "8")
@@ -52,6 +52,9 @@ def estimates(folder, window):
     start = float(s["critical_state_start_strain"])
     rows = np.nonzero(strain >= start)[0]
     rows = rows[rows > 0]
+    if len(rows) < 2:
+        raise SystemExit(f"budget_table: {folder}/run.h5 has {len(rows)} samples of the critical state "
+                         f"(from strain {start:.3g}); it needs 2 or more")
     fn = run.series("force_normal")[rows].mean()
     v0 = float(run["timeseries"].attrs["shear_velocity"])
     p0 = fn * 2 * v0
@@ -106,19 +109,8 @@ def main():
             rows.append(r)
     if not rows:
         sys.exit(f"budget_table: no finished run under {o.runs}/budget")
-    keys = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
     out = Path(o.output)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        f.write(f"# made by: /usr/bin/python3 scripts/budget_table.py --window {o.window:g}\n")
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in r.items()})
-    os.replace(tmp, out)
+    write_csv(out, rows, f"/usr/bin/python3 scripts/budget_table.py --window {o.window:g}", digits=5)
     cols = ("mu_s", "mu_h", "mu_h_free", "mu_h_kept", "mu_h_sampled", "mu_h_drop")
     print("| mu | rotating | " + " | ".join(cols) + " | window sd | viscous/friction |")
     print("|---" * (len(cols) + 4) + "|")

@@ -15,10 +15,11 @@ errors in quadrature. Printed as markdown; the CSV has one row per setting.
 import argparse
 import csv
 import math
-import os
 import sys
 from collections import defaultdict
 from pathlib import Path
+
+from table_csv import write_csv  # the scripts' folder is the first on sys.path
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = {"contact_duration_over_dt": "20", "v0": "0.00025", "plate_mass": "0", "disks": "1600"}
@@ -85,15 +86,9 @@ def main():
                      "effect": effect, "effect_err": effect_err, "energy_residual": s["residual"],
                      "cpu_seconds": s["cpu"]})
     out = Path(o.output)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        f.write("# made by: /usr/bin/python3 scripts/limits_table.py\n")
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in r.items()})
-    os.replace(tmp, out)
+    if not rows:
+        sys.exit(f"limits_table: no finished setting in {o.table}")
+    write_csv(out, rows, "/usr/bin/python3 scripts/limits_table.py", digits=5)
     print("| μ | rotating | setting | seeds | μ_s | effect on μ_s | audit residual | CPU s |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
