@@ -118,8 +118,9 @@ int import_lammps(const fs::path& dir, const fs::path& output) {
   summary.status = "finished";
   summary.steps = imported.info.steps;
   const io::LammpsExport& e = imported.info;
-  const io::RunContents contents{parsed.scene, imported.series, e.free_count,    e.bottom_count + e.top_count,
-                                 nullptr,      false,           imported.engine, imported.unmeasured};
+  // LAMMPS measures no dissipation budget: an import has none of its columns.
+  const io::RunContents contents{parsed.scene, imported.series, e.free_count,    e.bottom_count + e.top_count, nullptr,
+                                 false,        false,           imported.engine, imported.unmeasured};
   const std::string run_id = io::new_run_id();
   io::write_text_atomically(output / "used_parameters.prm",
                             std::string("# Written by gouge ") + gouge::version + "\n" + parsed.used_text);

@@ -413,6 +413,7 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
                              p.size() - p.free_count,
                              run.state().probe.measured ? &run.state().probe : nullptr,
                              run.scene().output.contact_kinematics,
+                             run.scene().output.dissipation_budget,
                              {},
                              {}};
   write_run_file(path, parameters_text, contents, summary, snapshots, run_id);
@@ -431,9 +432,7 @@ void write_run_file(const std::filesystem::path& path, const std::string& parame
         const double L = sc.cell.length, v0 = sc.loading.shear_velocity, p0 = sc.loading.pressure;
         const double t_c = L / v0;
         const Hdf5Object ts = file.create_group("timeseries");
-        // The budget is Gouge's engine's: an imported run has none.
-        write_series(ts, run.series, run.series_kinematics, sc.material.rolling.friction > 0,
-                     sc.output.dissipation_budget && run.engine.empty());
+        write_series(ts, run.series, run.series_kinematics, sc.material.rolling.friction > 0, run.series_budget);
         if (!run.unmeasured.empty()) {
           std::string list;
           for (const std::string& c : run.unmeasured) list += (list.empty() ? "" : " ") + c;

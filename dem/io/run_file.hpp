@@ -45,6 +45,7 @@ struct RunContents {
   std::size_t free_disks = 0, plate_disks = 0;
   const dem::ProbeResult* probe = nullptr;  // written when measured
   bool series_kinematics = false;           // the series has the kinematics columns
+  bool series_budget = false;               // and the dissipation budget's (gouge dem's engine only)
   // A run of another engine: its name (root attribute `engine`; empty: gouge dem) and
   // the series columns it did not measure (NaN, listed in /timeseries@not_measured).
   std::string engine;
