@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "coupling/calibration.hpp"
 #include "continuum/fe_hdf5.hpp"
 #include "coupling/calibration_output.hpp"
+#include "coupling/initial_state.hpp"
 #include "coupling/scene_check.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -33,6 +35,8 @@ struct CalibrateOptions {
   fs::path output, scene_check_output;
   bool output_given = false, print_parameters = false, scene_check_output_given = false, verbose = true;
   CalibrationSettings settings;
+  std::vector<Law> laws{all_laws.begin(), all_laws.end()};
+  bool initial_profile = true;  // --initial-state profile
 };
 
 Parameter parameter_of(const std::string& flag, const std::string& name) {
@@ -143,6 +147,27 @@ CommandLine command_line(CalibrateOptions& o) {
            throw io::InputError("flag", "--shear-modulus", v, "one of probe, secant, free");
          s.shear_modulus = v;
        }},
+      {"--law", "constant|critical-state|critical-state-softening|all",
+       "the law fitted: constant dilatancy, the critical state (dilatancy from the void ratio's\n"
+       "distance to the DEM's critical one), or that with a state-dependent strength too; all: each,\n"
+       "the lowest AIC = chi2 + 2k chosen, every law's delta AIC printed and in calibration.h5 [all]",
+       [&o](const std::string& v) {
+         if (v == "all") {
+           o.laws.assign(all_laws.begin(), all_laws.end());
+         } else if (const auto law = law_named(v)) {
+           o.laws = {*law};
+         } else {
+           throw io::InputError("flag", "--law", v, "one of constant, critical-state, critical-state-softening, all");
+         }
+       }},
+      {"--initial-state", "profile|uniform",
+       "the critical-state laws' initial void ratio: the DEM's packing across the gap (the solid\n"
+       "fraction of its last snapshot before the shear) or its e0 everywhere [profile]",
+       [&o](const std::string& v) {
+         if (v != "profile" && v != "uniform")
+           throw io::InputError("flag", "--initial-state", v, "one of profile, uniform");
+         o.initial_profile = v == "profile";
+       }},
       {"--quiet", "", "no progress lines or table", [&o](const std::string&) { o.verbose = false; }},
   };
   add_print_parameters(c, o.print_parameters);
@@ -157,7 +182,9 @@ void print_parameters(std::ostream& out) {
   }
   out << "# default bounds: G, G_c in [G0/100, 100 G0] (G_c down to G0/1000), nu in [0, 0.45],\n"
          "# internal length in [0.05 R0, H/4], friction angles in [1, 80] (residual [0.5, 80]) degrees,\n"
-         "# friction hardening in [-50, 0], dilatancy angle in [0, 45] degrees\n";
+         "# friction hardening in [-50, 0], dilatancy angle in [0, 45] degrees, critical void ratio in\n"
+         "# [0.001, 10], state dilatancy in [0, 0.99/|e0 - e_c|] (from 1e-3 of that), state strength in\n"
+         "# [0, the bound that keeps 0 < sin(phi) (1 - k_mu (e0 - e_c)) < 1]\n";
 }
 
 // calibrated.prm through `gouge fe` in `dir` (a child process: the FE model initialises
@@ -226,10 +253,24 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
         << "maximum time')";
     throw io::InputError("file", "RUN.h5", run_file.string(), why.str());
   }
-  const CalibrationData data = calibration_data(run, fields);
+  CalibrationData data = calibration_data(run, fields);
+  // The packing's own initial state, for the laws that have one (a run without snapshots
+  // before its shear, or without the void ratio, keeps e0 everywhere, and says so).
+  const bool state_laws = std::any_of(o.laws.begin(), o.laws.end(), [](const Law l) { return l != Law::constant; });
+  if (o.initial_profile && state_laws && std::isfinite(data.initial_void_ratio)) {
+    try {
+      const InitialState initial = initial_state(run_file, run);
+      data.initial_void_ratio_profile = initial.profile;
+      data.initial_state_source = initial.source;
+    } catch (const io::InputError& e) {
+      data.initial_state_source = std::string("uniform e0: no profile (") + e.what() + ")";
+    }
+    if (o.verbose) std::cout << "calibrate: initial state: " << data.initial_state_source << "\n";
+  }
   if (!o.output_given) o.output = run_file.parent_path() / "calibration";
   if (o.verbose) o.settings.progress = [](const std::string& line) { std::cout << "calibrate: " << line << std::endl; };
-  CalibrationResult result = calibrate(data, o.settings);
+  CalibrationResult result = calibrate_laws(data, o.settings, o.laws);
+  o.settings.law = result.law;  // the scene check and the files: the chosen law's
   fs::create_directories(o.output);
   // The scene is handed over only if it runs through the calibration's window.
   if (!o.scene_check_output_given) o.scene_check_output = o.output / "scene_check";

@@ -13,7 +13,8 @@ add_library(gouge_continuum_core
   fe_records.cpp
   fe_hdf5.cpp
   fe_hdf5_reader.cpp
-  cosserat_column.cpp)
+  cosserat_column.cpp
+  void_ratio_profile.cpp)
 target_include_directories(gouge_continuum_core PUBLIC ${GOUGE_INCLUDE_DIRS})
 # LAPACK's banded LU (dgbsv) for the column's Newton solves.
 find_package(LAPACK REQUIRED)

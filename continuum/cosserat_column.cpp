@@ -125,6 +125,8 @@ CosseratColumn::CosseratColumn(const ConstitutiveLaw& law, const ColumnSettings&
   solution_.assign(n, 0.0);
   previous_.assign(n, 0.0);
   states_.assign(points_.size(), law_.initial_state());
+  if (settings.initial_void_ratio)
+    for (std::size_t q = 0; q < points_.size(); ++q) states_[q].void_ratio = settings.initial_void_ratio(points_[q].y);
   stresses_.assign(points_.size(), GeneralisedVector{});
   fixed_.assign(n, false);
   top_ux_ = n_u_ - 1;

@@ -32,6 +32,9 @@ struct ColumnSettings {
   bool rotation_fixed = true;
   // The imperfection: the strength factor at height y (1 everywhere by default).
   std::function<double(double)> strength;
+  // The void ratio e at height y before shear (the critical-state law's initial state);
+  // empty: the law's 'Initial void ratio' everywhere.
+  std::function<double(double)> initial_void_ratio;
   // Newton: |R|_inf <= max(absolute, relative max(|R_0|_inf, |pressure load|_inf)), as the 2D model.
   unsigned int max_newton_iterations = 30;
   double relative_tolerance = 1e-9, absolute_tolerance = 1e-14;

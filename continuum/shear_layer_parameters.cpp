@@ -1,4 +1,5 @@
 #include "continuum/shear_layer_parameters.hpp"
+#include "continuum/void_ratio_profile.hpp"
 #include "io/machine_memory.hpp"
 
 #include "continuum/profile_fields.hpp"
@@ -257,6 +258,18 @@ void ShearLayerParameters::add_parameters(ParameterHandler& prm) {
     prm.add_action(entry,
                    [this](const std::string& value) { plasticity.critical_state.enabled = value != "constant"; });
   }
+  {
+    const std::string entry = "Initial void ratio profile";
+    prm.declare_entry(entry, format_void_ratio_profile(initial_void_ratio_profile), Patterns::Anything(),
+                      "e0 across the layer, as points y/H:e separated by commas (H the unloaded height; piecewise "
+                      "linear between them, held beyond the ends): the DEM's relaxed packing, written by gouge "
+                      "calibrate. Empty: 'Initial void ratio' everywhere. Read with 'Dilatancy law = critical "
+                      "state'. Allowed: empty, or at least 2 points with y/H strictly ascending in [0, 1] and e in "
+                      "(0, 10].");
+    prm.add_action(entry, [this](const std::string& value) {
+      initial_void_ratio_profile = parse_void_ratio_profile(value, "Plasticity/Initial void ratio profile");
+    });
+  }
   reals("Plasticity");
   prm.leave_subsection();
 
@@ -420,6 +433,25 @@ void ShearLayerParameters::validate() const {
     check_combined(a2, -plasticity.a1, plasticity.a1, a1, std::abs(plasticity.a2), max_parameter_scale,
                    "the weights must satisfy a1 - a2 >= 0 and a1 + a2 > 0");
     validate_in_section(plasticity, "Plasticity");
+    if (!initial_void_ratio_profile.empty()) {
+      // The law's range at every point of the profile, as at the uniform e0.
+      const std::string entry = "Plasticity/Initial void ratio profile";
+      continuum::validate(initial_void_ratio_profile, entry);
+      if (plasticity.critical_state.enabled)
+        for (const auto& [f, e] : initial_void_ratio_profile) {
+          DruckerPragerCosserat at = plasticity;
+          at.critical_state.initial_void_ratio = e;
+          try {
+            continuum::validate(at);
+          } catch (const io::InputError& error) {
+            std::ostringstream point;
+            point << f << ":" << e;
+            throw io::InputError("parameter", entry, point.str(),
+                                 "points where the law holds: at e = " + text(e) + ", 'Plasticity/" + error.name() +
+                                     "' = " + error.value() + " is outside " + error.allowed());
+          }
+        }
+    }
     if (!(elasticity.coupling_modulus > 0.0))
       throw io::InputError("parameter", "Material/Coupling modulus", text(elasticity.coupling_modulus),
                            "allowed range (0, 1e50] when plasticity is enabled");
@@ -588,6 +620,11 @@ std::vector<std::string> ShearLayerParameters::reductions() const {
     r.push_back(os.str());
   }
   return r;
+}
+
+double ShearLayerParameters::initial_void_ratio(const double y) const {
+  return initial_void_ratio_profile.empty() ? plasticity.critical_state.initial_void_ratio
+                                            : void_ratio_at(initial_void_ratio_profile, y / height);
 }
 
 double ShearLayerParameters::imperfection_strength(const double y) const {

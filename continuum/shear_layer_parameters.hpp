@@ -8,6 +8,7 @@
 #include "continuum/constitutive_law.hpp"
 #include "continuum/cosserat_elasticity.hpp"
 #include "continuum/cosserat_plasticity.hpp"
+#include "continuum/void_ratio_profile.hpp"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -39,6 +40,8 @@ struct ShearLayerParameters {
   CosseratElasticity elasticity{1.0, 0.25, 0.5, 1.0};
   bool plasticity_enabled = false;
   DruckerPragerCosserat plasticity{};
+  // The critical-state law's e0 across the layer (y/H, e); empty: 'Initial void ratio'.
+  VoidRatioProfile initial_void_ratio_profile;
 
   // Imperfection: strength factor 1 - amplitude * exp(-((y - y0)/w)^2)
   double imperfection_amplitude = 0.0, imperfection_position = 0.5, imperfection_width = 0.05;
@@ -110,6 +113,8 @@ struct ShearLayerParameters {
   // line each; empty when the full problem is solved.
   std::vector<std::string> reductions() const;
   double imperfection_strength(double y) const;
+  // e before shear at height y of the unloaded layer: the profile's, else 'Initial void ratio'.
+  double initial_void_ratio(double y) const;
   // The material of the layer: elastic, or elastoplastic when 'Plasticity/Enabled'.
   ConstitutiveLaw material() const;
 };

@@ -108,6 +108,7 @@ void ShearLayer::Implementation::setup_dofs() {
         // Map the reference point on the axis-aligned rectangle.
         const double y = cell->vertex(0)[1] + points[q][1] * (cell->vertex(2)[1] - cell->vertex(0)[1]);
         strength[cell->active_cell_index() * n_q + q] = prm.imperfection_strength(y);
+        if (!states.empty()) states[cell->active_cell_index() * n_q + q].void_ratio = prm.initial_void_ratio(y);
       }
 }
 

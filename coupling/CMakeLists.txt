@@ -15,7 +15,8 @@ endif()
 if(TARGET gouge_homogenization)
   find_package(Ceres REQUIRED)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-  add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp scene_check.cpp)
+  add_library(gouge_calibration forward_model.cpp calibration.cpp calibration_output.cpp scene_check.cpp
+              initial_state.cpp)
   target_link_libraries(gouge_calibration PUBLIC gouge_coupling gouge_homogenization gouge_hdf5 Ceres::ceres
                         PRIVATE Eigen3::Eigen gouge_warnings)
 endif()

@@ -603,6 +603,17 @@ bool coupling_follows_default(const CalibrationSettings& s) { return !settings_h
 // and its rate problem no unique solution (docs/coupling.md).
 constexpr double minimum_dilatancy = 0.01;
 
+// The least and the largest state parameter e − e_c at the start, over the initial
+// profile's levels (e0 alone without one); NaN where the run has no void ratio.
+std::pair<double, double> state_range(const CalibrationData& data, const double critical_void_ratio) {
+  double least = data.initial_void_ratio - critical_void_ratio, most = least;
+  for (const auto& point : data.initial_void_ratio_profile) {
+    least = std::min(least, point.second - critical_void_ratio);
+    most = std::max(most, point.second - critical_void_ratio);
+  }
+  return {least, most};
+}
+
 Bound default_bound(const Parameter p, const MaterialParameters& start, const CalibrationData& data) {
   const double G = std::max(start.shear_modulus, 1e-12);
   switch (p) {
@@ -622,10 +633,67 @@ Bound default_bound(const Parameter p, const MaterialParameters& start, const Ca
       return {-50.0, 0.0, 0.1};
     case Parameter::dilatancy_angle:
       return {minimum_dilatancy, 45.0, 5.0};
+    case Parameter::critical_void_ratio: {
+      // On the DEM's side of e0 (a dense packing stays dense), up to twice its distance.
+      const double e0 = data.initial_void_ratio, e_c = start.critical_void_ratio, d = e_c - e0;
+      if (!std::isfinite(d) || d == 0) return {1e-3, 10.0, 0.01};
+      return {std::max(1e-3, std::min(e0 + 0.1 * d, e_c + d)), std::max(e0 + 0.1 * d, e_c + d), std::abs(d) / 4};
+    }
+    case Parameter::dilatancy_rate: {
+      // sin ψ = k_d |e0 − e_c| at the start stays below 1 (the law's own range) at every level.
+      const auto [least, most] = state_range(data, start.critical_void_ratio);
+      const double psi0 = std::max(std::abs(least), std::abs(most));
+      const double upper = std::isfinite(psi0) && psi0 > 0 ? std::min(1e4, 0.99 / psi0) : 1e4;
+      return {1e-3 * upper, upper, std::max(start.dilatancy_rate, 1e-2 * upper)};
+    }
+    case Parameter::strength_rate: {
+      // 0 < sin φ (1 − k_μ ψ0) < 1 at the start for every φ the fit may reach (up to
+      // 1.5 × its start): loose (ψ0 > 0) below 1/ψ0, dense below (1/sin φ − 1)/|ψ0|.
+      const auto [least, most] = state_range(data, start.critical_void_ratio);
+      const double sin_phi = std::sin(std::min(80.0, 1.5 * start.friction_angle) * std::numbers::pi / 180);
+      double upper = 1e4;
+      if (most > 0) upper = std::min(upper, 0.99 / most);                         // the loosest level
+      if (least < 0) upper = std::min(upper, 0.99 * (1 / sin_phi - 1) / -least);  // the densest
+      return {0.0, std::min(1e4, upper), std::min(1e4, upper) / 4};
+    }
   }
   return {0, 0, 1};
 }
+
+// Whether a parameter belongs to a law: the constant law has no state, the
+// critical-state laws no dilatancy angle, and only the softening one a state strength.
+bool in_law(const Law law, const Parameter p) {
+  switch (p) {
+    case Parameter::dilatancy_angle:
+      return law == Law::constant;
+    case Parameter::critical_void_ratio:
+    case Parameter::dilatancy_rate:
+      return law != Law::constant;
+    case Parameter::strength_rate:
+      return law == Law::critical_state_softening;
+    default:
+      return true;
+  }
+}
 }  // namespace
+
+const char* law_name(const Law law) {
+  switch (law) {
+    case Law::constant:
+      return "constant";
+    case Law::critical_state:
+      return "critical-state";
+    case Law::critical_state_softening:
+      return "critical-state-softening";
+  }
+  return "?";
+}
+
+std::optional<Law> law_named(const std::string& name) {
+  for (const Law l : all_laws)
+    if (name == law_name(l)) return l;
+  return std::nullopt;
+}
 
 std::optional<Parameter> parameter_named(const std::string& name) {
   for (const ParameterInfo& i : parameter_table)
@@ -663,6 +731,21 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
   // (docs/coupling.md, "What the model cannot follow").
   d.dilation_fit_to = d.strain_max;
   d.critical_state_from = run.critical_state_start_strain;
+  if (run.void_ratio.size() == run.strain.size()) {
+    d.initial_void_ratio = run.void_ratio.front();
+    // Over the second half of the shear (or from the critical state's start, if later): a
+    // loose packing's void ratio still creeps down after μ* has become stationary.
+    const double from = std::max(run.critical_state_start_strain, 0.5 * d.strain_max);
+    std::vector<double> steady;
+    for (std::size_t i = 0; i < run.strain.size(); ++i)
+      if (run.strain[i] >= from) steady.push_back(run.void_ratio[i]);
+    if (steady.size() >= 2) {
+      double mean = 0;
+      for (const double e : steady) mean += e;
+      d.critical_void_ratio = mean / static_cast<double>(steady.size());
+      d.critical_void_ratio_err = stationary_noise(steady).error_of_mean(static_cast<double>(steady.size()));
+    }
+  }
   for (const std::string& path : fields_files) {
     homogenization::FieldsFile f;
     try {
@@ -745,11 +828,37 @@ ForwardSettings forward_settings(const CalibrationData& data, const CalibrationS
   s.cells = settings.cells;
   s.degree = settings.degree;
   s.rotation_fixed = settings.plate_rotation != "free";
+  if (std::isfinite(data.initial_void_ratio)) s.initial_void_ratio = data.initial_void_ratio;
+  s.initial_void_ratio_profile = data.initial_void_ratio_profile;
   for (const ProfileObservation& o : data.profiles) s.windows.push_back({o.strain_from, o.strain_to});
   return s;
 }
 
 namespace {
+// k_d from the DEM's void ratio, e = (1 + e0)(1 + Δh/h0) − 1 on the bins of h(γ): the
+// weighted slope of ln |e − e_c| against γ over the bins where |e − e_c| exceeds three of
+// its errors (the bin's and e_c's), slope = −(1 + e_c) k_d. NaN with fewer than 3 such bins.
+Measured state_decay(const CalibrationData& d) {
+  std::vector<double> x, sx, y, sy;
+  const double e_c = d.critical_void_ratio;
+  for (std::size_t i = 0; i < d.dilation.strain.size(); ++i) {
+    const double e = (1 + d.initial_void_ratio) * (1 + d.dilation.value[i] / d.initial_gap) - 1;
+    const double err =
+        std::hypot((1 + d.initial_void_ratio) * d.dilation.error[i] / d.initial_gap, d.critical_void_ratio_err);
+    const double psi = std::abs(e - e_c);
+    if (!(psi > 3 * err) || d.dilation.strain[i] < 0.02) continue;
+    x.push_back(d.dilation.strain[i]);
+    sx.push_back(0.0);
+    y.push_back(std::log(psi));
+    sy.push_back(err / psi);
+  }
+  const Measured slope = york_slope(x, sx, y, sy);
+  if (!(slope.value < 0))
+    return {nan, nan, "no decay of |e − e_c| resolved in the DEM's void ratio (fewer than 3 bins 3σ from e_c)"};
+  return {-slope.value / (1 + e_c), slope.error / (1 + e_c),
+          "−(slope of ln |e − e_c| against γ) / (1 + e_c), bins where |e − e_c| > 3σ"};
+}
+
 DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& start) {
   DirectEstimates e;
   auto unmeasured = [](const std::string& why) { return Measured{nan, nan, why}; };
@@ -849,6 +958,22 @@ DirectEstimates direct_estimates(const CalibrationData& d, MaterialParameters& s
   const CoupleCurvature bending = couple_curvature(d.profiles, d.mean_radius);
   e.couple_slope = bending.slope;
   e.couple_stress = bending.mean;
+  // The critical state's void ratio, and the state dilatancy from the decay of the DEM's
+  // state parameter, ψ_s ∝ exp(−(1 + e_c) k_d γ) (γ_p ≈ γ past the elastic rise).
+  e.initial_void_ratio = {d.initial_void_ratio, nan, "void ratio of the DEM at the start of the shear"};
+  e.critical_void_ratio = {d.critical_void_ratio, d.critical_void_ratio_err,
+                           "mean void ratio of the DEM over the second half of the shear (error: correlated series)"};
+  e.dilatancy_rate = unmeasured("the run has no void-ratio series");
+  if (std::isfinite(d.critical_void_ratio)) {
+    start.critical_void_ratio = d.critical_void_ratio;
+    e.dilatancy_rate = state_decay(d);
+    if (!std::isfinite(e.dilatancy_rate.value))  // the transient within a few bins: from its length
+      e.dilatancy_rate = {std::log(20.0) / ((1 + d.critical_void_ratio) * std::max(d.critical_state_from, 0.05)), nan,
+                          e.dilatancy_rate.source +
+                              "; k_d = ln 20 / ((1 + e_c) γ_cs) instead, the transient down "
+                              "to 5 % where the run's critical state starts"};
+    if (std::isfinite(e.dilatancy_rate.value)) start.dilatancy_rate = e.dilatancy_rate.value;
+  }
   // The starting point of the joint fit: the direct estimates where they exist.
   if (d.probe) {
     start.shear_modulus = d.probe->shear_modulus;
@@ -912,8 +1037,34 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   held[index(Parameter::coupling_modulus)] = true;
   why[index(Parameter::coupling_modulus)] =
       "held at G_c = G (the data hold no elastic skew response; G_c >= G keeps the slip mode stable with a1 > a2)";
-  const bool softening = result.direct.friction_hardening.value < 0.0;
-  if (!softening) {
+  // The law (docs/coupling.md, "Which law"): a parameter the law does not have is held,
+  // and the softening law's peak comes from the state, not from the plastic strain.
+  result.law = settings.law;
+  const bool state_law = settings.law != Law::constant;
+  if (state_law && !std::isfinite(data.critical_void_ratio))
+    throw io::InputError("option", "--law", law_name(settings.law),
+                         "a law the run can carry: the critical-state laws need the DEM's void ratio over its "
+                         "critical state (/timeseries/void_ratio), which this run does not have");
+  start.critical_state = state_law;
+  for (const ParameterInfo& i : parameter_table)
+    if (!in_law(settings.law, i.id)) {
+      held[index(i.id)] = true;
+      why[index(i.id)] = std::string("held: not a parameter of the ") + law_name(settings.law) + " law";
+    }
+  // e_c is fitted from the DEM's (its start): the model's e follows the plastic volume
+  // change, the DEM's the gap, and the two differ by the elastic lateral strain that the
+  // confined layer stores in the transient (0.014 of 0.04 in the round trip's truth,
+  // tests/coupling/physics_law_choice.cpp; docs/coupling.md, "Which law").
+  if (state_law) start.dilatancy_angle = 0;
+  if (!in_law(settings.law, Parameter::strength_rate)) start.strength_rate = 0;
+  const bool softening = settings.law != Law::critical_state_softening && result.direct.friction_hardening.value < 0.0;
+  if (settings.law == Law::critical_state_softening) {
+    held[index(Parameter::friction_hardening)] = held[index(Parameter::residual_friction_angle)] = true;
+    why[index(Parameter::friction_hardening)] =
+        "held at 0: in this law the state strength carries the peak and its softening";
+    why[index(Parameter::residual_friction_angle)] = "no plastic-strain softening: equal to the friction angle";
+    start.friction_hardening = 0;
+  } else if (!softening) {
     held[index(Parameter::friction_hardening)] = held[index(Parameter::residual_friction_angle)] = true;
     why[index(Parameter::friction_hardening)] =
         "held at 0: the data show no peak above μ_s (peak − μ_s below 2σ), so no softening";
@@ -951,6 +1102,7 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
                                " within 3σ (these bounds exclude every solution the data allow)");
   }
   for (const ParameterInfo& i : parameter_table) {
+    if (!in_law(settings.law, i.id)) continue;  // held at a value the law does not read
     const double v = value_of(start, i.id);
     const Bound& b = bound[index(i.id)];
     if (!(b.lower < b.upper))
@@ -964,6 +1116,22 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
 
   ForwardSettings forward = forward_settings(data, settings);
   result.residual_count = residual_count(data);
+  if (state_law) {
+    // A loose packing's compaction unloads the confined σ_xx and σ_zz faster than the state
+    // hardens it: the column's tangent is singular from the first plastic step, for every
+    // k_d and k_μ the law allows (docs/continuum.md, section 4b). Said here, once.
+    ++result.forward_solves;
+    const ForwardResult first = simulate(start, forward);
+    if (!first.converged)
+      throw io::InputError("option", "--law", law_name(settings.law),
+                           "a law the column can solve from this run's state (e0 − e_c = " +
+                               number(data.initial_void_ratio - data.critical_void_ratio) + "): " + first.failure +
+                               (state_range(data, data.critical_void_ratio).second > 0
+                                    ? "; a loose packing's compaction (here at e0 or at a level of the initial "
+                                      "profile) unloads the confined layer faster than the state hardens it "
+                                      "(docs/continuum.md, section 4b)"
+                                    : ""));
+  }
   // χ² need not have one minimum in the length (the boundary layers and the band trade
   // against each other): the fit starts from the best of a log scan over its range.
   const auto scan_length = [&](const ForwardSettings& f) {
@@ -1201,7 +1369,7 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
     if (result.material.friction_hardening == 0.0) {
       ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
       r.value = result.material.friction_angle;
-      r.note = "no softening (friction hardening 0): the floor does not act; set equal to the friction angle";
+      r.note = "held: no softening (friction hardening 0), the floor does not act; set equal to the friction angle";
     }
     result.model = simulate(result.material, forward);
     ++result.forward_solves;
@@ -1214,21 +1382,27 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
     // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
     // (or by half its value), the others at the fit.
     for (const ParameterInfo& i : parameter_table) {
-      if (result.parameters[index(i.id)].fitted) continue;
+      if (result.parameters[index(i.id)].fitted || !in_law(settings.law, i.id)) continue;
       if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
       const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
       const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
       double worst = 0;
+      int tried = 0, solved = 0;
       for (const double moved : {v - step, v + step}) {
         if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
         MaterialParameters m = result.material;
         value_of(m, i.id) = moved;
         ++result.forward_solves;
+        ++tried;
         const double chi2 = chi2_of(data, forward, m);
-        if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2);
+        if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2), ++solved;
       }
       std::ostringstream w;
-      w << "; moving it by " << number(step) << " changes χ² by " << number(worst);
+      w << "; moving it by " << number(step);
+      if (tried > 0 && solved == 0)
+        w << " fails the column on both sides (no χ² there)";
+      else
+        w << " changes χ² by " << number(worst) << (solved < tried ? " (the column fails on the other side)" : "");
       result.parameters[index(i.id)].note += w.str();
     }
   };
@@ -1381,6 +1555,82 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   say("done: χ² " + number(result.chi2) + " over " + std::to_string(result.residual_count) + " residuals, " +
       std::to_string(result.forward_solves) + " forward solves");
   return result;
+}
+
+CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationSettings& settings,
+                                 const std::vector<Law>& laws) {
+  if (laws.empty()) throw std::invalid_argument("calibrate_laws: no law to fit");
+  std::vector<LawFit> fits;
+  std::optional<CalibrationResult> best;
+  unsigned int total_solves = 0;  // of every law's fit: the result's count
+  for (const Law law : laws) {
+    LawFit f;
+    f.law = law;
+    if (law != Law::constant && !std::isfinite(data.critical_void_ratio)) {
+      f.failure = "the run has no void-ratio series over its critical state";
+      f.chi2 = f.aic = f.delta_aic = nan;
+      fits.push_back(f);
+      continue;
+    }
+    CalibrationSettings s = settings;
+    s.law = law;
+    // The profiles are the chosen law's alone (computed once it is chosen, below).
+    if (laws.size() > 1) s.profile_points = 0;
+    if (settings.progress) settings.progress(std::string("law: ") + law_name(law));
+    CalibrationResult r;
+    try {
+      r = calibrate(data, s);
+    } catch (const io::InputError& e) {
+      if (laws.size() == 1) throw;
+      f.failure = e.what();
+      f.chi2 = f.aic = f.delta_aic = nan;
+      fits.push_back(f);
+      continue;
+    }
+    total_solves += r.forward_solves;
+    f.converged = r.converged;
+    f.chi2 = r.chi2;
+    f.birge_ratio = r.birge_ratio;
+    f.residual_count = r.residual_count;
+    f.fitted = r.free.size();
+    f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
+    if (!std::isfinite(f.aic)) f.failure = "the fit failed: " + r.message;
+    fits.push_back(f);
+    // A failed fit (r.failures) is not chosen while another law has a result.
+    const auto rank = [](const CalibrationResult& c) {
+      return std::pair{!c.failures.empty(), c.chi2 + 2.0 * static_cast<double>(c.free.size())};
+    };
+    if (std::isfinite(f.aic) && (!best || rank(r) < rank(*best))) best = std::move(r);
+  }
+  if (!best) {
+    std::string why;
+    for (const LawFit& f : fits) why += std::string(why.empty() ? "" : "; ") + law_name(f.law) + ": " + f.failure;
+    throw io::InputError("option", "--law", "the laws asked", "a law that fits this run (" + why + ")");
+  }
+  if (laws.size() > 1 && settings.profile_points > 0) {
+    // The chosen law again with its profile likelihoods; a profile that moves a held value
+    // changes its χ², so its row is taken from this fit.
+    CalibrationSettings s = settings;
+    s.law = best->law;
+    if (settings.progress) settings.progress(std::string("the chosen law, with its profiles: ") + law_name(s.law));
+    best = calibrate(data, s);
+    total_solves += best->forward_solves;
+    for (LawFit& f : fits)
+      if (f.law == best->law) {
+        f.converged = best->converged;
+        f.chi2 = best->chi2;
+        f.birge_ratio = best->birge_ratio;
+        f.fitted = best->free.size();
+        f.aic = best->chi2 + 2.0 * static_cast<double>(f.fitted);
+      }
+  }
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const LawFit& f : fits)
+    if (std::isfinite(f.aic)) lowest = std::min(lowest, f.aic);
+  for (LawFit& f : fits) f.delta_aic = f.aic - lowest;
+  best->laws = std::move(fits);
+  best->forward_solves = total_solves;
+  return *best;
 }
 
 }  // namespace gouge::coupling

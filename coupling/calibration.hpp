@@ -28,7 +28,20 @@ enum class Parameter : unsigned int {
   residual_friction_angle,
   friction_hardening,
   dilatancy_angle,
+  critical_void_ratio,
+  dilatancy_rate,
+  strength_rate,
 };
+
+// The law a calibration fits (docs/coupling.md, "Which law"): the constant dilatancy
+// β = sin ψ; the critical state, β = −k_d (e − e_c) with the void ratio e a state that
+// starts at the DEM's e0; and the critical state whose strength follows the state too,
+// μ(1 − k_μ (e − e_c)), the dense packing's peak (its softening then comes from the
+// state alone: the plastic-strain softening h_μ is held at 0).
+enum class Law : unsigned int { constant, critical_state, critical_state_softening };
+inline constexpr std::array all_laws = {Law::constant, Law::critical_state, Law::critical_state_softening};
+const char* law_name(Law law);  // "constant", "critical-state", "critical-state-softening"
+std::optional<Law> law_named(const std::string& name);
 
 // A coarse-grained profile window of the DEM, normalised as the forward model's
 // (forward_model.hpp), on bins that are nearly independent (spaced by at least two
@@ -55,6 +68,16 @@ struct CalibrationData {
   double dilation_fit_to = 0;      // h(γ) is fitted up to here (the whole run)
   double critical_state_from = 0;  // the run's critical-state start strain
   double mu_s = 0, mu_s_err = 0;
+  // The DEM's void ratio (run.h5 /timeseries/void_ratio): at the start of the shear, and
+  // its mean over the critical state with the error of a correlated series' mean. NaN
+  // where the run has no void-ratio series (the critical-state laws are then refused).
+  double initial_void_ratio = std::numeric_limits<double>::quiet_NaN();
+  double critical_void_ratio = std::numeric_limits<double>::quiet_NaN();
+  double critical_void_ratio_err = std::numeric_limits<double>::quiet_NaN();
+  // The packing's e across the gap at the shear's start (coupling/initial_state.hpp), the
+  // critical-state laws' initial state; empty: e0 everywhere.
+  continuum::VoidRatioProfile initial_void_ratio_profile;
+  std::string initial_state_source;  // how it was made; empty: uniform
   std::optional<ElasticProbe> probe;
   std::vector<ProfileObservation> profiles;
   // The column's discretisation error per residual (in the order of
@@ -81,6 +104,8 @@ struct CalibrationSettings {
   // G: "probe" (held at the elastic probe's small-strain value; fitted where the run has no
   // probe), "secant" (held at the secant of the loading curve), or "free" (fitted).
   std::string shear_modulus = "probe";
+  // The law fitted (calibrate()); calibrate_laws() fits each of a list.
+  Law law = Law::constant;
   // Each progress line of the fit as it happens (its stages, starts, refits); empty: none.
   // The library reports, the caller decides where it goes (gouge calibrate prints it).
   std::function<void(const std::string& line)> progress;
@@ -99,6 +124,9 @@ struct DirectEstimates {
   Measured skew_slope;  // EIV slope of skew stress / p0 against (ω̇ − Ω̇)/γ̇
   // The bending check: couple stress against curvature (couple_curvature()), the DEM's.
   Measured couple_slope, couple_stress;
+  // The critical state's void ratio, and the state dilatancy k_d whose transient
+  // ψ_s ∝ exp(−(1 + e) k_d γ_p) has decayed to 5 % where the run's critical state starts.
+  Measured initial_void_ratio, critical_void_ratio, dilatancy_rate;
 };
 
 // Where a --hold value or a --bounds end must lie (docs/stability.md, "Files and
@@ -180,6 +208,27 @@ inline constexpr std::array parameter_table = {
                   &MaterialParameters::dilatancy_angle,
                   &DirectEstimates::dilatancy_angle,
                   {0, 90, false, true, "an angle in degrees"}},
+    ParameterInfo{Parameter::critical_void_ratio,
+                  "critical_void_ratio",
+                  "Plasticity/Critical void ratio",
+                  "1",
+                  &MaterialParameters::critical_void_ratio,
+                  &DirectEstimates::critical_void_ratio,
+                  {0, 10, true, false, "a void ratio"}},
+    ParameterInfo{Parameter::dilatancy_rate,
+                  "dilatancy_rate",
+                  "Plasticity/State dilatancy",
+                  "1",
+                  &MaterialParameters::dilatancy_rate,
+                  &DirectEstimates::dilatancy_rate,
+                  {0, 1e6, false, false, "the state dilatancy k_d"}},
+    ParameterInfo{Parameter::strength_rate,
+                  "strength_rate",
+                  "Plasticity/State strength",
+                  "1",
+                  &MaterialParameters::strength_rate,
+                  nullptr,
+                  {0, 1e6, false, false, "the state strength k_mu"}},
 };
 inline constexpr std::size_t parameter_count = parameter_table.size();
 
@@ -206,7 +255,20 @@ struct ParameterResult {
   double profile_lower = 0, profile_upper = 0;       // Δχ² = 1 interval (NaN where the curve does not rise)
 };
 
+// One law's fit in a comparison of laws: Akaike's criterion AIC = χ² + 2k (k the fitted
+// parameters; χ² with the data's and the column's errors, before any Birge inflation),
+// ΔAIC against the lowest of the laws compared.
+struct LawFit {
+  Law law = Law::constant;
+  bool converged = false;
+  double chi2 = 0, birge_ratio = 1, aic = 0, delta_aic = 0;
+  std::size_t fitted = 0, residual_count = 0;
+  std::string failure;  // why this law was not fitted (no void ratio in the run ...); empty: fitted
+};
+
 struct CalibrationResult {
+  Law law = Law::constant;   // the law of this fit
+  std::vector<LawFit> laws;  // calibrate_laws(): every law compared, in the order asked
   bool converged = false;
   std::string message;  // the solver's or the forward model's last word
   DirectEstimates direct;
@@ -270,6 +332,12 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
 // its bounds, bounds that exclude the starting point); a fit that does not converge is
 // returned with converged = false and the last iterate.
 CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettings& settings);
+
+// calibrate() under each of `laws`, then the one with the lowest AIC, its `laws` listing
+// every law's χ², fitted count, AIC and ΔAIC. A law the data cannot carry (no void ratio
+// for the critical state) is listed with its reason and left out of the choice.
+CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationSettings& settings,
+                                 const std::vector<Law>& laws);
 
 // York's errors-in-variables straight line y = a + b x through points with errors on
 // both coordinates (York et al. 2004, Am. J. Phys. 72:367, uncorrelated errors): the

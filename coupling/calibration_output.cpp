@@ -72,6 +72,32 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     file.set_attribute("plate_rotation_setting", settings.plate_rotation);
     file.set_attribute("chi2_rotation_fixed", result.chi2_rotation_fixed);
     file.set_attribute("chi2_rotation_free", result.chi2_rotation_free);
+    file.set_attribute("law", std::string(law_name(result.law)));
+    {
+      // Every law compared (calibrate_laws), in the order asked: docs/data-format-calibration.md.
+      const io::Hdf5Object g = file.create_group("laws");
+      std::vector<std::string> names, failures;
+      std::vector<double> chi2, aic, delta_aic, birge;
+      std::vector<std::int64_t> fitted, converged;
+      for (const LawFit& f : result.laws) {
+        names.emplace_back(law_name(f.law));
+        failures.push_back(f.failure);
+        chi2.push_back(f.chi2);
+        aic.push_back(f.aic);
+        delta_aic.push_back(f.delta_aic);
+        birge.push_back(f.birge_ratio);
+        fitted.push_back(static_cast<std::int64_t>(f.fitted));
+        converged.push_back(f.converged);
+      }
+      g.set_attribute("names", join(names, "\n"));
+      g.set_attribute("failures", join(failures, "\n"));
+      g.write("chi2", chi2);
+      g.write("aic", aic);
+      g.write("delta_aic", delta_aic);
+      g.write("birge_ratio", birge);
+      g.write("fitted", fitted);
+      g.write("converged", converged);
+    }
     {
       // How calibrated.prm was checked before it was handed over (docs/data-format-calibration.md).
       const io::Hdf5Object g = file.create_group("scene_check");
@@ -128,6 +154,9 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     write_estimate(direct, "residual_mu", d.residual_mu);
     write_estimate(direct, "friction_angle", d.friction_angle);
     write_estimate(direct, "residual_friction_angle", d.residual_friction_angle);
+    write_estimate(direct, "initial_void_ratio", d.initial_void_ratio);
+    write_estimate(direct, "critical_void_ratio", d.critical_void_ratio);
+    write_estimate(direct, "dilatancy_rate", d.dilatancy_rate);
     write_estimate(direct, "friction_hardening", d.friction_hardening);
     write_estimate(direct, "dilation_rate", d.dilation_rate);
     write_estimate(direct, "dilatancy_angle", d.dilatancy_angle);
@@ -164,6 +193,17 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     dg.set_attribute("pressure", data.pressure);
     dg.set_attribute("cell_length", data.cell_length);
     dg.set_attribute("shear_velocity", data.shear_velocity);
+    dg.set_attribute("initial_void_ratio", data.initial_void_ratio);
+    dg.set_attribute("initial_state", data.initial_state_source);
+    {
+      std::vector<double> fraction, void_ratio;
+      for (const auto& [f, e] : data.initial_void_ratio_profile) {
+        fraction.push_back(f);
+        void_ratio.push_back(e);
+      }
+      dg.write("initial_profile_fraction", fraction);
+      dg.write("initial_profile_void_ratio", void_ratio);
+    }
     const io::Hdf5Object mg = file.create_group("model");
     mg.set_attribute("converged", static_cast<std::int64_t>(result.model.converged));
     mg.set_attribute("failure", result.model.failure);
@@ -224,6 +264,22 @@ std::string calibrated_section(const MaterialParameters& m, const std::string& s
   s << "end\n";
   return s.str();
 }
+
+// The Plasticity entries that select the law, before its parameters: the critical-state
+// laws start every point at the DEM's void ratio of the shear's start.
+std::vector<std::pair<std::string, std::string>> plasticity_switches(const CalibrationData& data,
+                                                                     const CalibrationResult& result) {
+  std::vector<std::pair<std::string, std::string>> lines = {{"Enabled", "true"}};
+  if (!result.material.critical_state) return lines;
+  std::ostringstream e0;
+  e0 << std::setprecision(10) << data.initial_void_ratio;
+  lines.emplace_back("Dilatancy law", "critical state");
+  lines.emplace_back("Initial void ratio", e0.str());
+  if (!data.initial_void_ratio_profile.empty())
+    lines.emplace_back("Initial void ratio profile",
+                       continuum::format_void_ratio_profile(data.initial_void_ratio_profile));
+  return lines;
+}
 }  // namespace
 
 std::string calibrated_scene(const CalibrationData& data, const CalibrationSettings& settings,
@@ -257,7 +313,7 @@ std::string calibrated_scene(const CalibrationData& data, const CalibrationSetti
     << "  set Rotation at plates     = " << result.plate_rotation << "\n"
     << "  set Top velocity           = " << 2 * data.shear_velocity << "\n"
     << "end\n"
-    << calibrated_section(m, "Material", {}) << calibrated_section(m, "Plasticity", {{"Enabled", "true"}})
+    << calibrated_section(m, "Material", {}) << calibrated_section(m, "Plasticity", plasticity_switches(data, result))
     << "subsection Nonlinear solver\n"
     << "  set Relative tolerance = 1e-09\n"
     << "end\n"
@@ -288,15 +344,32 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
   row("skew stress / W slope", d.skew_slope);
   row("couple stress / curvature", d.couple_slope);
   row("couple stress m_y/(p0 R0)", d.couple_stress);
+  row("void ratio at shear start", d.initial_void_ratio);
+  row("critical void ratio", d.critical_void_ratio);
+  row("state dilatancy k_d", d.dilatancy_rate);
   if (std::isfinite(d.couple_slope.value))
     out << "  " << std::left << std::setw(26) << "  the calibrated model"
         << "slope " << std::setprecision(3) << result.model_couple_slope << ", mean " << result.model_couple_stress
         << " (same bins; B = 2 G l^2 = "
         << 2 * result.material.shear_modulus * result.material.internal_length * result.material.internal_length
         << ")\n";
-  out << "joint fit (" << (result.converged ? "converged" : "NOT converged: " + result.message) << "), chi2 "
-      << std::setprecision(5) << result.chi2 << " over " << result.residual_count << " residuals, Birge ratio "
-      << std::setprecision(3) << result.birge_ratio << ":\n";
+  if (result.laws.size() > 1) {
+    out << "laws (AIC = chi2 + 2k; the lowest is the calibration below):\n";
+    for (const LawFit& f : result.laws) {
+      out << "  " << std::left << std::setw(26) << law_name(f.law);
+      if (!f.failure.empty()) {
+        out << "not fitted: " << f.failure << "\n";
+        continue;
+      }
+      out << "chi2 " << std::setw(10) << std::setprecision(6) << f.chi2 << " k " << std::setw(3) << f.fitted << " AIC "
+          << std::setw(10) << f.aic << " delta AIC " << std::setw(9) << f.delta_aic << " Birge " << std::setprecision(3)
+          << f.birge_ratio << (f.law == result.law ? "  <- chosen" : "") << "\n";
+    }
+  }
+  out << "law " << law_name(result.law) << "; joint fit ("
+      << (result.converged ? "converged" : "NOT converged: " + result.message) << "), chi2 " << std::setprecision(5)
+      << result.chi2 << " over " << result.residual_count << " residuals, Birge ratio " << std::setprecision(3)
+      << result.birge_ratio << ":\n";
   out << "  " << std::left << std::setw(26) << "parameter" << std::setw(24) << "value ± error" << std::setw(11)
       << "identified"
       << "note\n";

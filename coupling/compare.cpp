@@ -65,6 +65,18 @@ BandWidths widths(const std::vector<double>& y, const std::vector<double>& u, co
   return measure_band_widths(p);
 }
 
+// The y of the largest |Δu/Δy| over the layer's bins (central differences); NaN with fewer
+// than 3 bins.
+double peak_rate_y(const std::vector<double>& y, const std::vector<double>& u, const std::vector<char>& layer) {
+  double best = -1, at = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t b = 1; b + 1 < y.size(); ++b) {
+    if (!layer[b - 1] || !layer[b + 1] || !std::isfinite(u[b - 1]) || !std::isfinite(u[b + 1])) continue;
+    const double rate = std::abs((u[b + 1] - u[b - 1]) / (y[b + 1] - y[b - 1]));
+    if (rate > best) best = rate, at = y[b];
+  }
+  return at;
+}
+
 // The mean of the chosen snapshot profiles, bin by bin (NaN where any is NaN).
 std::vector<double> snapshot_mean(const std::vector<homogenization::Fields>& snaps, Field field,
                                   const std::vector<std::size_t>& chosen) {
@@ -467,6 +479,10 @@ void Comparison::compare_band_widths() {
   r.bands.fe_verdict = fe_bands.verdict;
   r.bands.dem_localised = dem_bands.localised;
   r.bands.fe_localised = fe_bands.localised;
+  r.bands.dem_centre = dem_bands.centre;
+  r.bands.fe_centre = fe_bands.centre;
+  r.bands.dem_peak_rate_y = peak_rate_y(r.y, u_dem, r.layer);
+  r.bands.fe_peak_rate_y = peak_rate_y(r.y, r.profiles.front().fe, r.layer);
   r.velocity_block = dem.profile_noise.block_length[static_cast<std::size_t>(Field::velocity_x)];
   if (r.velocity_block == 0) r.velocity_block = 1;
   const auto& snaps = dem.profile_snapshots;
@@ -654,6 +670,10 @@ void write_compare_h5(const fs::path& path, const CompareResult& r, const std::s
     bands.set_attribute("fe_verdict", r.bands.fe_verdict);
     bands.set_attribute("dem_localised", static_cast<std::int64_t>(r.bands.dem_localised));
     bands.set_attribute("fe_localised", static_cast<std::int64_t>(r.bands.fe_localised));
+    bands.set_attribute("dem_centre", r.bands.dem_centre);
+    bands.set_attribute("fe_centre", r.bands.fe_centre);
+    bands.set_attribute("dem_peak_rate_y", r.bands.dem_peak_rate_y);
+    bands.set_attribute("fe_peak_rate_y", r.bands.fe_peak_rate_y);
     const io::Hdf5Object inst = file.create_group("instantaneous");
     inst.set_attribute("dem_localised_fraction", r.instantaneous.dem_localised_fraction);
     inst.set_attribute("fe_localised_fraction", r.instantaneous.fe_localised_fraction);

@@ -56,6 +56,9 @@ struct BandWidthComparison {
   std::array<double, 4> fe{};     // the FE's observed profile: no noise, no interval
   std::string dem_verdict, fe_verdict;
   bool dem_localised = false, fe_localised = false;
+  // Where the band is, in the DEM's y: the erf fit's centre, and the bin of the largest
+  // shear rate |Δu/Δy| (central differences of the mean profile over the layer's bins).
+  double dem_centre = 0, fe_centre = 0, dem_peak_rate_y = 0, fe_peak_rate_y = 0;
 };
 
 // Per-snapshot (DEM) and per-step (FE) widths in the window: the short-window view.

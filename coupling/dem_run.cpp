@@ -53,6 +53,7 @@ DemRun load_dem_run(const std::filesystem::path& path) {
   run.strain = record.shear_strain;
   run.mu = record.mu_eff;
   run.bottom_y = record.plate_bottom_y;
+  run.void_ratio = record.void_ratio;
   for (std::size_t i = 0; i < record.plate_top_y.size(); ++i)
     run.gap.push_back(record.plate_top_y[i] - record.plate_bottom_y[i]);
   run.mu_s = record.mu_s;

@@ -26,6 +26,7 @@ struct DemRun {
   bool rotation = true;
   // The shear stage, one entry per sample: γ, μ* = F_t/F_n, gap h = top − bottom plate.
   std::vector<double> strain, mu, gap, bottom_y;
+  std::vector<double> void_ratio;  // e = (L h − A_d)/A_d per sample; empty in files without it
   double mu_s = 0, mu_s_err = 0, critical_state_start_strain = 0;
   std::optional<ElasticProbe> probe;
   double initial_gap() const { return gap.empty() ? 0.0 : gap.front(); }

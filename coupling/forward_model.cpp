@@ -1,11 +1,13 @@
 #include "coupling/forward_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "continuum/cosserat_column.hpp"
+#include "continuum/void_ratio_profile.hpp"
 #include "coupling/observation.hpp"
 
 namespace gouge::coupling {
@@ -32,7 +34,7 @@ State state_of(const continuum::CosseratColumn& column, const double height0) {
 }
 }  // namespace
 
-continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
+continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m, const double initial_void_ratio) {
   continuum::CosseratElasticity e;
   e.shear_modulus = m.shear_modulus;
   e.poisson_ratio = m.poisson_ratio;
@@ -43,6 +45,14 @@ continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m) {
   p.residual_friction_coefficient = sin_degrees(m.residual_friction_angle);
   p.friction_hardening = m.friction_hardening;
   p.dilatancy_coefficient = sin_degrees(m.dilatancy_angle);
+  if (m.critical_state) {
+    p.dilatancy_coefficient = 0;
+    p.critical_state.enabled = true;
+    p.critical_state.critical_void_ratio = m.critical_void_ratio;
+    p.critical_state.initial_void_ratio = initial_void_ratio;
+    p.critical_state.dilatancy_rate = m.dilatancy_rate;
+    p.critical_state.strength_rate = m.strength_rate;
+  }
   return continuum::ConstitutiveLaw(e, p);
 }
 
@@ -61,7 +71,18 @@ double unloaded_height(const MaterialParameters& material, const double loaded, 
 }
 
 ForwardResult simulate(const MaterialParameters& material, const ForwardSettings& settings) {
-  return simulate(constitutive_law(material), settings);
+  const continuum::ConstitutiveLaw law = constitutive_law(material, settings.initial_void_ratio);
+  // A critical-state material `gouge fe` would refuse (a state dilatancy beyond sin ψ = 1
+  // at e0, a state strength that makes μ leave [0, 1)) is a failed forward solve, not a
+  // material the fit may use.
+  try {
+    if (material.critical_state) continuum::validate(*law.plasticity());
+  } catch (const std::exception& e) {
+    ForwardResult out;
+    out.failure = std::string("the material is outside the model's range: ") + e.what();
+    return out;
+  }
+  return simulate(law, settings);
 }
 
 ForwardResult simulate(const continuum::ConstitutiveLaw& law, const ForwardSettings& settings) {
@@ -81,6 +102,10 @@ ForwardResult simulate(const continuum::ConstitutiveLaw& law, const ForwardSetti
   cs.normal_pressure = settings.pressure;
   cs.rotation_fixed = settings.rotation_fixed;
   cs.relative_tolerance = 1e-11;
+  if (!settings.initial_void_ratio_profile.empty())
+    cs.initial_void_ratio = [&settings, height = cs.height](const double y) {
+      return continuum::void_ratio_at(settings.initial_void_ratio_profile, y / height);
+    };
   continuum::CosseratColumn column(law, cs);
   unsigned int iterations = 0;
   if (!column.solve_step(0.0, continuum::Response::elastic, iterations)) {

@@ -10,17 +10,24 @@
 #include <vector>
 
 #include "continuum/constitutive_law.hpp"
+#include "continuum/void_ratio_profile.hpp"
 
 namespace gouge::coupling {
 
 // The entries of `gouge fe`'s Material and Plasticity sections that a calibration sets;
 // angles in degrees as in the parameter file. The invariant weights a1, a2, a3 and the
-// cohesion stay at the FE defaults (held, docs/coupling.md).
+// cohesion stay at the FE defaults (held, docs/coupling.md). With `critical_state` the
+// dilatancy is the state's, β = −k_d (e − e_c), and μ = μ(γ_p)(1 − k_μ (e − e_c))
+// (continuum/cosserat_plasticity.hpp); the dilatancy angle is then not used.
 struct MaterialParameters {
   double shear_modulus = 1, poisson_ratio = 0.25, coupling_modulus = 1, internal_length = 1;
   double friction_angle = 30, residual_friction_angle = 0, friction_hardening = 0, dilatancy_angle = 0;
+  bool critical_state = false;
+  double critical_void_ratio = 0.25, dilatancy_rate = 0, strength_rate = 0;  // e_c, k_d, k_μ
 };
-continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m);
+// `initial_void_ratio`: e0 of the layer before shear (the critical-state law's start; the
+// constant law ignores it).
+continuum::ConstitutiveLaw constitutive_law(const MaterialParameters& m, double initial_void_ratio = 0.25);
 
 struct StrainWindow {
   double from = 0, to = 0;
@@ -38,6 +45,10 @@ struct ForwardSettings {
   unsigned int degree = 2;     // of u and ω
   unsigned int max_cuts = 8;   // halvings of a step whose Newton fails
   bool rotation_fixed = true;  // ω = 0 at both plates (gouge fe's 'Rotation at plates' = fixed), else free
+  // The void ratio before shear: e0 where `initial_void_ratio_profile` is empty, else the
+  // profile's e at each level (piecewise linear in y/h, held at its ends) with e0 its mean.
+  double initial_void_ratio = 0.25;
+  continuum::VoidRatioProfile initial_void_ratio_profile;  // (y/h, e), continuum/void_ratio_profile.hpp
   std::vector<StrainWindow> windows;
 };
 

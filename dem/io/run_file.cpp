@@ -536,12 +536,26 @@ RunRecord read_run_record(const std::filesystem::path& path) {
                            "] = " + message_number(columns[c][i]) + ": expected a finite number");
     }
     const auto& [stage, strain, mu, top, bottom] = columns;
+    // The void ratio is optional (the critical-state calibration's e0 and e_c): checked as
+    // the others where the file has it.
+    std::vector<double> void_ratio;
+    if (ts.exists("void_ratio")) {
+      if (ts.extents("void_ratio") != std::vector<std::size_t>{samples})
+        throw InputError(name + ": /timeseries/void_ratio does not have " + std::to_string(samples) +
+                         " values (one per sample, as /timeseries/stage)");
+      void_ratio = ts.read<double>("void_ratio");
+      for (std::size_t i = 0; i < samples; ++i)
+        if (!std::isfinite(void_ratio[i]) || !(void_ratio[i] > 0))
+          throw InputError(name + ": /timeseries/void_ratio[" + std::to_string(i) +
+                           "] = " + message_number(void_ratio[i]) + ": expected a finite number > 0");
+    }
     for (std::size_t i = 0; i < samples; ++i) {
       if (stage[i] != dem::stage_value(dem::Stage::shear)) continue;
       r.shear_strain.push_back(strain[i]);
       r.mu_eff.push_back(mu[i]);
       r.plate_top_y.push_back(top[i]);
       r.plate_bottom_y.push_back(bottom[i]);
+      if (!void_ratio.empty()) r.void_ratio.push_back(void_ratio[i]);
     }
     // The cell's material and the summary (files before the material attributes: R0 = 1, rotating).
     if (ts.has_attribute("mean_radius")) r.mean_radius = ts.attribute_double("mean_radius");

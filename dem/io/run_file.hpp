@@ -74,6 +74,7 @@ struct RunRecord {
   bool rotation = true;
   // The shear stage (dem::Stage::shear), one entry per sample.
   std::vector<double> shear_strain, mu_eff, plate_top_y, plate_bottom_y;
+  std::vector<double> void_ratio;  // empty where the file has no /timeseries/void_ratio
   // /summary (gouge dem writes it always; the comparison reads a run without it)
   bool has_summary = false;
   double mu_s = 0, mu_s_err = 0, critical_state_start_strain = 0;

@@ -136,6 +136,24 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   ASSERT_TRUE(std::isfinite(chi2_fixed) && std::isfinite(chi2_free));
   const std::string rotation = f.attribute_string("plate_rotation");
   EXPECT_EQ(rotation, chi2_fixed <= chi2_free ? "fixed" : "free");
+  // Every law compared (--law all, the default): the chosen one has ΔAIC 0, the lowest AIC
+  // of those fitted, and the printout says which it is.
+  const io::Hdf5Object laws = f.open_group("laws");
+  EXPECT_EQ(laws.attribute_string("names"), "constant\ncritical-state\ncritical-state-softening");
+  const auto aic = laws.read<double>("aic"), delta_aic = laws.read<double>("delta_aic");
+  ASSERT_EQ(aic.size(), 3u);
+  const std::string law = f.attribute_string("law");
+  const std::vector<std::string> names = {"constant", "critical-state", "critical-state-softening"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (names[k] == law) {
+      EXPECT_EQ(delta_aic[k], 0.0) << names[k];
+    }
+    if (std::isfinite(aic[k])) {
+      EXPECT_GE(delta_aic[k], 0.0) << names[k];
+    }
+  }
+  EXPECT_NE(r.out.find(law + " "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
   // The calibrated scene passed the scene check before it was handed over: here only its
   // column check (the scene's load path through the column at the scene's resolution), not
   // `gouge fe` — calibrate_main runs in-process and set_fe_executable is never called.
@@ -188,6 +206,7 @@ TEST_F(Calibrate, RefusesBadInputByName) {
   refused({run_file.string(), "--hold", "shear_modulus=-1"}, "--hold shear_modulus -1", "modulus_unphysical");
   refused({run_file.string(), "--plate-rotation", "spinning"}, "auto, fixed, free", "plate_rotation");
   refused({run_file.string(), "--shear-modulus", "tangent"}, "probe, secant, free", "shear_modulus_source");
+  refused({run_file.string(), "--law", "cam-clay"}, "constant, critical-state, critical-state-softening, all", "law");
   refused({run_file.string(), "--most-cells", "1"}, "--most-cells", "most_cells_range");
   // A probe of a packing that moved while probed (as on 150 disks relaxed for 1500 time
   // units: G = -0.93): not a modulus, refused naming it and what lets the packing settle.

@@ -145,6 +145,51 @@ TEST(ShearLayerParameters, ErrorsNameTheEntryWithItsSection) {
   }
 }
 
+// The initial void-ratio profile (continuum/void_ratio_profile.hpp): read back as written,
+// interpolated linearly and held beyond its ends; bad text and points outside the law's
+// range refused naming the entry, the point and the range.
+TEST(ShearLayerParameters, InitialVoidRatioProfileIsReadAndBadOnesAreRefusedByName) {
+  const std::string entry = "Plasticity/Initial void ratio profile";
+  const auto scene = [](const std::string& profile) {
+    return "subsection Plasticity\n set Enabled = true\n set Dilatancy law = critical state\n"
+           " set Critical void ratio = 0.25\n set State dilatancy = 2\n set Initial void ratio profile = " +
+           profile + "\nend\n";
+  };
+  const ShearLayerParameters p = parse(scene("0.1:0.2, 0.5:0.3, 0.9:0.22"));
+  ASSERT_EQ(p.initial_void_ratio_profile.size(), 3u);
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_DOUBLE_EQ(p.initial_void_ratio(0.0), 0.2);              // held below the first point
+  EXPECT_DOUBLE_EQ(p.initial_void_ratio(0.3 * p.height), 0.25);  // halfway between the first two
+  EXPECT_DOUBLE_EQ(p.initial_void_ratio(p.height), 0.22);        // held above the last
+  EXPECT_EQ(parse(scene(format_void_ratio_profile(p.initial_void_ratio_profile))).initial_void_ratio_profile,
+            p.initial_void_ratio_profile);
+  EXPECT_NEAR(mean_void_ratio({{0.0, 0.2}, {1.0, 0.3}}), 0.25, 1e-15);
+  EXPECT_TRUE(parse(scene("")).initial_void_ratio_profile.empty());
+  const auto refused = [&](const std::string& profile, const std::string& allowed) {
+    try {
+      const ShearLayerParameters q = parse(scene(profile));
+      q.validate();
+      ADD_FAILURE() << "accepted '" << profile << "'";
+    } catch (const gouge::io::InputError& e) {
+      EXPECT_EQ(e.name(), entry) << profile;
+      EXPECT_NE(e.allowed().find(allowed), std::string::npos) << profile << ": " << e.allowed();
+    } catch (const std::exception& e) {
+      // deal.II wraps what an action throws: the message still names the entry.
+      const std::string what = e.what();
+      EXPECT_NE(what.find(entry), std::string::npos) << profile << ": " << what;
+      EXPECT_NE(what.find(allowed), std::string::npos) << profile << ": " << what;
+    }
+  };
+  refused("0.5:0.2, 0.1:0.3", "strictly ascending");
+  refused("0:0.2, 1.5:0.3", "[0, 1]");
+  refused("0:0.2, 1:-0.3", "(0, 10]");
+  refused("0:0.2", "at least 2 points");
+  refused("0:0.2; 1:0.3", "two finite numbers");
+  refused("0:0.2,,1:0.3", "an empty item");
+  // k_d |e - e_c| = 2 |0.9 - 0.25| > 1 at the second point: outside the law's range there.
+  refused("0:0.2, 1:0.9", "State dilatancy");
+}
+
 TEST(ShearLayerParameters, BoundAndTwoStepParsingAgree) {
   // Every kind of entry away from its default: double, integer, bool,
   // selection, string, the angles (stored as sines) and 'Rotation at plates'.

@@ -5,6 +5,7 @@
 // elastic case and 1e-3 in the softening elastoplastic band of
 // examples/shear_layer_fe_small.prm; measured 3e-13 and 2e-10, asserted 1e-10 and 1e-7.
 #include "continuum/cosserat_column.hpp"
+#include "continuum/void_ratio_profile.hpp"
 #include "continuum/shear_layer.hpp"
 #include "example_scene.hpp"
 
@@ -30,6 +31,7 @@ ColumnSettings column_of(const ShearLayerParameters& p) {
   c.normal_pressure = p.normal_pressure;
   c.rotation_fixed = p.rotation_fixed;
   c.strength = [p](double y) { return p.imperfection_strength(y); };
+  c.initial_void_ratio = [p](double y) { return p.initial_void_ratio(y); };
   c.max_newton_iterations = p.max_newton_iterations;
   c.relative_tolerance = p.relative_tolerance;
   c.absolute_tolerance = p.absolute_tolerance;
@@ -128,6 +130,40 @@ TEST(CosseratColumn, EqualsTheTwoDimensionalModelWithTheCriticalStateLaw) {
   const auto& e = f[Profile::void_ratio];
   EXPECT_GT(*std::max_element(e.begin(), e.end()), 0.20 + 0.01);  // the state moved toward e_c ...
   EXPECT_LE(*std::max_element(e.begin(), e.end()), 0.25);         // ... and not past it
+}
+
+// A dense layer whose packing is not uniform (the DEM's relaxed packing as calibrate
+// writes it): the column with the same profile equals the 2D model, and the band forms
+// at the loosest level, where the state strength μ (1 − k_μ (e − e_c)) is lowest. The
+// loosest point sits at y/H = 0.7, away from the centre where the plates' fixed rotation
+// puts the band of a uniform layer (docs/coupling.md, "Transfer test").
+TEST(CosseratColumn, EqualsTheTwoDimensionalModelWithAnInitialVoidRatioProfileAndBandsAtItsLoosest) {
+  ShearLayerParameters p = critical_state_layer(0.20);
+  p.initial_void_ratio_profile = {{0.0, 0.19}, {0.5, 0.19}, {0.7, 0.23}, {0.9, 0.19}, {1.0, 0.19}};
+  p.validate();
+  expect_column_equals_layer(p, 1e-7);
+  CosseratColumn column(p.material(), column_of(p));
+  unsigned int its = 0;
+  ASSERT_TRUE(column.solve_step(0.0, Response::elastic, its));
+  for (unsigned int k = 1; k <= p.load_steps; ++k)
+    ASSERT_TRUE(column.solve_step(k * p.final_top_displacement / p.load_steps, Response::elastoplastic, its)) << k;
+  const Profiles f = column.profiles();
+  const auto& gp = f[Profile::plastic_strain];
+  const std::size_t most = std::max_element(gp.begin(), gp.end()) - gp.begin();
+  EXPECT_NEAR(f.y[most] / p.height, 0.7, 0.1) << "the band's centre";
+  // Without the profile the same layer's band is at the centre (the plates' symmetry).
+  ShearLayerParameters uniform = p;
+  uniform.initial_void_ratio_profile.clear();
+  uniform.plasticity.critical_state.initial_void_ratio = mean_void_ratio(p.initial_void_ratio_profile);
+  CosseratColumn plain(uniform.material(), column_of(uniform));
+  ASSERT_TRUE(plain.solve_step(0.0, Response::elastic, its));
+  for (unsigned int k = 1; k <= uniform.load_steps; ++k)
+    ASSERT_TRUE(
+        plain.solve_step(k * uniform.final_top_displacement / uniform.load_steps, Response::elastoplastic, its));
+  const Profiles g = plain.profiles();
+  const auto& gp0 = g[Profile::plastic_strain];
+  const std::size_t centre = std::max_element(gp0.begin(), gp0.end()) - gp0.begin();
+  EXPECT_NEAR(g.y[centre] / p.height, 0.5, 0.1);
 }
 
 // The zero-stiffness mode: a perfectly plastic layer without dilatancy (the constant law

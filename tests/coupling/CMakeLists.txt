@@ -8,7 +8,7 @@ endif()
 gouge_add_test(NAME coupling_fast_tests LABELS fast SOURCES ${coupling_fast_sources} LIBS ${coupling_fast_libs})
 if(TARGET gouge_calibration)
   gouge_add_test(NAME coupling_calibration_fast_tests LABELS fast SOURCES fast_calibration.cpp LIBS gouge_calibration)
-  gouge_add_test(NAME coupling_physics_tests LABELS physics SOURCES physics_calibration.cpp round_trip.cpp LIBS gouge_calibration)
+  gouge_add_test(NAME coupling_physics_tests LABELS physics SOURCES physics_calibration.cpp physics_law_choice.cpp round_trip.cpp LIBS gouge_calibration)
 endif()
 # gouge compare end to end on small DEM and FE runs (about 25 s).
 if(TARGET gouge AND TARGET gouge_cli_fe AND TARGET gouge_cli_compare)
