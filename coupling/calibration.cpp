@@ -1119,13 +1119,42 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   if (state_law) {
     // A loose packing's compaction unloads the confined σ_xx and σ_zz faster than the state
     // hardens it: the column's tangent is singular from the first plastic step, for every
-    // k_d and k_μ the law allows (docs/continuum.md, section 4b). Said here, once.
-    ++result.forward_solves;
-    const ForwardResult first = simulate(start, forward);
-    if (!first.converged)
+    // k_d and k_μ the law allows (docs/continuum.md, section 4b). Said here, once: the law
+    // is refused when the column fails at the start for every length of the scan below.
+    const auto solvable = [&](ForwardResult& last) {
+      const Bound& b = bound[index(Parameter::internal_length)];
+      const double lo = std::max(b.lower, 0.25 * data.mean_radius);
+      for (int k = -1; k < 7; ++k) {
+        MaterialParameters m = start;
+        if (k >= 0) m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
+        if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
+        ++result.forward_solves;
+        last = simulate(m, forward);
+        if (last.converged) return true;
+        if (held[index(Parameter::internal_length)]) break;
+      }
+      return false;
+    };
+    ForwardResult first;
+    result.initial_profile_used = !forward.initial_void_ratio_profile.empty();
+    bool ok = solvable(first);
+    if (!ok && result.initial_profile_used) {
+      // The profile's levels yield one after another; where that leaves the column without
+      // a unique rate (a zero-stiffness mode) the law is fitted from e0 everywhere instead,
+      // and the result says so.
+      result.initial_state_note =
+          "uniform e0: the column from the packing's profile failed at the start (" + first.failure + ")";
+      say(result.initial_state_note);
+      data.initial_void_ratio_profile.clear();
+      forward.initial_void_ratio_profile.clear();
+      result.initial_profile_used = false;
+      ok = solvable(first);
+    }
+    if (!ok)
       throw io::InputError("option", "--law", law_name(settings.law),
                            "a law the column can solve from this run's state (e0 − e_c = " +
-                               number(data.initial_void_ratio - data.critical_void_ratio) + "): " + first.failure +
+                               number(data.initial_void_ratio - data.critical_void_ratio) +
+                               ") for some internal length of the scan: " + first.failure +
                                (state_range(data, data.critical_void_ratio).second > 0
                                     ? "; a loose packing's compaction (here at e0 or at a level of the initial "
                                       "profile) unloads the confined layer faster than the state hardens it "

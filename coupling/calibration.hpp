@@ -267,7 +267,11 @@ struct LawFit {
 };
 
 struct CalibrationResult {
-  Law law = Law::constant;   // the law of this fit
+  Law law = Law::constant;  // the law of this fit
+  // Whether the fit started the state from the packing's profile (CalibrationData); when a
+  // profile was given and not used, why (the column failed from it).
+  bool initial_profile_used = false;
+  std::string initial_state_note;
   std::vector<LawFit> laws;  // calibrate_laws(): every law compared, in the order asked
   bool converged = false;
   std::string message;  // the solver's or the forward model's last word

@@ -195,6 +195,8 @@ void write_calibration_file(const std::filesystem::path& path, const Calibration
     dg.set_attribute("shear_velocity", data.shear_velocity);
     dg.set_attribute("initial_void_ratio", data.initial_void_ratio);
     dg.set_attribute("initial_state", data.initial_state_source);
+    dg.set_attribute("initial_profile_used", static_cast<std::int64_t>(result.initial_profile_used));
+    dg.set_attribute("initial_state_note", result.initial_state_note);
     {
       std::vector<double> fraction, void_ratio;
       for (const auto& [f, e] : data.initial_void_ratio_profile) {
@@ -275,7 +277,7 @@ std::vector<std::pair<std::string, std::string>> plasticity_switches(const Calib
   e0 << std::setprecision(10) << data.initial_void_ratio;
   lines.emplace_back("Dilatancy law", "critical state");
   lines.emplace_back("Initial void ratio", e0.str());
-  if (!data.initial_void_ratio_profile.empty())
+  if (result.initial_profile_used)
     lines.emplace_back("Initial void ratio profile",
                        continuum::format_void_ratio_profile(data.initial_void_ratio_profile));
   return lines;
@@ -366,6 +368,7 @@ void print_calibration_table(std::ostream& out, const CalibrationResult& result)
           << f.birge_ratio << (f.law == result.law ? "  <- chosen" : "") << "\n";
     }
   }
+  if (!result.initial_state_note.empty()) out << "  initial state: " << result.initial_state_note << "\n";
   out << "law " << law_name(result.law) << "; joint fit ("
       << (result.converged ? "converged" : "NOT converged: " + result.message) << "), chi2 " << std::setprecision(5)
       << result.chi2 << " over " << result.residual_count << " residuals, Birge ratio " << std::setprecision(3)

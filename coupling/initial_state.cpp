@@ -43,7 +43,11 @@ InitialState initial_state(const std::filesystem::path& run_file, const DemRun& 
     return phi[k] + (t - static_cast<double>(k)) * (phi[k + 1] - phi[k]);
   };
   const double bottom = run.bottom_y.front(), gap = run.gap.front();
-  out.boundary_layer = 2 * out.kernel_width;
+  // The kernel reaches past the plates' line into the empty space beyond it, where it sees
+  // no disks: within its support and a radius of the plates' line the profile is the
+  // kernel's, not the packing's (measured on the dense 400-disk cell: e 0.26 there against
+  // 0.16-0.20 inside, at 4 R0 still 0.23).
+  out.boundary_layer = options.gaussian_cutoff * out.kernel_width + run.mean_radius;
   const double lo = std::min(0.5, out.boundary_layer / gap), hi = 1 - lo;
   for (std::size_t k = 0; k < points; ++k) {
     const double f = static_cast<double>(k) / static_cast<double>(points - 1);

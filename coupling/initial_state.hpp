@@ -24,8 +24,9 @@ struct InitialState {
 
 // e(y/h) at `points` evenly spaced levels of the gap at the shear's start (run.bottom_y[0],
 // run.gap[0]), e = 1/φ − 1 from the solid fraction φ coarse-grained with a Gaussian of width
-// one grain diameter (2 R0). Within two diameters of a plate the profile is held at the
-// value there: the plates' glued disks layer the packing beside them, a feature of the
+// one grain diameter (2 R0). Within the kernel's support and a radius of a plate's line
+// (7 R0) the profile is held at the value there: the kernel sees the empty space beyond
+// the plates, and the plates' glued disks layer the packing beside them, features of the
 // wall that the continuum's boundary condition carries, not a state of the gouge. The
 // profile is shifted so that its mean is the run's e0 (/timeseries/void_ratio, the
 // gap-based e the calibration's e0 and e_c are). Throws io::InputError naming the file

@@ -154,6 +154,29 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   }
   EXPECT_NE(r.out.find(law + " "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
+  // The packing's initial state (coupling/initial_state.hpp): e at 41 levels of the gap from
+  // the last snapshot before the shear, its mean the series' e0, held at the inner edge's
+  // value within 7 R0 of each plate.
+  const io::Hdf5Object data = f.open_group("data");
+  const auto fraction = data.read<double>("initial_profile_fraction");
+  const auto e = data.read<double>("initial_profile_void_ratio");
+  ASSERT_EQ(fraction.size(), 41u) << data.attribute_string("initial_state");
+  ASSERT_EQ(e.size(), 41u);
+  EXPECT_TRUE(std::is_sorted(fraction.begin(), fraction.end()));
+  double mean = 0;
+  for (std::size_t k = 0; k + 1 < e.size(); ++k) mean += 0.5 * (e[k] + e[k + 1]) * (fraction[k + 1] - fraction[k]);
+  EXPECT_NEAR(mean, data.attribute_double("initial_void_ratio"), 1e-9);
+  const double held = 7.0 / data.attribute_double("initial_gap");
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    if (fraction[k] < held) {
+      EXPECT_EQ(e[k], e[0]) << k;
+    }
+    if (fraction[k] > 1 - held) {
+      EXPECT_EQ(e[k], e.back()) << k;
+    }
+    EXPECT_GT(e[k], 0.05) << k;
+    EXPECT_LT(e[k], 0.6) << k;
+  }
   // The calibrated scene passed the scene check before it was handed over: here only its
   // column check (the scene's load path through the column at the scene's resolution), not
   // `gouge fe` — calibrate_main runs in-process and set_fe_executable is never called.
