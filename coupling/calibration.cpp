@@ -1116,17 +1116,23 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
 
   ForwardSettings forward = forward_settings(data, settings);
   result.residual_count = residual_count(data);
+  // The internal lengths of the scan (scan_length below, and the state laws' start check):
+  // 7 on a log grid from a quarter radius (below it a softening column localises into one
+  // element) to the bound.
+  const auto scanned_length = [&](const int k) {
+    const Bound& b = bound[index(Parameter::internal_length)];
+    const double lo = std::max(b.lower, 0.25 * data.mean_radius);
+    return lo * std::pow(b.upper / lo, k / 6.0);
+  };
   if (state_law) {
     // A loose packing's compaction unloads the confined σ_xx and σ_zz faster than the state
     // hardens it: the column's tangent is singular from the first plastic step, for every
     // k_d and k_μ the law allows (docs/continuum.md, section 4b). Said here, once: the law
     // is refused when the column fails at the start for every length of the scan below.
     const auto solvable = [&](ForwardResult& last) {
-      const Bound& b = bound[index(Parameter::internal_length)];
-      const double lo = std::max(b.lower, 0.25 * data.mean_radius);
       for (int k = -1; k < 7; ++k) {
         MaterialParameters m = start;
-        if (k >= 0) m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
+        if (k >= 0) m.internal_length = scanned_length(k);
         if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
         ++result.forward_solves;
         last = simulate(m, forward);
@@ -1166,12 +1172,9 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   const auto scan_length = [&](const ForwardSettings& f) {
     double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
     if (held[index(Parameter::internal_length)]) return std::pair{best_length, chi2_of(data, f, start)};
-    const Bound& b = bound[index(Parameter::internal_length)];
     for (int k = 0; k < 7; ++k) {
       MaterialParameters m = start;
-      // From a quarter radius: below it a softening column localises into one element.
-      const double lo = std::max(b.lower, 0.25 * data.mean_radius);
-      m.internal_length = lo * std::pow(b.upper / lo, k / 6.0);
+      m.internal_length = scanned_length(k);
       if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
       ++result.forward_solves;
       const double chi2 = chi2_of(data, f, m);
@@ -1620,7 +1623,6 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
     f.converged = r.converged;
     f.chi2 = r.chi2;
     f.birge_ratio = r.birge_ratio;
-    f.residual_count = r.residual_count;
     f.fitted = r.free.size();
     f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
     if (!std::isfinite(f.aic)) f.failure = "the fit failed: " + r.message;

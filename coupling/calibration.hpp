@@ -262,7 +262,7 @@ struct LawFit {
   Law law = Law::constant;
   bool converged = false;
   double chi2 = 0, birge_ratio = 1, aic = 0, delta_aic = 0;
-  std::size_t fitted = 0, residual_count = 0;
+  std::size_t fitted = 0;
   std::string failure;  // why this law was not fitted (no void ratio in the run ...); empty: fitted
 };
 

@@ -36,6 +36,9 @@ InitialState initial_state(const std::filesystem::path& run_file, const DemRun& 
   const homogenization::CoarseGrainResult cg =
       homogenization::coarse_grain(input.snapshots, {chosen}, input.cell_length, input.density, options);
   const std::vector<double>& phi = cg.profile_mean[static_cast<std::size_t>(homogenization::Field::solid_fraction)];
+  if (cg.profile.size() < 2 || phi.size() != cg.profile.size())
+    throw io::InputError("file", "RUN.h5", run_file.string(),
+                         "a snapshot before the shear whose coarse-grained profile has at least 2 bins");
   const auto phi_at = [&](const double y) {
     // Linear between the profile's bins.
     const double t = std::clamp((y - cg.profile.y(0)) / cg.profile.dy(), 0.0, static_cast<double>(cg.profile.n - 1));

@@ -45,11 +45,6 @@ const std::vector<Parameter> shared = {Parameter::shear_modulus,      Parameter:
                                        Parameter::friction_angle,     Parameter::residual_friction_angle,
                                        Parameter::friction_hardening, Parameter::dilatancy_angle};
 
-int draws_from_environment(const int fallback) {
-  const char* n = std::getenv("GOUGE_ROUND_TRIP_DRAWS");
-  return n ? std::max(1, std::atoi(n)) : fallback;
-}
-
 // The coverage a test asserts, over the draws the calibration does not itself flag as a
 // model misfit: the count within 3 binomial standard deviations of 68 % of the cases, at
 // least 90 % of them within 3σ (Gaussian: 99.7 %; the tails are heavier, the peak
@@ -73,7 +68,7 @@ void expect_coverage(const round_trip::Coverage& c, const int least_cases) {
 TEST(CalibrationRoundTrip, FinerTruthIntervalsCoverIt) {
   const MaterialParameters m = truth();
   const ForwardResult t = simulate(m, round_trip::truth_settings(4, 8));
-  const int draws = draws_from_environment(8);
+  const int draws = round_trip::draws_from_environment(8);
   const round_trip::Coverage c = round_trip::run("finer truth", t, m, shared, round_trip::Noise::independent_profiles,
                                                  draws, 2026, round_trip::fit_settings(m.poisson_ratio));
   expect_coverage(c, 4 * draws);
@@ -86,7 +81,7 @@ TEST(CalibrationRoundTrip, FinerTruthIntervalsCoverIt) {
 TEST(CalibrationRoundTrip, CorrelatedNoiseIntervalsCoverTheTruth) {
   const MaterialParameters m = truth();
   const ForwardResult t = simulate(m, round_trip::truth_settings(4, 8));
-  const int draws = draws_from_environment(8);
+  const int draws = round_trip::draws_from_environment(8);
   const round_trip::Coverage c =
       round_trip::run("correlated noise", t, m, shared, round_trip::Noise::correlated_estimated, draws, 3026,
                       round_trip::fit_settings(m.poisson_ratio));
@@ -112,7 +107,7 @@ TEST(CalibrationRoundTrip, UnmodelledFeatureIsReportedAsAModelMisfit) {
   plasticity.a3 = 0;
   const ForwardResult t =
       simulate(continuum::ConstitutiveLaw(fitted.elasticity(), plasticity), round_trip::truth_settings(4, 8));
-  const int draws = draws_from_environment(6);
+  const int draws = round_trip::draws_from_environment(6);
   const round_trip::Coverage c =
       round_trip::run("unmodelled feature", t, m, shared, round_trip::Noise::correlated_estimated, draws, 4026,
                       round_trip::fit_settings(m.poisson_ratio));

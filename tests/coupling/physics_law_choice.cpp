@@ -67,18 +67,13 @@ CalibrationSettings probed_settings(const MaterialParameters& m) {
   return s;
 }
 
-int draws_from_environment(const int fallback) {
-  const char* v = std::getenv("GOUGE_ROUND_TRIP_DRAWS");
-  return v ? std::max(1, std::atoi(v)) : fallback;
-}
-
 TEST(LawChoice, ADenseCriticalStateTruthChoosesAStateLawAndItsIntervalsHoldTheTruth) {
   const MaterialParameters m = dense_truth();
   const ForwardResult truth = simulate(m, truth_settings());
   ASSERT_TRUE(truth.converged) << truth.failure;
   // The truth dilates toward e_c (the dense state) and has a peak above its steady μ*.
   ASSERT_GT(truth.dilation.back(), 0.0);
-  const int draws = draws_from_environment(1);
+  const int draws = round_trip::draws_from_environment(1);
   int chosen_softening = 0, cases = 0, within_three = 0, covered = 0;
   for (int k = 0; k < draws; ++k) {
     std::mt19937_64 random(5026 + static_cast<unsigned int>(k));

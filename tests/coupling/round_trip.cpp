@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <future>
 #include <iostream>
 #include <sstream>
@@ -174,6 +175,11 @@ CalibrationData observed(const ForwardResult& r, const Noise noise, std::mt19937
   p.skew_stress.assign(p.y.size(), NAN);
   p.skew_stress_err.assign(p.y.size(), NAN);
   return d;
+}
+
+int draws_from_environment(const int fallback) {
+  const char* n = std::getenv("GOUGE_ROUND_TRIP_DRAWS");
+  return n ? std::max(1, std::atoi(n)) : fallback;
 }
 
 bool Coverage::within_binomial_band() const {

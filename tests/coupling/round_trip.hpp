@@ -61,6 +61,9 @@ struct Coverage {
   bool within_binomial_band() const;
 };
 
+// The draws per truth: GOUGE_ROUND_TRIP_DRAWS where set (at least 1), else `fallback`.
+int draws_from_environment(int fallback);
+
 // `draws` round trips of one truth, each with its own noise (seeded by `seed` + draw), run
 // on every core; the identified parameters in `compared` (those whose meaning the truth
 // shares) are scored against `truth`.
