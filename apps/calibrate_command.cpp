@@ -305,6 +305,7 @@ int calibrate(const std::vector<std::string>& inputs, CalibrateOptions& o, const
 void set_fe_executable(const std::string& path) { fe_executable() = path; }
 
 int calibrate_main(int argc, char** argv) {
+  coupling::quiet_solver_log();
   CalibrateOptions o;
   CommandLine c = command_line(o);
   return run_main(

@@ -12,6 +12,7 @@
 #include <future>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "coupling/observation.hpp"
 #include "homogenization/kernel.hpp"
@@ -994,51 +995,118 @@ double secant_shear_modulus(const CalibrationData& d) {
 }
 }  // namespace
 
-CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSettings& settings) {
+namespace {
+
+// calibrate()'s phases, in order (as compare()'s Comparison), over what they share: the
+// data, the settings of one law, the start and its held values, the bounds, the column,
+// and the fit one phase hands the next (docs/coupling.md, "Stages").
+struct Calibration {
+  CalibrationSettings settings;
+  CalibrationData data;  // the data and, once estimated, the column's discretisation error
   CalibrationResult result;
-  // The data and, once estimated, the column's discretisation error (model_error).
-  CalibrationData data = measured;
-  data.model_error.clear();
-  auto say = [&](const std::string& line) {
+  MaterialParameters start;  // the fit's start; a held parameter's stated value
+  std::array<bool, parameter_count> held{};
+  std::array<std::string, parameter_count> why{};  // each held parameter's reason
+  std::array<Bound, parameter_count> bound{};
+  ForwardSettings forward;
+  bool softening = false;         // plastic-strain softening is fitted (the data show a peak)
+  bool coupling_follows = false;  // G_c follows G
+  Layout layout;
+  Fit best;
+
+  Calibration(const CalibrationData& measured, const CalibrationSettings& s);
+  void say(const std::string& line) const {
     if (settings.progress) settings.progress(line);
-  };
-  MaterialParameters start;
+  }
+  void hold(const Parameter p, std::string reason) {
+    held[index(p)] = true;
+    why[index(p)] = std::move(reason);
+  }
+
+  // The phases of fit_law(), in order.
+  void estimate_directly();
+  void hold_the_elastic_moduli();
+  void hold_what_the_law_lacks();
+  void bound_the_parameters();
+  void refuse_an_unsolvable_state();
+  void choose_the_plate_rotation_and_the_length();
+  void fit_and_hold_the_unidentified();
+  void refine_the_column();
+  void adopt();
+  // The profile likelihoods, once the law is fitted (calibrate_laws: for the chosen law).
+  void profile_likelihoods();
+  void profile_likelihood(Parameter p);
+
+  void fit_law() {
+    estimate_directly();
+    hold_the_elastic_moduli();
+    hold_what_the_law_lacks();
+    bound_the_parameters();
+    forward = forward_settings(data, settings);
+    result.residual_count = residual_count(data);
+    refuse_an_unsolvable_state();
+    choose_the_plate_rotation_and_the_length();
+    fit_and_hold_the_unidentified();
+    refine_the_column();
+    adopt();
+  }
+  void say_done() const {
+    say("done: χ² " + number(result.chi2) + " over " + std::to_string(result.residual_count) + " residuals, " +
+        std::to_string(result.forward_solves) + " forward solves");
+  }
+
+  // Helpers of the phases.
+  double scanned_length(int k) const;
+  std::pair<double, double> scan_length(const ForwardSettings& f);
+  Layout layout_of(const MaterialParameters& base, const std::array<bool, parameter_count>& h) const;
+  std::vector<std::pair<double, double>> bounds_of(const Layout& l) const;
+  Fit fit_from(const Layout& l, const unsigned int iterations, const bool with_covariance) {
+    return fit(data, forward, l, bounds_of(l), iterations, result.forward_solves, with_covariance);
+  }
+  void record_identifiability();
+  void record_parameters();
+  void note_the_held_sensitivity();
+};
+
+Calibration::Calibration(const CalibrationData& measured, const CalibrationSettings& s) : settings(s), data(measured) {
+  data.model_error.clear();
+  coupling_follows = coupling_follows_default(settings);
+}
+
+void Calibration::estimate_directly() {
   start.shear_modulus = secant_shear_modulus(data);
   start.coupling_modulus = start.shear_modulus;
   start.internal_length = data.mean_radius;
   result.direct = direct_estimates(data, start);
   start.coupling_modulus = start.shear_modulus;  // G_c = G keeps the slip mode stable with a1 > a2
   say("direct estimates done; joint fit with the column in the loop");
+}
 
-  // Which parameters are free to begin with, and the stated values of the held ones.
-  std::array<bool, parameter_count> held{};
-  std::array<std::string, parameter_count> why{};
-  // G: the probe's small-strain modulus, the secant of the loading curve, or fitted
-  // (docs/coupling.md, "Which G"); ν is the probe's wherever there is one.
+// G: the probe's small-strain modulus, the secant of the loading curve, or fitted
+// (docs/coupling.md, "Which G"); ν is the probe's wherever there is one; G_c = G.
+void Calibration::hold_the_elastic_moduli() {
   result.shear_modulus_source =
       settings.shear_modulus == "probe" && !data.probe ? std::string("free") : settings.shear_modulus;
-  if (data.probe) {
-    held[index(Parameter::poisson_ratio)] = true;
-    why[index(Parameter::poisson_ratio)] = "held at the elastic probe's value";
-  }
+  if (data.probe) hold(Parameter::poisson_ratio, "held at the elastic probe's value");
   if (result.shear_modulus_source == "probe") {
-    held[index(Parameter::shear_modulus)] = true;
-    why[index(Parameter::shear_modulus)] = "held at the elastic probe's value";
+    hold(Parameter::shear_modulus, "held at the elastic probe's value");
   } else if (result.shear_modulus_source == "secant") {
-    held[index(Parameter::shear_modulus)] = true;
     start.shear_modulus = secant_shear_modulus(data);
-    why[index(Parameter::shear_modulus)] =
-        "held at the secant of the loading curve, mu* p0 / gamma where mu* first "
-        "passes mu_s / 2";
+    hold(Parameter::shear_modulus,
+         "held at the secant of the loading curve, mu* p0 / gamma where mu* first "
+         "passes mu_s / 2");
   } else if (result.shear_modulus_source != "free") {
     throw std::invalid_argument("calibrate: shear modulus source '" + settings.shear_modulus +
                                 "': one of probe, secant, free");
   }
-  held[index(Parameter::coupling_modulus)] = true;
-  why[index(Parameter::coupling_modulus)] =
-      "held at G_c = G (the data hold no elastic skew response; G_c >= G keeps the slip mode stable with a1 > a2)";
-  // The law (docs/coupling.md, "Which law"): a parameter the law does not have is held,
-  // and the softening law's peak comes from the state, not from the plastic strain.
+  hold(Parameter::coupling_modulus,
+       "held at G_c = G (the data hold no elastic skew response; G_c >= G keeps the slip mode stable with a1 > a2)");
+}
+
+// The law (docs/coupling.md, "Which law"): a parameter the law does not have is held, and
+// the softening law's peak comes from the state, not from the plastic strain; softening
+// where the data show a peak; the length where a profile sees it; the user's holds.
+void Calibration::hold_what_the_law_lacks() {
   result.law = settings.law;
   const bool state_law = settings.law != Law::constant;
   if (state_law && !std::isfinite(data.critical_void_ratio))
@@ -1047,58 +1115,51 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
                          "critical state (/timeseries/void_ratio), which this run does not have");
   start.critical_state = state_law;
   for (const ParameterInfo& i : parameter_table)
-    if (!in_law(settings.law, i.id)) {
-      held[index(i.id)] = true;
-      why[index(i.id)] = std::string("held: not a parameter of the ") + law_name(settings.law) + " law";
-    }
+    if (!in_law(settings.law, i.id))
+      hold(i.id, std::string("held: not a parameter of the ") + law_name(settings.law) + " law");
   // e_c is fitted from the DEM's (its start): the model's e follows the plastic volume
   // change, the DEM's the gap, and the two differ by the elastic lateral strain that the
   // confined layer stores in the transient (0.014 of 0.04 in the round trip's truth,
   // tests/coupling/physics_law_choice.cpp; docs/coupling.md, "Which law").
   if (state_law) start.dilatancy_angle = 0;
   if (!in_law(settings.law, Parameter::strength_rate)) start.strength_rate = 0;
-  const bool softening = settings.law != Law::critical_state_softening && result.direct.friction_hardening.value < 0.0;
+  softening = settings.law != Law::critical_state_softening && result.direct.friction_hardening.value < 0.0;
   if (settings.law == Law::critical_state_softening) {
-    held[index(Parameter::friction_hardening)] = held[index(Parameter::residual_friction_angle)] = true;
-    why[index(Parameter::friction_hardening)] =
-        "held at 0: in this law the state strength carries the peak and its softening";
-    why[index(Parameter::residual_friction_angle)] = "no plastic-strain softening: equal to the friction angle";
+    hold(Parameter::friction_hardening, "held at 0: in this law the state strength carries the peak and its softening");
+    hold(Parameter::residual_friction_angle, "no plastic-strain softening: equal to the friction angle");
     start.friction_hardening = 0;
   } else if (!softening) {
-    held[index(Parameter::friction_hardening)] = held[index(Parameter::residual_friction_angle)] = true;
-    why[index(Parameter::friction_hardening)] =
-        "held at 0: the data show no peak above μ_s (peak − μ_s below 2σ), so no softening";
-    why[index(Parameter::residual_friction_angle)] = "no softening: equal to the friction angle";
+    hold(Parameter::friction_hardening,
+         "held at 0: the data show no peak above μ_s (peak − μ_s below 2σ), so no softening");
+    hold(Parameter::residual_friction_angle, "no softening: equal to the friction angle");
     start.friction_hardening = 0;
   } else {
     start.residual_friction_angle = std::min(start.residual_friction_angle, start.friction_angle - 0.5);
   }
-  if (data.profiles.empty()) {
-    held[index(Parameter::internal_length)] = true;
-    why[index(Parameter::internal_length)] = "held at the mean radius (no profiles given: nothing sees the length)";
-  }
+  if (data.profiles.empty())
+    hold(Parameter::internal_length, "held at the mean radius (no profiles given: nothing sees the length)");
   for (const auto& [p, v] : settings.hold) {
-    held[index(p)] = true;
+    hold(p, "held by the user (--hold)");
     value_of(start, p) = v;
-    why[index(p)] = "held by the user (--hold)";
   }
-  std::array<Bound, parameter_count> bound{};
+}
+
+// The default bounds and the user's; bounds that exclude what the data say directly (by
+// more than 3σ), an empty range, or a held value outside its range are refused before any
+// fit; a free start is moved into its range.
+void Calibration::bound_the_parameters() {
   for (const ParameterInfo& i : parameter_table) bound[index(i.id)] = default_bound(i.id, start, data);
   for (const auto& [p, b] : settings.bounds) {
     bound[index(p)].lower = b.first;
     bound[index(p)].upper = b.second;
   }
-  // User bounds that exclude what the data say directly (by more than 3σ) leave no
-  // solution the data allow: refused before any fit.
-  auto direct_of = [&](const Parameter p) -> const Measured* {
-    return info(p).direct ? &(result.direct.*info(p).direct) : nullptr;
-  };
   for (const auto& [p, b] : settings.bounds) {
-    const Measured* e = direct_of(p);
-    if (!e || !std::isfinite(e->value) || !std::isfinite(e->error)) continue;
-    if (e->value + 3 * e->error < b.first || e->value - 3 * e->error > b.second)
+    if (!info(p).direct) continue;
+    const Measured& e = result.direct.*info(p).direct;
+    if (!std::isfinite(e.value) || !std::isfinite(e.error)) continue;
+    if (e.value + 3 * e.error < b.first || e.value - 3 * e.error > b.second)
       throw io::InputError("option", std::string("bounds of ") + info(p).name, number(b.first) + ":" + number(b.second),
-                           "a range that admits the direct estimate " + number(e->value) + " ± " + number(e->error) +
+                           "a range that admits the direct estimate " + number(e.value) + " ± " + number(e.error) +
                                " within 3σ (these bounds exclude every solution the data allow)");
   }
   for (const ParameterInfo& i : parameter_table) {
@@ -1113,94 +1174,100 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
                            "a value within its bounds " + number(b.lower) + ":" + number(b.upper));
     if (!held[index(i.id)]) value_of(start, i.id) = std::clamp(v, b.lower, b.upper);
   }
+}
 
-  ForwardSettings forward = forward_settings(data, settings);
-  result.residual_count = residual_count(data);
-  // The internal lengths of the scan (scan_length below, and the state laws' start check):
-  // 7 on a log grid from a quarter radius (below it a softening column localises into one
-  // element) to the bound.
-  const auto scanned_length = [&](const int k) {
-    const Bound& b = bound[index(Parameter::internal_length)];
-    const double lo = std::max(b.lower, 0.25 * data.mean_radius);
-    return lo * std::pow(b.upper / lo, k / 6.0);
-  };
-  if (state_law) {
-    // A loose packing's compaction unloads the confined σ_xx and σ_zz faster than the state
-    // hardens it: the column's tangent is singular from the first plastic step, for every
-    // k_d and k_μ the law allows (docs/continuum.md, section 4b). Said here, once: the law
-    // is refused when the column fails at the start for every length of the scan below.
-    const auto solvable = [&](ForwardResult& last) {
-      for (int k = -1; k < 7; ++k) {
-        MaterialParameters m = start;
-        if (k >= 0) m.internal_length = scanned_length(k);
-        if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
-        ++result.forward_solves;
-        last = simulate(m, forward);
-        if (last.converged) return true;
-        if (held[index(Parameter::internal_length)]) break;
-      }
-      return false;
-    };
-    ForwardResult first;
-    result.initial_profile_used = !forward.initial_void_ratio_profile.empty();
-    bool ok = solvable(first);
-    if (!ok && result.initial_profile_used) {
-      // The profile's levels yield one after another; where that leaves the column without
-      // a unique rate (a zero-stiffness mode) the law is fitted from e0 everywhere instead,
-      // and the result says so.
-      result.initial_state_note =
-          "uniform e0: the column from the packing's profile failed at the start (" + first.failure + ")";
-      say(result.initial_state_note);
-      data.initial_void_ratio_profile.clear();
-      forward.initial_void_ratio_profile.clear();
-      result.initial_profile_used = false;
-      ok = solvable(first);
-    }
-    if (!ok)
-      throw io::InputError("option", "--law", law_name(settings.law),
-                           "a law the column can solve from this run's state (e0 − e_c = " +
-                               number(data.initial_void_ratio - data.critical_void_ratio) +
-                               ") for some internal length of the scan: " + first.failure +
-                               (state_range(data, data.critical_void_ratio).second > 0
-                                    ? "; a loose packing's compaction (here at e0 or at a level of the initial "
-                                      "profile) unloads the confined layer faster than the state hardens it "
-                                      "(docs/continuum.md, section 4b)"
-                                    : ""));
-  }
-  // χ² need not have one minimum in the length (the boundary layers and the band trade
-  // against each other): the fit starts from the best of a log scan over its range.
-  const auto scan_length = [&](const ForwardSettings& f) {
-    double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
-    if (held[index(Parameter::internal_length)]) return std::pair{best_length, chi2_of(data, f, start)};
-    for (int k = 0; k < 7; ++k) {
+// The internal lengths of the scan (scan_length, and the state laws' start check): 7 on
+// a log grid from a quarter radius (below it a softening column localises into one
+// element) to the bound.
+double Calibration::scanned_length(const int k) const {
+  const Bound& b = bound[index(Parameter::internal_length)];
+  const double lo = std::max(b.lower, 0.25 * data.mean_radius);
+  return lo * std::pow(b.upper / lo, k / 6.0);
+}
+
+// A loose packing's compaction unloads the confined σ_xx and σ_zz faster than the state
+// hardens it: the column's tangent is singular from the first plastic step, for every k_d
+// and k_μ the law allows (docs/continuum.md, section 4b). Said here, once: the law is
+// refused when the column fails at the start for every length of the scan.
+void Calibration::refuse_an_unsolvable_state() {
+  if (settings.law == Law::constant) return;
+  const auto solvable = [&](ForwardResult& last) {
+    for (int k = -1; k < 7; ++k) {
       MaterialParameters m = start;
-      m.internal_length = scanned_length(k);
-      if (coupling_follows_default(settings)) m.coupling_modulus = m.shear_modulus;
+      if (k >= 0) m.internal_length = scanned_length(k);
+      if (coupling_follows) m.coupling_modulus = m.shear_modulus;
       ++result.forward_solves;
-      const double chi2 = chi2_of(data, f, m);
-      if (chi2 < best_chi2) best_chi2 = chi2, best_length = m.internal_length;
+      last = simulate(m, forward);
+      if (last.converged) return true;
+      if (held[index(Parameter::internal_length)]) break;
     }
-    return std::pair{best_length, best_chi2};
+    return false;
   };
-  const bool coupling_follows = coupling_follows_default(settings);
-  auto layout_of = [&](const MaterialParameters& base, const std::array<bool, parameter_count>& h) {
-    Layout l;
-    l.base = base;
-    l.coupling_follows = coupling_follows && h[index(Parameter::coupling_modulus)];
-    for (const ParameterInfo& i : parameter_table)
-      if (!h[index(i.id)]) {
-        l.free.push_back(i.id);
-        l.scale.push_back(bound[index(i.id)].scale);
-      }
-    return l;
-  };
-  auto bounds_of = [&](const Layout& l) {
-    std::vector<std::pair<double, double>> b;
-    for (const Parameter p : l.free) b.emplace_back(bound[index(p)].lower, bound[index(p)].upper);
-    return b;
-  };
-  // The plates' rotation condition, where the data choose it: a fit from each one's own
-  // length scan, the lower χ² wins (both have the same parameters: ΔAIC = Δχ²).
+  ForwardResult first;
+  result.initial_profile_used = !forward.initial_void_ratio_profile.empty();
+  bool ok = solvable(first);
+  if (!ok && result.initial_profile_used) {
+    // The profile's levels yield one after another; where that leaves the column without a
+    // unique rate (a zero-stiffness mode) the law is fitted from e0 everywhere instead, and
+    // the result says so.
+    result.initial_state_note =
+        "uniform e0: the column from the packing's profile failed at the start (" + first.failure + ")";
+    say(result.initial_state_note);
+    data.initial_void_ratio_profile.clear();
+    forward.initial_void_ratio_profile.clear();
+    result.initial_profile_used = false;
+    ok = solvable(first);
+  }
+  if (!ok)
+    throw io::InputError("option", "--law", law_name(settings.law),
+                         "a law the column can solve from this run's state (e0 − e_c = " +
+                             number(data.initial_void_ratio - data.critical_void_ratio) +
+                             ") for some internal length of the scan: " + first.failure +
+                             (state_range(data, data.critical_void_ratio).second > 0
+                                  ? "; a loose packing's compaction (here at e0 or at a level of the initial "
+                                    "profile) unloads the confined layer faster than the state hardens it "
+                                    "(docs/continuum.md, section 4b)"
+                                  : ""));
+}
+
+// χ² need not have one minimum in the length (the boundary layers and the band trade
+// against each other): the fit starts from the best of a log scan over its range.
+std::pair<double, double> Calibration::scan_length(const ForwardSettings& f) {
+  double best_chi2 = std::numeric_limits<double>::infinity(), best_length = start.internal_length;
+  if (held[index(Parameter::internal_length)]) return std::pair{best_length, chi2_of(data, f, start)};
+  for (int k = 0; k < 7; ++k) {
+    MaterialParameters m = start;
+    m.internal_length = scanned_length(k);
+    if (coupling_follows) m.coupling_modulus = m.shear_modulus;
+    ++result.forward_solves;
+    const double chi2 = chi2_of(data, f, m);
+    if (chi2 < best_chi2) best_chi2 = chi2, best_length = m.internal_length;
+  }
+  return std::pair{best_length, best_chi2};
+}
+
+Layout Calibration::layout_of(const MaterialParameters& base, const std::array<bool, parameter_count>& h) const {
+  Layout l;
+  l.base = base;
+  l.coupling_follows = coupling_follows && h[index(Parameter::coupling_modulus)];
+  for (const ParameterInfo& i : parameter_table)
+    if (!h[index(i.id)]) {
+      l.free.push_back(i.id);
+      l.scale.push_back(bound[index(i.id)].scale);
+    }
+  return l;
+}
+
+std::vector<std::pair<double, double>> Calibration::bounds_of(const Layout& l) const {
+  std::vector<std::pair<double, double>> b;
+  for (const Parameter p : l.free) b.emplace_back(bound[index(p)].lower, bound[index(p)].upper);
+  return b;
+}
+
+// The plates' rotation condition, where the data choose it: a fit from each one's own
+// length scan, the lower χ² wins (both have the same parameters: ΔAIC = Δχ²). Otherwise
+// the length's start is its scan's best.
+void Calibration::choose_the_plate_rotation_and_the_length() {
   result.chi2_rotation_fixed = result.chi2_rotation_free = nan;
   if (settings.plate_rotation == "auto" && !data.profiles.empty()) {
     double best_chi2 = std::numeric_limits<double>::infinity();
@@ -1229,18 +1296,20 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   if (!held[index(Parameter::internal_length)])
     say("start of the internal length from a scan of its range: " + number(start.internal_length));
   result.plate_rotation = forward.rotation_fixed ? "fixed" : "free";
-  // The column's discretisation error at the start, so that the fit does not chase what
-  // the column cannot resolve (estimated again at the optimum below).
+}
+
+// Fit with every candidate free; then decide from the scaled Jacobian at the optimum which
+// parameters the data cannot fix: while the smallest singular value is below 1e-8 of the
+// largest, hold the parameter that dominates its direction; while a parameter's error
+// relative to max(|value|, scale) exceeds the threshold, hold the worst. Held parameters go
+// back to their stated start values and the rest is refitted (docs/coupling.md,
+// "Identifiability"). The column's discretisation error at the start is estimated first,
+// so that the fit does not chase what the column cannot resolve.
+void Calibration::fit_and_hold_the_unidentified() {
   data.model_error = discretisation_error(data, forward, start);
   result.forward_solves += 2;
-  // Fit with every candidate free; then decide from the scaled Jacobian at the optimum
-  // which parameters the data cannot fix: while the smallest singular value is below
-  // 1e-8 of the largest, hold the parameter that dominates its direction; while a
-  // parameter's error relative to max(|value|, scale) exceeds the threshold, hold the
-  // worst. Held parameters go back to their stated start values and the rest is refitted
-  // once (docs/coupling.md, "Identifiability").
-  Layout layout = layout_of(start, held);
-  Fit best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
+  layout = layout_of(start, held);
+  best = fit_from(layout, settings.max_iterations, true);
   for (int round = 0; round < 4 && std::isfinite(best.chi2) && best.jacobian.size() > 0; ++round) {
     std::vector<std::size_t> active(layout.free.size());
     for (std::size_t i = 0; i < active.size(); ++i) active[i] = i;
@@ -1257,12 +1326,12 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
       }
       const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
       const auto& sv = svd.singularValues();
-      std::size_t hold = active.size();
+      std::size_t weakest = active.size();
       std::string reason;
       if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-8 * sv(0))) {
         Eigen::Index k = 0;
         svd.matrixV().col(sv.size() - 1).cwiseAbs().maxCoeff(&k);
-        hold = static_cast<std::size_t>(k);
+        weakest = static_cast<std::size_t>(k);
         reason = "not identified (it dominates a null direction of the scaled Jacobian)";
       } else {
         const Eigen::MatrixXd C = (J.transpose() * J).inverse();
@@ -1271,32 +1340,31 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
           const double rel = birge0 * std::sqrt(std::max(0.0, C(c, c)));
           if (rel > worst) {
             worst = rel;
-            hold = c;
+            weakest = c;
             reason = "not identified (relative error " + number(rel) + " in the joint fit)";
           }
         }
       }
-      if (hold == active.size()) break;
-      const Parameter p = layout.free[active[hold]];
-      held[index(p)] = true;
-      why[index(p)] = reason + ": held at its stated start value " + number(value_of(start, p));
+      if (weakest == active.size()) break;
+      const Parameter p = layout.free[active[weakest]];
+      hold(p, reason + ": held at its stated start value " + number(value_of(start, p)));
       say(std::string(info(p).name) + " " + why[index(p)]);
-      active.erase(active.begin() + static_cast<std::ptrdiff_t>(hold));
+      active.erase(active.begin() + static_cast<std::ptrdiff_t>(weakest));
       changed = true;
     }
-    if (changed) {
-      MaterialParameters restart = layout.material(best.x.data());
-      for (const ParameterInfo& i : parameter_table)
-        if (held[index(i.id)]) value_of(restart, i.id) = value_of(start, i.id);
-      layout = layout_of(restart, held);
-      best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
-    } else {
-      break;
-    }
+    if (!changed) break;
+    MaterialParameters restart = layout.material(best.x.data());
+    for (const ParameterInfo& i : parameter_table)
+      if (held[index(i.id)]) value_of(restart, i.id) = value_of(start, i.id);
+    layout = layout_of(restart, held);
+    best = fit_from(layout, settings.max_iterations, true);
   }
-  // At the optimum: the cells the resolution rule asks at the fitted length (up to
-  // CalibrationSettings::most_cells), the discretisation error of that column, and a
-  // refit from the optimum with both (docs/coupling.md, "Stage 2").
+}
+
+// At the optimum: the cells the resolution rule asks at the fitted length (up to
+// CalibrationSettings::most_cells), the discretisation error of that column, and a refit
+// from the optimum with both (docs/coupling.md, "Stage 2").
+void Calibration::refine_the_column() {
   if (std::isfinite(best.chi2)) {
     const MaterialParameters at = layout.material(best.x.data());
     ForwardSettings resolved = forward;
@@ -1322,278 +1390,305 @@ CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSe
   result.column_cells = forward.cells;
   result.column_steps = forward.steps;
   result.model_error = data.model_error;
-  // The fit's result, its covariance, identifiability and the sensitivity to each held
-  // parameter, from a fit and its layout (again when a held value is moved below).
-  const auto adopt = [&](const Fit& best, const Layout& layout) {
-    result.free = layout.free;
-    result.singular_values.clear();  // a second adoption replaces the first's
-    result.weakest_direction.clear();
-    result.converged = best.converged;
-    result.message = best.message;
-    result.chi2 = best.chi2;
-    result.chi2_initial = best.chi2_initial;
-    result.iterations = best.iterations;
-    result.material = layout.material(best.x.data());
-    const std::size_t n = layout.free.size();
-    const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
-    result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
-    // χ² beyond its 0.1 % quantile for the noise alone (normal approximation,
-    // dof + 3.09 √(2 dof)): the model misses something the data show. The Birge ratio
-    // widens the intervals for that misfit's scatter, not for the bias it puts on the
-    // parameters: a truth with a feature the law lacks was covered in 1 of 12 cases at
-    // Birge 2.7 (docs/coupling.md, "Round trip").
-    result.model_misfit.clear();
-    if (std::isfinite(best.chi2) && best.chi2 > dof + 3.09 * std::sqrt(2 * dof))
-      result.model_misfit = "chi2 " + number(best.chi2) + " over " + number(dof) +
-                            " degrees of freedom (beyond the noise's 0.1 % quantile " +
-                            number(dof + 3.09 * std::sqrt(2 * dof)) + ", Birge ratio " + number(result.birge_ratio) +
-                            "): the model misses what the data show; the intervals are widened for its scatter, "
-                            "not for the bias it puts on the parameters";
-    if (best.covariance_ok) {
-      result.covariance = best.covariance;
-      for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;
-      result.correlation.assign(n * n, nan);
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < n; ++j)
-          result.correlation[i * n + j] =
-              result.covariance[i * n + j] / std::sqrt(result.covariance[i * n + i] * result.covariance[j * n + j]);
-    }
-    if (best.jacobian.size() > 0) {
-      // Scaled Jacobian: the change of the weighted residuals per relative change of each
-      // parameter (per scale where the value is near 0).
-      Eigen::MatrixXd J = best.jacobian;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double value = best.x[i] * layout.scale[i];
-        J.col(i) *= std::max(std::abs(value), 0.01 * layout.scale[i]) / layout.scale[i];
-      }
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
-      for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
-        result.singular_values.push_back(svd.singularValues()(k));
-      const Eigen::Index last = svd.matrixV().cols() - 1;
-      for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k)
-        result.weakest_direction.push_back(svd.matrixV()(k, last));
-    }
-    for (const ParameterInfo& i : parameter_table) {
-      ParameterResult& r = result.parameters[index(i.id)];
-      r.value = value_of(result.material, i.id);
-      r.lower = bound[index(i.id)].lower;
-      r.upper = bound[index(i.id)].upper;
-      r.error = nan;
-      r.note = why[index(i.id)];
-      r.profile_lower = r.profile_upper = nan;
-    }
+}
+
+// The result of `best` in `layout`: χ², its misfit verdict, the covariance, the
+// identifiability, each parameter's row, the model at the optimum and the sensitivity to
+// each held parameter (again when a held value is moved by its profile).
+void Calibration::adopt() {
+  result.free = layout.free;
+  result.converged = best.converged;
+  result.message = best.message;
+  result.chi2 = best.chi2;
+  result.chi2_initial = best.chi2_initial;
+  result.iterations = best.iterations;
+  result.material = layout.material(best.x.data());
+  const std::size_t n = layout.free.size();
+  const double dof = std::max<double>(1, static_cast<double>(result.residual_count) - n);
+  result.birge_ratio = std::isfinite(best.chi2) ? std::max(1.0, std::sqrt(best.chi2 / dof)) : nan;
+  // χ² beyond its 0.1 % quantile for the noise alone (normal approximation,
+  // dof + 3.09 √(2 dof)): the model misses something the data show. The Birge ratio widens
+  // the intervals for that misfit's scatter, not for the bias it puts on the parameters: a
+  // truth with a feature the law lacks was covered in 1 of 12 cases at Birge 2.7
+  // (docs/coupling.md, "Round trip").
+  result.model_misfit.clear();
+  if (std::isfinite(best.chi2) && best.chi2 > dof + 3.09 * std::sqrt(2 * dof))
+    result.model_misfit = "chi2 " + number(best.chi2) + " over " + number(dof) +
+                          " degrees of freedom (beyond the noise's 0.1 % quantile " +
+                          number(dof + 3.09 * std::sqrt(2 * dof)) + ", Birge ratio " + number(result.birge_ratio) +
+                          "): the model misses what the data show; the intervals are widened for its scatter, "
+                          "not for the bias it puts on the parameters";
+  record_identifiability();
+  record_parameters();
+  result.model = simulate(result.material, forward);
+  ++result.forward_solves;
+  result.residuals.resize(result.residual_count);
+  weighted_residuals(data, result.model, result.residuals.data());
+  const CoupleCurvature model_bending = model_couple_curvature(data, result.model);
+  result.model_couple_slope = model_bending.slope.value;
+  result.model_couple_stress = model_bending.mean.value;
+  note_the_held_sensitivity();
+}
+
+// The covariance (Birge-inflated), the correlations, and the scaled Jacobian's singular
+// values with its weakest direction.
+void Calibration::record_identifiability() {
+  const std::size_t n = layout.free.size();
+  result.singular_values.clear();  // a second adoption replaces the first's
+  result.weakest_direction.clear();
+  if (best.covariance_ok) {
+    result.covariance = best.covariance;
+    for (double& c : result.covariance) c *= result.birge_ratio * result.birge_ratio;
+    result.correlation.assign(n * n, nan);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        result.correlation[i * n + j] =
+            result.covariance[i * n + j] / std::sqrt(result.covariance[i * n + i] * result.covariance[j * n + j]);
+  }
+  if (best.jacobian.size() > 0) {
+    // Scaled Jacobian: the change of the weighted residuals per relative change of each
+    // parameter (per scale where the value is near 0).
+    Eigen::MatrixXd J = best.jacobian;
     for (std::size_t i = 0; i < n; ++i) {
-      ParameterResult& r = result.parameters[index(layout.free[i])];
-      r.fitted = true;
-      r.identified = best.covariance_ok;
-      r.error = best.covariance_ok ? std::sqrt(std::max(0.0, result.covariance[i * n + i])) : nan;
-      r.note = "fitted";
-      // At a bound the optimum is the bound, not a stationary point: its error is one-sided
-      // and the value is not identified by the data (it would go beyond).
-      const double margin = 1e-3 * (r.upper - r.lower);
-      if (r.value <= r.lower + margin || r.value >= r.upper - margin) {
-        r.identified = false;
-        r.note = std::string("fitted, at its ") + (r.value <= r.lower + margin ? "lower" : "upper") + " bound " +
-                 number(r.value <= r.lower + margin ? r.lower : r.upper) +
-                 ": the data push it there (the error is one-sided)";
-      }
+      const double value = best.x[i] * layout.scale[i];
+      J.col(i) *= std::max(std::abs(value), 0.01 * layout.scale[i]) / layout.scale[i];
     }
-    if (result.material.friction_hardening == 0.0) {
-      ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
-      r.value = result.material.friction_angle;
-      r.note = "held: no softening (friction hardening 0), the floor does not act; set equal to the friction angle";
-    }
-    result.model = simulate(result.material, forward);
-    ++result.forward_solves;
-    result.residuals.resize(result.residual_count);
-    weighted_residuals(data, result.model, result.residuals.data());
-    const CoupleCurvature model_bending = model_couple_curvature(data, result.model);
-    result.model_couple_slope = model_bending.slope.value;
-    result.model_couple_stress = model_bending.mean.value;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+    for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
+      result.singular_values.push_back(svd.singularValues()(k));
+    const Eigen::Index last = svd.matrixV().cols() - 1;
+    for (Eigen::Index k = 0; k < svd.matrixV().rows(); ++k) result.weakest_direction.push_back(svd.matrixV()(k, last));
+  }
+}
 
-    // The sensitivity of the fit to each held parameter: χ² with it moved by one scale
-    // (or by half its value), the others at the fit.
-    for (const ParameterInfo& i : parameter_table) {
-      if (result.parameters[index(i.id)].fitted || !in_law(settings.law, i.id)) continue;
-      if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
-      const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
-      const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
-      double worst = 0;
-      int tried = 0, solved = 0;
-      for (const double moved : {v - step, v + step}) {
-        if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
-        MaterialParameters m = result.material;
-        value_of(m, i.id) = moved;
-        ++result.forward_solves;
-        ++tried;
-        const double chi2 = chi2_of(data, forward, m);
-        if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2), ++solved;
-      }
-      std::ostringstream w;
-      w << "; moving it by " << number(step);
-      if (tried > 0 && solved == 0)
-        w << " fails the column on both sides (no χ² there)";
-      else
-        w << " changes χ² by " << number(worst) << (solved < tried ? " (the column fails on the other side)" : "");
-      result.parameters[index(i.id)].note += w.str();
-    }
-  };
-  adopt(best, layout);
-
-  // Profile likelihood for the length and the softening modulus: χ² minimised over the
-  // other free parameters with it held at each point of a grid.
-  if (settings.profile_points >= 3) {
-    for (const Parameter p : {Parameter::internal_length, Parameter::friction_hardening}) {
-      if (p == Parameter::friction_hardening && !softening) continue;  // nothing in the data to profile
-      if (p == Parameter::internal_length && data.profiles.empty()) continue;
-      ParameterResult& r = result.parameters[index(p)];
-      const Bound& b = bound[index(p)];
-      say(std::string("profile likelihood of ") + info(p).name);
-      double lo = b.lower, hi = b.upper;
-      if (std::isfinite(r.error) && r.error > 0) {
-        lo = std::max(b.lower, r.value - 3 * r.error);
-        hi = std::min(b.upper, r.value + 3 * r.error);
-      } else if (p == Parameter::internal_length) {
-        lo = b.lower;  // the whole range: the length's χ² need not have one minimum
-        hi = b.upper;
-      } else {
-        lo = std::max(b.lower, -1.0);
-        hi = b.upper;
-      }
-      std::array<bool, parameter_count> h = held;
-      h[index(p)] = true;
-      // The grid's refits are independent: they run on every core.
-      const auto refits = [&](const std::vector<double>& values) {
-        std::vector<double> chi2(values.size(), nan);
-        std::vector<unsigned int> solves(values.size(), 0);
-        std::vector<std::future<void>> tasks;
-        const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
-        for (std::size_t k = 0; k < values.size(); ++k) {
-          MaterialParameters base = result.material;
-          value_of(base, p) = values[k];
-          const Layout l = layout_of(base, h);
-          tasks.push_back(std::async(std::launch::async, [&, l, k] {
-            chi2[k] =
-                fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
-          }));
-          if (tasks.size() == cores || k + 1 == values.size()) {
-            for (auto& task : tasks) task.get();
-            tasks.clear();
-          }
-        }
-        for (const unsigned int n : solves) result.forward_solves += n;
-        return chi2;
-      };
-      const unsigned int points = settings.profile_points;
-      for (unsigned int k = 0; k < points; ++k) {
-        const double t = static_cast<double>(k) / (points - 1);
-        r.profile_values.push_back(p == Parameter::internal_length ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo));
-      }
-      r.profile_chi2 = refits(r.profile_values);
-      // The fit itself is a point of the profile (the others are at their optimum for its
-      // value): without it a coarse grid can put the interval beside the value.
-      const double at = value_of(result.material, p);
-      const auto insert = [&r](const double v, const double chi2) {
-        const auto place = std::lower_bound(r.profile_values.begin(), r.profile_values.end(), v);
-        const auto offset = place - r.profile_values.begin();
-        r.profile_values.insert(place, v);
-        r.profile_chi2.insert(r.profile_chi2.begin() + offset, chi2);
-      };
-      insert(at, result.chi2);
-      const double level_above_floor = result.birge_ratio * result.birge_ratio;
-      // A crossing of the level between two grid points far apart in χ² is not resolved
-      // by interpolation: the points between them are refitted (bisection, a few rounds),
-      // so that a smooth profile's interval is read where it crosses and a jump is seen as
-      // a jump.
-      for (int round = 0; round < 6; ++round) {
-        double floor = result.chi2;
-        for (const double c : r.profile_chi2)
-          if (std::isfinite(c)) floor = std::min(floor, c);
-        const double level = floor + level_above_floor;
-        std::vector<double> between;
-        for (std::size_t k = 0; k + 1 < r.profile_values.size(); ++k) {
-          const double a = r.profile_chi2[k], b = r.profile_chi2[k + 1];
-          const bool crossing = std::isfinite(a) && std::isfinite(b) && ((a <= level) != (b <= level));
-          if (crossing && std::max(a, b) - floor > 10 * level_above_floor)
-            between.push_back(p == Parameter::internal_length ? std::sqrt(r.profile_values[k] * r.profile_values[k + 1])
-                                                              : 0.5 * (r.profile_values[k] + r.profile_values[k + 1]));
-        }
-        if (between.empty()) break;
-        const std::vector<double> chi2 = refits(between);
-        for (std::size_t k = 0; k < between.size(); ++k) insert(between[k], chi2[k]);
-      }
-      const ProfileShape shape = profile_shape(r.profile_values, r.profile_chi2, result.chi2, level_above_floor);
-      r.profile_lower = shape.lower;
-      r.profile_upper = shape.upper;
-      if (shape.better_elsewhere) {
-        // A better point than the fit's: its optimum is local. Said, not hidden.
-        const std::string warning = "the profile found χ² lower by " + number(result.chi2 - shape.minimum_chi2) +
-                                    " at " + number(shape.minimum_at) + ": the joint fit's optimum is local";
-        r.note += "; " + warning;
-        say("warning: " + std::string(info(p).name) + ": " + warning);
-      }
-      // Identified only where the profile backs the linearised error: a smooth, single
-      // minimum whose interval holds the value (docs/coupling.md, "Stage 3").
-      std::string doubt = shape.defect;
-      if (doubt.empty() && !shape.contains(at))
-        doubt = "its value " + number(at) + " lies outside its profile interval [" + number(shape.lower) + ", " +
-                number(shape.upper) + "]";
-      if (!doubt.empty()) {
-        if (r.identified) {
-          r.identified = false;
-          r.note += "; not identified: " + doubt;
-        } else {
-          r.note += "; profile: " + doubt;
-        }
-      }
-      // A held parameter is held at a stated value; where its own smooth profile rejects
-      // that value, it is held at the profile's minimum instead and the rest refitted
-      // (the profile's point there is that refit). A value the profile still rejects
-      // makes the calibration a failed fit, not a result.
-      if (!r.fitted && shape.defect.empty() && !shape.contains(at) && std::isfinite(shape.minimum_at)) {
-        std::array<ParameterResult, parameter_count> profiled = result.parameters;
-        MaterialParameters moved = result.material;
-        value_of(moved, p) = shape.minimum_at;
-        value_of(start, p) = shape.minimum_at;
-        why[index(p)] += "; moved from " + number(at) + " to its profile's minimum " + number(shape.minimum_at) +
-                         " (the start lay outside the profile interval [" + number(shape.lower) + ", " +
-                         number(shape.upper) + "])";
-        say(std::string(info(p).name) + ": " + why[index(p)]);
-        layout = layout_of(moved, held);
-        best = fit(data, forward, layout, bounds_of(layout), settings.max_iterations, result.forward_solves, true);
-        adopt(best, layout);
-        // The profiles already computed, and the verdicts drawn from them, stay what they
-        // were (each point minimises over the others): adopt() reset both.
-        for (std::size_t i = 0; i < parameter_count; ++i) {
-          if (profiled[i].profile_values.empty()) continue;
-          ParameterResult& now = result.parameters[i];
-          now.profile_lower = profiled[i].profile_lower;
-          now.profile_upper = profiled[i].profile_upper;
-          if (i == index(p)) continue;  // its note now says where it was moved
-          now.identified = profiled[i].identified;
-          now.note = profiled[i].note;
-        }
-        // The refit at the profile's minimum is that profile point again, found from another
-        // start: where it lands above the interval's level, the profile does not hold (a
-        // second branch of the model), and the calibration is a failed fit, not a result.
-        if (!(result.chi2 <= shape.minimum_chi2 + level_above_floor))
-          result.failures.push_back(std::string(info(p).name) + " held at its profile's minimum " +
-                                    number(shape.minimum_at) + " refits to χ² " + number(result.chi2) +
-                                    ", above that profile point's " + number(shape.minimum_chi2) + " + " +
-                                    number(level_above_floor) + ": its profile interval does not hold");
-      }
+// Each parameter's row: value, bounds, error, and why it is held or not identified.
+void Calibration::record_parameters() {
+  const std::size_t n = layout.free.size();
+  for (const ParameterInfo& i : parameter_table) {
+    ParameterResult& r = result.parameters[index(i.id)];
+    r.value = value_of(result.material, i.id);
+    r.lower = bound[index(i.id)].lower;
+    r.upper = bound[index(i.id)].upper;
+    r.error = nan;
+    r.note = why[index(i.id)];
+    r.profile_lower = r.profile_upper = nan;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    ParameterResult& r = result.parameters[index(layout.free[i])];
+    r.fitted = true;
+    r.identified = best.covariance_ok;
+    r.error = best.covariance_ok ? std::sqrt(std::max(0.0, result.covariance[i * n + i])) : nan;
+    r.note = "fitted";
+    // At a bound the optimum is the bound, not a stationary point: its error is one-sided
+    // and the value is not identified by the data (it would go beyond).
+    const double margin = 1e-3 * (r.upper - r.lower);
+    if (r.value <= r.lower + margin || r.value >= r.upper - margin) {
+      r.identified = false;
+      r.note = std::string("fitted, at its ") + (r.value <= r.lower + margin ? "lower" : "upper") + " bound " +
+               number(r.value <= r.lower + margin ? r.lower : r.upper) +
+               ": the data push it there (the error is one-sided)";
     }
   }
-  say("done: χ² " + number(result.chi2) + " over " + std::to_string(result.residual_count) + " residuals, " +
-      std::to_string(result.forward_solves) + " forward solves");
-  return result;
+  if (result.material.friction_hardening == 0.0) {
+    ParameterResult& r = result.parameters[index(Parameter::residual_friction_angle)];
+    r.value = result.material.friction_angle;
+    r.note = "held: no softening (friction hardening 0), the floor does not act; set equal to the friction angle";
+  }
+}
+
+// The sensitivity of the fit to each held parameter: χ² with it moved by one scale (or by
+// half its value), the others at the fit.
+void Calibration::note_the_held_sensitivity() {
+  for (const ParameterInfo& i : parameter_table) {
+    if (result.parameters[index(i.id)].fitted || !in_law(settings.law, i.id)) continue;
+    if (!softening && (i.id == Parameter::friction_hardening || i.id == Parameter::residual_friction_angle)) continue;
+    const double v = value_of(result.material, i.id), s = bound[index(i.id)].scale;
+    const double step = v != 0.0 ? std::min(s, 0.5 * std::abs(v)) : s;
+    double worst = 0;
+    int tried = 0, solved = 0;
+    for (const double moved : {v - step, v + step}) {
+      if (moved < bound[index(i.id)].lower || moved > bound[index(i.id)].upper) continue;
+      MaterialParameters m = result.material;
+      value_of(m, i.id) = moved;
+      ++result.forward_solves;
+      ++tried;
+      const double chi2 = chi2_of(data, forward, m);
+      if (std::isfinite(chi2)) worst = std::max(worst, chi2 - result.chi2), ++solved;
+    }
+    std::ostringstream w;
+    w << "; moving it by " << number(step);
+    if (tried > 0 && solved == 0)
+      w << " fails the column on both sides (no χ² there)";
+    else
+      w << " changes χ² by " << number(worst) << (solved < tried ? " (the column fails on the other side)" : "");
+    result.parameters[index(i.id)].note += w.str();
+  }
+}
+
+// Profile likelihood for the length and the softening modulus: χ² minimised over the other
+// free parameters with it held at each point of a grid.
+void Calibration::profile_likelihoods() {
+  if (settings.profile_points < 3) return;
+  for (const Parameter p : {Parameter::internal_length, Parameter::friction_hardening}) {
+    if (p == Parameter::friction_hardening && !softening) continue;  // nothing in the data to profile
+    if (p == Parameter::internal_length && data.profiles.empty()) continue;
+    profile_likelihood(p);
+  }
+}
+
+void Calibration::profile_likelihood(const Parameter p) {
+  ParameterResult& r = result.parameters[index(p)];
+  const Bound& b = bound[index(p)];
+  say(std::string("profile likelihood of ") + info(p).name);
+  double lo = b.lower, hi = b.upper;
+  if (std::isfinite(r.error) && r.error > 0) {
+    lo = std::max(b.lower, r.value - 3 * r.error);
+    hi = std::min(b.upper, r.value + 3 * r.error);
+  } else if (p == Parameter::internal_length) {
+    lo = b.lower;  // the whole range: the length's χ² need not have one minimum
+    hi = b.upper;
+  } else {
+    lo = std::max(b.lower, -1.0);
+    hi = b.upper;
+  }
+  std::array<bool, parameter_count> h = held;
+  h[index(p)] = true;
+  // The grid's refits are independent: they run on every core.
+  const auto refits = [&](const std::vector<double>& values) {
+    std::vector<double> chi2(values.size(), nan);
+    std::vector<unsigned int> solves(values.size(), 0);
+    std::vector<std::future<void>> tasks;
+    const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      MaterialParameters base = result.material;
+      value_of(base, p) = values[k];
+      const Layout l = layout_of(base, h);
+      tasks.push_back(std::async(std::launch::async, [&, l, k] {
+        chi2[k] = fit(data, forward, l, bounds_of(l), std::min(15u, settings.max_iterations), solves[k], false).chi2;
+      }));
+      if (tasks.size() == cores || k + 1 == values.size()) {
+        for (auto& task : tasks) task.get();
+        tasks.clear();
+      }
+    }
+    for (const unsigned int n : solves) result.forward_solves += n;
+    return chi2;
+  };
+  const unsigned int points = settings.profile_points;
+  for (unsigned int k = 0; k < points; ++k) {
+    const double t = static_cast<double>(k) / (points - 1);
+    r.profile_values.push_back(p == Parameter::internal_length ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo));
+  }
+  r.profile_chi2 = refits(r.profile_values);
+  // The fit itself is a point of the profile (the others are at their optimum for its
+  // value): without it a coarse grid can put the interval beside the value.
+  const double at = value_of(result.material, p);
+  const auto insert = [&r](const double v, const double chi2) {
+    const auto place = std::lower_bound(r.profile_values.begin(), r.profile_values.end(), v);
+    const auto offset = place - r.profile_values.begin();
+    r.profile_values.insert(place, v);
+    r.profile_chi2.insert(r.profile_chi2.begin() + offset, chi2);
+  };
+  insert(at, result.chi2);
+  const double level_above_floor = result.birge_ratio * result.birge_ratio;
+  // A crossing of the level between two grid points far apart in χ² is not resolved by
+  // interpolation: the points between them are refitted (bisection, a few rounds), so that
+  // a smooth profile's interval is read where it crosses and a jump is seen as a jump.
+  for (int round = 0; round < 6; ++round) {
+    double floor = result.chi2;
+    for (const double c : r.profile_chi2)
+      if (std::isfinite(c)) floor = std::min(floor, c);
+    const double level = floor + level_above_floor;
+    std::vector<double> between;
+    for (std::size_t k = 0; k + 1 < r.profile_values.size(); ++k) {
+      const double a = r.profile_chi2[k], c = r.profile_chi2[k + 1];
+      const bool crossing = std::isfinite(a) && std::isfinite(c) && ((a <= level) != (c <= level));
+      if (crossing && std::max(a, c) - floor > 10 * level_above_floor)
+        between.push_back(p == Parameter::internal_length ? std::sqrt(r.profile_values[k] * r.profile_values[k + 1])
+                                                          : 0.5 * (r.profile_values[k] + r.profile_values[k + 1]));
+    }
+    if (between.empty()) break;
+    const std::vector<double> chi2 = refits(between);
+    for (std::size_t k = 0; k < between.size(); ++k) insert(between[k], chi2[k]);
+  }
+  const ProfileShape shape = profile_shape(r.profile_values, r.profile_chi2, result.chi2, level_above_floor);
+  r.profile_lower = shape.lower;
+  r.profile_upper = shape.upper;
+  if (shape.better_elsewhere) {
+    // A better point than the fit's: its optimum is local. Said, not hidden.
+    const std::string warning = "the profile found χ² lower by " + number(result.chi2 - shape.minimum_chi2) + " at " +
+                                number(shape.minimum_at) + ": the joint fit's optimum is local";
+    r.note += "; " + warning;
+    say("warning: " + std::string(info(p).name) + ": " + warning);
+  }
+  // Identified only where the profile backs the linearised error: a smooth, single minimum
+  // whose interval holds the value (docs/coupling.md, "Stage 3").
+  std::string doubt = shape.defect;
+  if (doubt.empty() && !shape.contains(at))
+    doubt = "its value " + number(at) + " lies outside its profile interval [" + number(shape.lower) + ", " +
+            number(shape.upper) + "]";
+  if (!doubt.empty()) {
+    if (r.identified) {
+      r.identified = false;
+      r.note += "; not identified: " + doubt;
+    } else {
+      r.note += "; profile: " + doubt;
+    }
+  }
+  // A held parameter is held at a stated value; where its own smooth profile rejects that
+  // value, it is held at the profile's minimum instead and the rest refitted (the profile's
+  // point there is that refit). A value the profile still rejects makes the calibration a
+  // failed fit, not a result.
+  if (r.fitted || !shape.defect.empty() || shape.contains(at) || !std::isfinite(shape.minimum_at)) return;
+  const std::array<ParameterResult, parameter_count> profiled = result.parameters;
+  MaterialParameters moved = result.material;
+  value_of(moved, p) = shape.minimum_at;
+  value_of(start, p) = shape.minimum_at;
+  why[index(p)] += "; moved from " + number(at) + " to its profile's minimum " + number(shape.minimum_at) +
+                   " (the start lay outside the profile interval [" + number(shape.lower) + ", " + number(shape.upper) +
+                   "])";
+  say(std::string(info(p).name) + ": " + why[index(p)]);
+  layout = layout_of(moved, held);
+  best = fit_from(layout, settings.max_iterations, true);
+  adopt();
+  // The profiles already computed, and the verdicts drawn from them, stay what they were
+  // (each point minimises over the others): adopt() reset both.
+  for (std::size_t i = 0; i < parameter_count; ++i) {
+    if (profiled[i].profile_values.empty()) continue;
+    ParameterResult& now = result.parameters[i];
+    now.profile_lower = profiled[i].profile_lower;
+    now.profile_upper = profiled[i].profile_upper;
+    if (i == index(p)) continue;  // its note now says where it was moved
+    now.identified = profiled[i].identified;
+    now.note = profiled[i].note;
+  }
+  // The refit at the profile's minimum is that profile point again, found from another
+  // start: where it lands above the interval's level, the profile does not hold (a second
+  // branch of the model), and the calibration is a failed fit, not a result.
+  if (!(result.chi2 <= shape.minimum_chi2 + level_above_floor))
+    result.failures.push_back(std::string(info(p).name) + " held at its profile's minimum " + number(shape.minimum_at) +
+                              " refits to χ² " + number(result.chi2) + ", above that " + "profile point's " +
+                              number(shape.minimum_chi2) + " + " + number(level_above_floor) +
+                              ": its profile interval does not hold");
+}
+
+}  // namespace
+
+void quiet_solver_log() { FLAGS_minloglevel = google::GLOG_FATAL; }
+
+CalibrationResult calibrate(const CalibrationData& measured, const CalibrationSettings& settings) {
+  Calibration c(measured, settings);
+  c.fit_law();
+  c.profile_likelihoods();
+  c.say_done();
+  return std::move(c.result);
 }
 
 CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationSettings& settings,
                                  const std::vector<Law>& laws) {
   if (laws.empty()) throw std::invalid_argument("calibrate_laws: no law to fit");
   std::vector<LawFit> fits;
-  std::optional<CalibrationResult> best;
+  std::optional<Calibration> best;
   unsigned int total_solves = 0;  // of every law's fit: the result's count
   for (const Law law : laws) {
     LawFit f;
@@ -1606,12 +1701,10 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
     }
     CalibrationSettings s = settings;
     s.law = law;
-    // The profiles are the chosen law's alone (computed once it is chosen, below).
-    if (laws.size() > 1) s.profile_points = 0;
     if (settings.progress) settings.progress(std::string("law: ") + law_name(law));
-    CalibrationResult r;
+    Calibration c(data, s);
     try {
-      r = calibrate(data, s);
+      c.fit_law();
     } catch (const io::InputError& e) {
       if (laws.size() == 1) throw;
       f.failure = e.what();
@@ -1619,6 +1712,10 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
       fits.push_back(f);
       continue;
     }
+    // The profiles are the chosen law's alone (computed once it is chosen, below).
+    if (laws.size() == 1) c.profile_likelihoods();
+    c.say_done();
+    const CalibrationResult& r = c.result;
     total_solves += r.forward_solves;
     f.converged = r.converged;
     f.chi2 = r.chi2;
@@ -1627,41 +1724,46 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
     f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
     if (!std::isfinite(f.aic)) f.failure = "the fit failed: " + r.message;
     fits.push_back(f);
-    // A failed fit (r.failures) is not chosen while another law has a result.
-    const auto rank = [](const CalibrationResult& c) {
-      return std::pair{!c.failures.empty(), c.chi2 + 2.0 * static_cast<double>(c.free.size())};
+    // A failed fit (r.failures) is not chosen while another law has a result, nor a fit
+    // without χ² (its last iterate: the command stops with it, exit 3) while one has χ².
+    const auto rank = [](const CalibrationResult& x) {
+      const double aic = x.chi2 + 2.0 * static_cast<double>(x.free.size());
+      return std::tuple{!std::isfinite(aic), !x.failures.empty(), std::isfinite(aic) ? aic : 0.0};
     };
-    if (std::isfinite(f.aic) && (!best || rank(r) < rank(*best))) best = std::move(r);
+    if (!best || rank(r) < rank(best->result)) best = std::move(c);
   }
-  if (!best) {
+  if (!best) {  // every law refused by its input
     std::string why;
     for (const LawFit& f : fits) why += std::string(why.empty() ? "" : "; ") + law_name(f.law) + ": " + f.failure;
     throw io::InputError("option", "--law", "the laws asked", "a law that fits this run (" + why + ")");
   }
-  if (laws.size() > 1 && settings.profile_points > 0) {
-    // The chosen law again with its profile likelihoods; a profile that moves a held value
-    // changes its χ², so its row is taken from this fit.
-    CalibrationSettings s = settings;
-    s.law = best->law;
-    if (settings.progress) settings.progress(std::string("the chosen law, with its profiles: ") + law_name(s.law));
-    best = calibrate(data, s);
-    total_solves += best->forward_solves;
+  if (laws.size() > 1 && settings.profile_points > 0 && std::isfinite(best->result.chi2)) {
+    // The chosen law's profile likelihoods, from its fit; a profile that moves a held value
+    // changes its χ², so its row is taken from the result after them.
+    const unsigned int before = best->result.forward_solves;
+    if (settings.progress)
+      settings.progress(std::string("the chosen law, with its profiles: ") + law_name(best->settings.law));
+    best->profile_likelihoods();
+    best->say_done();
+    total_solves += best->result.forward_solves - before;
+    const CalibrationResult& r = best->result;
     for (LawFit& f : fits)
-      if (f.law == best->law) {
-        f.converged = best->converged;
-        f.chi2 = best->chi2;
-        f.birge_ratio = best->birge_ratio;
-        f.fitted = best->free.size();
-        f.aic = best->chi2 + 2.0 * static_cast<double>(f.fitted);
+      if (f.law == r.law) {
+        f.converged = r.converged;
+        f.chi2 = r.chi2;
+        f.birge_ratio = r.birge_ratio;
+        f.fitted = r.free.size();
+        f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
       }
   }
   double lowest = std::numeric_limits<double>::infinity();
   for (const LawFit& f : fits)
     if (std::isfinite(f.aic)) lowest = std::min(lowest, f.aic);
   for (LawFit& f : fits) f.delta_aic = f.aic - lowest;
-  best->laws = std::move(fits);
-  best->forward_solves = total_solves;
-  return *best;
+  CalibrationResult result = std::move(best->result);
+  result.laws = std::move(fits);
+  result.forward_solves = total_solves;
+  return result;
 }
 
 }  // namespace gouge::coupling

@@ -337,6 +337,13 @@ CalibrationData calibration_data(const DemRun& run, const std::vector<std::strin
 // returned with converged = false and the last iterate.
 CalibrationResult calibrate(const CalibrationData& data, const CalibrationSettings& settings);
 
+// Ceres logs each minimisation that a failed column stops as an error line on stderr
+// ("Terminating: Residual and Jacobian evaluation failed"): a profile point or a scan start
+// in a region where the column has no solution, which the calibration reports in its result
+// (NaN χ², notes, failures). For a command's user those lines are noise: this leaves Ceres
+// only its fatal messages, for the whole process.
+void quiet_solver_log();
+
 // calibrate() under each of `laws`, then the one with the lowest AIC, its `laws` listing
 // every law's χ², fitted count, AIC and ΔAIC. A law the data cannot carry (no void ratio
 // for the critical state) is listed with its reason and left out of the choice.
