@@ -5,18 +5,19 @@
 # run of that cell. Every DEM run has the elastic probe (G and nu of its own packing).
 #
 # usage: bash scripts/transfer_test.sh [--output DIR] [--disks N] [--length L] [--strain S]
-#                                      [--profile-points N] [--gouge PATH] [--no-setup]
+#                                      [--profile-points N] [--law LAW] [--gouge PATH] [--no-setup]
 #   --disks N   the quick cell's disks (default 400); the tall cell has 2N on the same L
 #   --length L  the cell length (default 40)
 #   --strain S  shear strain of every run (default 2)
 #   --profile-points N  of gouge calibrate's profile likelihood (default 5; 0: none, faster)
+#   --law LAW   gouge calibrate's --law (default all: the lowest AIC of the three)
 # Runs: DIR/quick (the quick scene), DIR/tall (2N disks, relaxed to rest: four times
 # the relaxation time), DIR/dense ('Preparation friction' = 0, 200 snapshots per unit
 # strain for its short windows). Writes DIR/transfer.csv and DIR/transfer.md
 # (scripts/transfer_table.py). Resumable: a finished step is not redone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=output/transfer disks=400 length=40 strain=2 profile_points=5 gouge=build/apps/gouge setup=1
+out=output/transfer disks=400 length=40 strain=2 profile_points=5 law=all gouge=build/apps/gouge setup=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --output) out=$2; shift ;;
@@ -24,6 +25,7 @@ while [ $# -gt 0 ]; do
     --length) length=$2; shift ;;
     --strain) strain=$2; shift ;;
     --profile-points) profile_points=$2; shift ;;
+    --law) law=$2; shift ;;
     --gouge) gouge=$2; shift ;;
     --no-setup) setup=0 ;;
     *) echo "transfer_test.sh: unknown argument '$1' (see the usage at the top of the script)" >&2; exit 2 ;;
@@ -65,7 +67,7 @@ calibrate() {  # calibrate RUN FIELDS...
   [ -f "$out/$run/calibration/calibrated.prm" ] && return
   local status=0
   "$gouge" calibrate "$out/$run/run.h5" "$@" --output "$out/$run/calibration" --profile-points "$profile_points" \
-    > "$out/$run/calibration.log" || status=$?
+    --law "$law" > "$out/$run/calibration.log" || status=$?
   [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
 }
 calibrate quick "$out/quick/cg/fields.h5"

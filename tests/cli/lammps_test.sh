@@ -95,12 +95,12 @@ awk -v v="$speed" -v w="$spin" 'BEGIN { ev = exp(-0.1); ew = exp(-0.2)
   exit !(v > 0 && w > 0 && (v / ev - 1) ^ 2 < 1e-6 && (w / ew - 1) ^ 2 < 1e-6) }' ||
   fail "body drag: v(10) = $speed (expected $(awk 'BEGIN { print exp(-0.1) }')), omega(10) = $spin (expected $(awk 'BEGIN { print exp(-0.2) }'))"
 
-# calibrate and compare read the imported run unchanged (the fit cut short for time:
-# exit 0, or 3 for a fit that did not converge, with its last iterate written).
+# calibrate and compare read the imported run unchanged (the fit cut short for time, one
+# law: exit 0, or 3 for a fit that did not converge, with its last iterate written).
 imported=$dir/c/rotation_true/imported_np1
 rc=0
 "$gouge" calibrate "$imported/run.h5" "$imported/cg/fields.h5" --profile-points 0 --max-iterations 30 --cells 8 \
-  --most-cells 8 --steps 20 --plate-rotation fixed --output "$dir/cal" > "$dir/cal.log" 2>&1 || rc=$?
+  --law constant --most-cells 8 --steps 20 --plate-rotation fixed --output "$dir/cal" > "$dir/cal.log" 2>&1 || rc=$?
 [ "$rc" = 0 ] || { [ "$rc" = 3 ] && grep -q "did not converge" "$dir/cal.log"; } ||
   fail "calibrate on the imported run: exit $rc: $(tail -5 "$dir/cal.log")"
 [ -f "$dir/cal/calibration.h5" ] && [ -f "$dir/cal/scene_check/fe.h5" ] || fail "calibrate wrote no calibration: $(tail -5 "$dir/cal.log")"

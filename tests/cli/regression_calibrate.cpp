@@ -94,8 +94,10 @@ fs::path Calibrate::dir, Calibrate::run_file, Calibrate::fields, Calibrate::fiel
 
 TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   const fs::path out = dir / "calibration";
-  const CommandResult r = calibrate(
-      {run_file.string(), fields.string(), "--output", out.string(), "--profile-points", "3", "--cells", "8"});
+  // One law (the law choice is the next case's): this case is about what a calibration
+  // writes, and the three laws with their profiles cost three times the time.
+  const CommandResult r = calibrate({run_file.string(), fields.string(), "--output", out.string(), "--profile-points",
+                                     "3", "--cells", "8", "--law", "constant"});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("joint fit (converged)"), std::string::npos) << r.out;
   const io::Hdf5Object f = io::open_file_read(out / "calibration.h5");
@@ -136,47 +138,6 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
   ASSERT_TRUE(std::isfinite(chi2_fixed) && std::isfinite(chi2_free));
   const std::string rotation = f.attribute_string("plate_rotation");
   EXPECT_EQ(rotation, chi2_fixed <= chi2_free ? "fixed" : "free");
-  // Every law compared (--law all, the default): the chosen one has ΔAIC 0, the lowest AIC
-  // of those fitted, and the printout says which it is.
-  const io::Hdf5Object laws = f.open_group("laws");
-  EXPECT_EQ(laws.attribute_string("names"), "constant\ncritical-state\ncritical-state-softening");
-  const auto aic = laws.read<double>("aic"), delta_aic = laws.read<double>("delta_aic");
-  ASSERT_EQ(aic.size(), 3u);
-  const std::string law = f.attribute_string("law");
-  const std::vector<std::string> names = {"constant", "critical-state", "critical-state-softening"};
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (names[k] == law) {
-      EXPECT_EQ(delta_aic[k], 0.0) << names[k];
-    }
-    if (std::isfinite(aic[k])) {
-      EXPECT_GE(delta_aic[k], 0.0) << names[k];
-    }
-  }
-  EXPECT_NE(r.out.find(law + " "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
-  // The packing's initial state (coupling/initial_state.hpp): e at 41 levels of the gap from
-  // the last snapshot before the shear, its mean the series' e0, held at the inner edge's
-  // value within 7 R0 of each plate.
-  const io::Hdf5Object data = f.open_group("data");
-  const auto fraction = data.read<double>("initial_profile_fraction");
-  const auto e = data.read<double>("initial_profile_void_ratio");
-  ASSERT_EQ(fraction.size(), 41u) << data.attribute_string("initial_state");
-  ASSERT_EQ(e.size(), 41u);
-  EXPECT_TRUE(std::is_sorted(fraction.begin(), fraction.end()));
-  double mean = 0;
-  for (std::size_t k = 0; k + 1 < e.size(); ++k) mean += 0.5 * (e[k] + e[k + 1]) * (fraction[k + 1] - fraction[k]);
-  EXPECT_NEAR(mean, data.attribute_double("initial_void_ratio"), 1e-9);
-  const double held = 7.0 / data.attribute_double("initial_gap");
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    if (fraction[k] < held) {
-      EXPECT_EQ(e[k], e[0]) << k;
-    }
-    if (fraction[k] > 1 - held) {
-      EXPECT_EQ(e[k], e.back()) << k;
-    }
-    EXPECT_GT(e[k], 0.05) << k;
-    EXPECT_LT(e[k], 0.6) << k;
-  }
   // The calibrated scene passed the scene check before it was handed over: here only its
   // column check (the scene's load path through the column at the scene's resolution), not
   // `gouge fe` — calibrate_main runs in-process and set_fe_executable is never called.
@@ -199,10 +160,69 @@ TEST_F(Calibrate, WritesTheCalibrationAndAnFeScene) {
 #endif
 }
 
+TEST_F(Calibrate, ComparesTheLawsAndKeepsTheLowestAic) {
+  const fs::path out = dir / "laws";
+  // --law all, the default; the plates' rotation given and the column capped, for time.
+  const CommandResult r = calibrate({run_file.string(), fields.string(), "--output", out.string(), "--profile-points",
+                                     "0", "--cells", "8", "--most-cells", "16", "--plate-rotation", "fixed"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const io::Hdf5Object f = io::open_file_read(out / "calibration.h5");
+  // Every law compared: AIC = χ² + 2k, the chosen one has ΔAIC 0, the lowest AIC of those
+  // fitted, its χ² is the calibration's, and the printout says which it is.
+  const io::Hdf5Object laws = f.open_group("laws");
+  EXPECT_EQ(laws.attribute_string("names"), "constant\ncritical-state\ncritical-state-softening");
+  const auto aic = laws.read<double>("aic"), delta_aic = laws.read<double>("delta_aic");
+  const auto chi2 = laws.read<double>("chi2"), fitted = laws.read<double>("fitted");
+  ASSERT_EQ(aic.size(), 3u);
+  ASSERT_EQ(chi2.size(), 3u);
+  ASSERT_EQ(fitted.size(), 3u);
+  EXPECT_TRUE(std::isfinite(aic[0])) << "the constant law fits every run";
+  const std::string law = f.attribute_string("law");
+  const std::vector<std::string> names = {"constant", "critical-state", "critical-state-softening"};
+  bool chosen = false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (names[k] == law) {
+      chosen = true;
+      EXPECT_EQ(delta_aic[k], 0.0) << names[k];
+      EXPECT_EQ(chi2[k], f.attribute_double("chi2")) << names[k];
+    }
+    if (std::isfinite(aic[k])) {
+      EXPECT_GE(delta_aic[k], 0.0) << names[k];
+      EXPECT_NEAR(aic[k], chi2[k] + 2 * fitted[k], 1e-9 * std::abs(aic[k])) << names[k];
+    }
+  }
+  EXPECT_TRUE(chosen) << law;
+  EXPECT_NE(r.out.find(law + " "), std::string::npos) << r.out;
+  // The packing's initial state, for the critical-state laws (coupling/initial_state.hpp): e at 41 levels of the gap
+  // from the last snapshot before the shear, its mean the series' e0, held at the inner edge's value within 7 R0 of
+  // each plate.
+  const io::Hdf5Object data = f.open_group("data");
+  const auto fraction = data.read<double>("initial_profile_fraction");
+  const auto e = data.read<double>("initial_profile_void_ratio");
+  ASSERT_EQ(fraction.size(), 41u) << data.attribute_string("initial_state");
+  ASSERT_EQ(e.size(), 41u);
+  EXPECT_TRUE(std::is_sorted(fraction.begin(), fraction.end()));
+  double mean = 0;
+  for (std::size_t k = 0; k + 1 < e.size(); ++k) mean += 0.5 * (e[k] + e[k + 1]) * (fraction[k + 1] - fraction[k]);
+  EXPECT_NEAR(mean, data.attribute_double("initial_void_ratio"), 1e-9);
+  const double held = 7.0 / data.attribute_double("initial_gap");
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    if (fraction[k] < held) {
+      EXPECT_EQ(e[k], e[0]) << k;
+    }
+    if (fraction[k] > 1 - held) {
+      EXPECT_EQ(e[k], e.back()) << k;
+    }
+    EXPECT_GT(e[k], 0.05) << k;
+    EXPECT_LT(e[k], 0.6) << k;
+  }
+  EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
+}
+
 TEST_F(Calibrate, AFitThatDoesNotConvergeStopsWithTheLastIterate) {
   const fs::path out = dir / "stopped";
   const CommandResult r = calibrate({run_file.string(), fields.string(), "--output", out.string(), "--max-iterations",
-                                     "1", "--profile-points", "0", "--cells", "8"});
+                                     "1", "--profile-points", "0", "--cells", "8", "--law", "constant"});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
   ASSERT_TRUE(fs::exists(out / "calibration.h5"));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/transfer_test.sh on small cells (200 disks, L = 30, shear strain 0.5, no profile
-# likelihood): every DEM run ends at rest with its probe, the tall cell has twice the gap
+# likelihood, the constant law alone: the law choice is LawChoice's and cli_calibrate_test's
+# to test): every DEM run ends at rest with its probe, the tall cell has twice the gap
 # and the dense one less, each predicted FE layer stands under p0 at its DEM cell's gap at
 # the shear's start (the pressure step's offset removed, end to end), and the table holds
 # its five comparisons.
@@ -11,7 +12,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 bash "$source/scripts/transfer_test.sh" --no-setup --gouge "$gouge" --output "$dir/t" --disks 200 --length 30 \
-  --strain 0.5 --profile-points 0 > "$dir/log" 2>&1 || fail "transfer_test.sh: $(tail -20 "$dir/log")"
+  --strain 0.5 --profile-points 0 --law constant > "$dir/log" 2>&1 || fail "transfer_test.sh: $(tail -20 "$dir/log")"
 # Five rows: each a comparison, or (for a calibration that is a failed fit, exit 3) the
 # reason it has no model; the quick cell's own fit must succeed, the others predict with it.
 [ "$(grep -c '^| .*(predicted)\|^| .*(calibrated on itself)' "$dir/t/transfer.md")" = 5 ] ||
