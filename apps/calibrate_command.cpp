@@ -175,16 +175,12 @@ CommandLine command_line(CalibrateOptions& o) {
 }
 
 void print_parameters(std::ostream& out) {
-  out << "# gouge calibrate: the parameters it identifies (name, the gouge fe entry it sets, unit)\n";
+  out << "# gouge calibrate: the parameters it identifies: name, the gouge fe entry it sets, unit, and its\n"
+         "# default bounds (--bounds NAME=LO:HI replaces them, --hold NAME=VALUE fixes it)\n";
   for (std::size_t i = 0; i < parameter_count; ++i) {
     const ParameterInfo& p = info(Parameter(i));
-    out << p.name << "  '" << p.entry << "'  [" << p.unit << "]\n";
+    out << p.name << "  '" << p.entry << "'  [" << p.unit << "]\n    bounds " << default_bound_rule(p.id) << "\n";
   }
-  out << "# default bounds: G, G_c in [G0/100, 100 G0] (G_c down to G0/1000), nu in [0, 0.45],\n"
-         "# internal length in [0.05 R0, H/4], friction angles in [1, 80] (residual [0.5, 80]) degrees,\n"
-         "# friction hardening in [-50, 0], dilatancy angle in [0, 45] degrees, critical void ratio in\n"
-         "# [0.001, 10], state dilatancy in [0, 0.99/|e0 - e_c|] (from 1e-3 of that), state strength in\n"
-         "# [0, the bound that keeps 0 < sin(phi) (1 - k_mu (e0 - e_c)) < 1]\n";
 }
 
 // calibrated.prm through `gouge fe` in `dir` (a child process: the FE model initialises

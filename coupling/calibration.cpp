@@ -678,6 +678,38 @@ bool in_law(const Law law, const Parameter p) {
 }
 }  // namespace
 
+// In words, as default_bound() above computes it: keep the two together.
+const char* default_bound_rule(const Parameter p) {
+  switch (p) {
+    case Parameter::shear_modulus:
+      return "[G0/100, 100 G0], G0 the start: the probe's G, or the secant of the loading curve";
+    case Parameter::poisson_ratio:
+      return "[0, 0.45]";
+    case Parameter::coupling_modulus:
+      return "[G0/1000, 100 G0]";
+    case Parameter::internal_length:
+      return "[0.05 R0, H/4], R0 the mean radius, H the gap at the shear's start";
+    case Parameter::friction_angle:
+      return "[1, 80] degrees";
+    case Parameter::residual_friction_angle:
+      return "[0.5, 80] degrees";
+    case Parameter::friction_hardening:
+      return "[-50, 0]";
+    case Parameter::dilatancy_angle:
+      return "[0.01, 45] degrees (not 0: at psi = 0 the column has a zero-stiffness mode)";
+    case Parameter::critical_void_ratio:
+      return "from e0 + (e_c - e0)/10 to e_c + (e_c - e0), at least 0.001, e0 and e_c the DEM's: on the DEM's side "
+             "of e0, up to twice its distance ([0.001, 10] where e0 = e_c or the run has no void ratio)";
+    case Parameter::dilatancy_rate:
+      return "[U/1000, U], U = min(1e4, 0.99 / max |e - e_c|) over e0 and the initial profile's levels (sin psi < 1 at "
+             "the start)";
+    case Parameter::strength_rate:
+      return "[0, U], U = min(1e4, 0.99 / (e_loosest - e_c) where looser than e_c, 0.99 (1/sin(min(80, 1.5 phi0)) - 1) "
+             "/ (e_c - e_densest) where denser): 0 < sin phi (1 - k_mu (e - e_c)) < 1 at the start";
+  }
+  return "?";
+}
+
 const char* law_name(const Law law) {
   switch (law) {
     case Law::constant:

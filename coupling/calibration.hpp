@@ -242,6 +242,9 @@ static_assert(parameter_table_in_enum_order(),
 
 constexpr const ParameterInfo& info(Parameter p) { return parameter_table[static_cast<std::size_t>(p)]; }
 std::optional<Parameter> parameter_named(const std::string& name);
+// The default bounds of a parameter, in words (`gouge calibrate --print-parameters`);
+// --bounds replaces them.
+const char* default_bound_rule(Parameter p);
 inline double& value_of(MaterialParameters& m, Parameter p) { return m.*info(p).member; }
 inline double value_of(const MaterialParameters& m, Parameter p) { return m.*info(p).member; }
 

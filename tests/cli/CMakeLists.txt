@@ -29,6 +29,10 @@ if(TARGET gouge_cli_calibrate)
     target_link_libraries(cli_calibrate_test PRIVATE gouge_continuum)
     target_compile_definitions(cli_calibrate_test PRIVATE GOUGE_TEST_FE_SCENE=1)
   endif()
+  # The calibrated parameters' reference is gouge calibrate's own, bounds included.
+  add_test(NAME Docs.CalibrateParameterReferenceIsCurrent
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_parameters_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Docs.CalibrateParameterReferenceIsCurrent PROPERTIES LABELS fast)
 endif()
 
 # The paper's study in its --quick mode on a reduced cell (scripts/reproduce_paper.sh).
