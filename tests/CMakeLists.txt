@@ -1,14 +1,21 @@
 include(GoogleTest)
 
-# gouge_add_test(NAME name [WHOLE] LABELS l1 [l2..] SOURCES s1 [s2..] LIBS lib1 [..])
+# gouge_add_test(NAME name [WHOLE] [COST seconds] LABELS l1 [l2..] SOURCES s1 [s2..] LIBS lib1 [..])
 # One GoogleTest executable; each test case becomes a CTest test with the labels.
 # WHOLE registers the executable as one CTest test instead: for suites whose cases
-# share one expensive run (a fixture that runs a scene once).
+# share one expensive run (a fixture that runs a scene once). COST: the seconds a case
+# takes, so that `ctest -j` starts the long ones first on a checkout that has no timings
+# of its own yet (CI's: without it they start in the order declared, and the last ones
+# run alone on one core while the other idles).
 # gouge_fast_tests builds what `ctest -L fast` and the Threads tests run, and no more:
 # scripts/test_all.sh builds it in the sanitizer tree, where the other suites never run.
 add_custom_target(gouge_fast_tests)
 function(gouge_add_test)
-  cmake_parse_arguments(T "WHOLE" "NAME" "LABELS;SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE" "NAME;COST" "LABELS;SOURCES;LIBS" ${ARGN})
+  set(cost)
+  if(T_COST)
+    set(cost COST ${T_COST})
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   if("fast" IN_LIST T_LABELS)
     add_dependencies(gouge_fast_tests ${T_NAME})
@@ -17,10 +24,10 @@ function(gouge_add_test)
   if(T_WHOLE)
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})
     set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}"
-      ENVIRONMENT "GOUGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      ENVIRONMENT "GOUGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${cost})
   else()
     gtest_discover_tests(${T_NAME} DISCOVERY_MODE PRE_TEST
-      PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "GOUGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "GOUGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${cost})
   endif()
 endfunction()
 
@@ -62,5 +69,5 @@ if(TARGET gouge AND TARGET gouge_continuum AND TARGET gouge_calibration)
   add_test(NAME install_downstream
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/install_test)
-  set_tests_properties(install_downstream PROPERTIES LABELS regression)
+  set_tests_properties(install_downstream PROPERTIES LABELS regression COST 60)
 endif()

@@ -22,7 +22,7 @@ set_tests_properties(sweep_tiny_mpi PROPERTIES LABELS "regression;mpi")
 
 # gouge calibrate end to end; one small run for all its cases.
 if(TARGET gouge_cli_calibrate)
-  gouge_add_test(NAME cli_calibrate_test WHOLE LABELS regression
+  gouge_add_test(NAME cli_calibrate_test WHOLE COST 210 LABELS regression
     SOURCES regression_calibrate.cpp cli_helpers.cpp LIBS gouge_cli_dem gouge_cli_cg gouge_cli_calibrate gouge_hdf5)
   # With the FE model built, the calibrated scene is read as gouge fe reads it.
   if(TARGET gouge_continuum)
@@ -37,10 +37,10 @@ endif()
 
 # The paper's study in its --quick mode on a reduced cell (scripts/reproduce_paper.sh).
 add_test(NAME paper_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
-set_tests_properties(paper_quick PROPERTIES LABELS regression)
+set_tests_properties(paper_quick PROPERTIES LABELS regression COST 30)
 # scripts/transfer_test.sh on small cells: the coupling's transfer test end to end.
 add_test(NAME transfer_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/transfer_quick_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
-set_tests_properties(transfer_quick PROPERTIES LABELS regression)
+set_tests_properties(transfer_quick PROPERTIES LABELS regression COST 110)
 
 # Files and processes (docs/stability.md): writes failing at a file-size limit and on a
 # full disk (skipped where tmpfs cannot be mounted), one writer per folder, a sweep's
@@ -66,4 +66,4 @@ endif()
 # The LAMMPS bridge (docs/lammps.md): both engines on one 400-disk scene, rotating and
 # non-rotating; skipped (77) where lmp is not installed.
 add_test(NAME lammps_bridge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_test.sh $<TARGET_FILE:gouge> ${PROJECT_SOURCE_DIR})
-set_tests_properties(lammps_bridge PROPERTIES LABELS regression SKIP_RETURN_CODE 77)
+set_tests_properties(lammps_bridge PROPERTIES LABELS regression SKIP_RETURN_CODE 77 COST 180)
