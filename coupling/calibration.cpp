@@ -1720,6 +1720,13 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
                                  const std::vector<Law>& laws) {
   if (laws.empty()) throw std::invalid_argument("calibrate_laws: no law to fit");
   std::vector<LawFit> fits;
+  const auto record = [](LawFit& f, const CalibrationResult& r) {
+    f.converged = r.converged;
+    f.chi2 = r.chi2;
+    f.birge_ratio = r.birge_ratio;
+    f.fitted = r.free.size();
+    f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
+  };
   std::optional<Calibration> best;
   unsigned int total_solves = 0;  // of every law's fit: the result's count
   for (const Law law : laws) {
@@ -1744,16 +1751,10 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
       fits.push_back(f);
       continue;
     }
-    // The profiles are the chosen law's alone (computed once it is chosen, below).
-    if (laws.size() == 1) c.profile_likelihoods();
-    c.say_done();
+    c.say_done();  // the profiles are the chosen law's alone, computed once it is chosen (below)
     const CalibrationResult& r = c.result;
     total_solves += r.forward_solves;
-    f.converged = r.converged;
-    f.chi2 = r.chi2;
-    f.birge_ratio = r.birge_ratio;
-    f.fitted = r.free.size();
-    f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
+    record(f, r);
     if (!std::isfinite(f.aic)) f.failure = "the fit failed: " + r.message;
     fits.push_back(f);
     // A failed fit (r.failures) is not chosen while another law has a result, nor a fit
@@ -1769,24 +1770,17 @@ CalibrationResult calibrate_laws(const CalibrationData& data, const CalibrationS
     for (const LawFit& f : fits) why += std::string(why.empty() ? "" : "; ") + law_name(f.law) + ": " + f.failure;
     throw io::InputError("option", "--law", "the laws asked", "a law that fits this run (" + why + ")");
   }
-  if (laws.size() > 1 && settings.profile_points > 0 && std::isfinite(best->result.chi2)) {
+  if (settings.profile_points > 0 && std::isfinite(best->result.chi2)) {
     // The chosen law's profile likelihoods, from its fit; a profile that moves a held value
     // changes its χ², so its row is taken from the result after them.
     const unsigned int before = best->result.forward_solves;
-    if (settings.progress)
+    if (settings.progress && laws.size() > 1)
       settings.progress(std::string("the chosen law, with its profiles: ") + law_name(best->settings.law));
     best->profile_likelihoods();
     best->say_done();
     total_solves += best->result.forward_solves - before;
-    const CalibrationResult& r = best->result;
     for (LawFit& f : fits)
-      if (f.law == r.law) {
-        f.converged = r.converged;
-        f.chi2 = r.chi2;
-        f.birge_ratio = r.birge_ratio;
-        f.fitted = r.free.size();
-        f.aic = r.chi2 + 2.0 * static_cast<double>(f.fitted);
-      }
+      if (f.law == best->result.law) record(f, best->result);
   }
   double lowest = std::numeric_limits<double>::infinity();
   for (const LawFit& f : fits)
